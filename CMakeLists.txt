@@ -1,0 +1,34 @@
+cmake_minimum_required(VERSION 3.20)
+project(cfddem VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+# All executables land in one folder so the coupler finds its children beside itself.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+find_package(MPI REQUIRED COMPONENTS CXX)
+find_package(Boost REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(HDF5 REQUIRED COMPONENTS CXX)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZMQ REQUIRED IMPORTED_TARGET libzmq)
+find_library(LIGGGHTS_LIBRARY NAMES liggghts REQUIRED)
+find_path(LIGGGHTS_INCLUDE_DIR liggghts/library.h REQUIRED)
+
+add_compile_options(-Wall -Wextra)
+
+add_subdirectory(coupling)
+add_subdirectory(dem_proc)
+add_subdirectory(cfd_proc)
+add_subdirectory(coupler)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,24 @@
+// What every fluid solver provides to the common protocol loop (serve.hpp).
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "cfddem/case.hpp"
+#include "cfddem/protocol.hpp"
+
+namespace cfddem::cfd {
+
+class FluidSolver {
+ public:
+  virtual ~FluidSolver() = default;
+  virtual void begin_stage(const StageSpec& stage) = 0;
+  // The particles in the segment are at the end of the interval: advance the fluid by
+  // `duration` [s], then write the fluid force of every particle into the segment.
+  virtual void advance(double duration) = 0;
+  // Scalars and short profiles reported to the coupler after each command.
+  virtual void observe(protocol::Reply& reply) const = 0;
+};
+
+}  // namespace cfddem::cfd

@@ -1,0 +1,56 @@
+#include "serve.hpp"
+
+#include <cstdio>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <zmq.hpp>
+
+#include "cfddem/channel.hpp"
+
+namespace cfddem::cfd {
+
+namespace {
+
+protocol::Reply handle(FluidSolver& solver, const Case& c, const protocol::Request& r) {
+  namespace cmd = protocol::command;
+  protocol::Reply reply;
+  if (r.command == cmd::kBeginStage) {
+    if (r.stage < 0 || r.stage >= static_cast<int>(c.stages.size()))
+      throw std::runtime_error(fmt::format("no stage {} in the case", r.stage));
+    solver.begin_stage(c.stages[r.stage]);
+  } else if (r.command == cmd::kAdvance) {
+    if (r.steps <= 0) throw std::runtime_error("advance needs a positive number of steps");
+    solver.advance(static_cast<double>(r.steps) * c.dem.timestep);
+  } else if (r.command != cmd::kReadState && r.command != cmd::kShutdown) {
+    throw std::runtime_error(fmt::format("unknown command '{}'", r.command));
+  }
+  solver.observe(reply);
+  return reply;
+}
+
+}  // namespace
+
+int serve(int argc, char** argv, const std::string& solver_name, const SolverFactory& make_solver) {
+  CLI::App app{fmt::format("cfddem fluid process ({})", solver_name)};
+  std::string case_path, endpoint, segment_name, workdir;
+  app.add_option("--case", case_path, "resolved case file")->required();
+  app.add_option("--endpoint", endpoint, "ZeroMQ endpoint of the coupler")->required();
+  app.add_option("--segment", segment_name, "shared-memory segment name")->required();
+  app.add_option("--workdir", workdir, "folder for the solver's own files")->required();
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const Case c = load_case(case_path);
+    Segment segment = Segment::attach(segment_name);
+    auto solver = make_solver(c, segment, workdir);
+    zmq::context_t ctx;
+    Server server(ctx, endpoint);
+    server.serve([&](const protocol::Request& r) { return handle(*solver, c, r); });
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cfd_%s: %s\n", solver_name.c_str(), e.what());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace cfddem::cfd

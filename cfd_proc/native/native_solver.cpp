@@ -1,0 +1,392 @@
+#include "native_solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace cfddem::cfd {
+
+NativeSolver::NativeSolver(const Case& c, Segment& segment)
+    : case_(c), spec_(*c.fluid), segment_(segment), drag_(make_drag_law(c.fluid->drag)),
+      n_(c.fluid->cells), origin_(c.fluid->domain.min), bc_(c.fluid->boundaries),
+      implicit_forces_(c.fluid->force_treatment == "implicit") {
+  const Vec3 size = spec_.domain.size();
+  cell_volume_ = 1;
+  for (int a = 0; a < 3; ++a) {
+    h_[a] = size[a] / n_[a];
+    cell_volume_ *= h_[a];
+  }
+  cells_ = n_[0] * n_[1] * n_[2];
+  for (int d = 0; d < 3; ++d) {
+    Index3 s = n_;
+    s[d] += 1;
+    const std::size_t faces = static_cast<std::size_t>(s[0]) * s[1] * s[2];
+    velocity_[d].assign(faces, 0.0);
+    diag_[d].assign(faces, 1.0);
+    source_[d].assign(faces, 0.0);
+    beta_velocity_[d].assign(cells_, 0.0);
+  }
+  pressure_.assign(cells_, 0.0);
+  beta_.assign(cells_, 0.0);
+  map_.build(segment_.slots(), segment_.capacity(), [this](const Vec3& p) { return locate(p); });
+  porosity_ = porosity_from_particles();
+}
+
+int NativeSolver::face(int d, const Index3& c) const {
+  Index3 s = n_;
+  s[d] += 1;
+  return c[0] + s[0] * (c[1] + s[1] * c[2]);
+}
+
+int NativeSolver::locate(const Vec3& p) const {
+  Index3 c;
+  for (int a = 0; a < 3; ++a) {
+    const double x = (p[a] - origin_[a]) / h_[a];
+    if (!(x >= 0 && x < n_[a])) return -1;
+    c[a] = static_cast<int>(x);
+  }
+  return cell(c);
+}
+
+void NativeSolver::begin_stage(const StageSpec& stage) { bc_ = stage.boundaries; }
+
+std::vector<double> NativeSolver::porosity_from_particles() const {
+  std::vector<double> eps = map_.solid_volume(segment_.slots(), cells_);
+  for (double& e : eps) e = std::max(1.0 - e / cell_volume_, spec_.porosity_floor);
+  return eps;
+}
+
+Vec3 NativeSolver::cell_velocity(int c) const {
+  const Index3 ijk{c % n_[0], (c / n_[0]) % n_[1], c / (n_[0] * n_[1])};
+  Vec3 u;
+  for (int d = 0; d < 3; ++d) {
+    Index3 hi = ijk;
+    hi[d] += 1;
+    u[d] = 0.5 * (velocity_[d][face(d, ijk)] + velocity_[d][face(d, hi)]);
+  }
+  return u;
+}
+
+// Central difference inside; one-sided at the domain's faces.
+Vec3 NativeSolver::cell_pressure_gradient(const Index3& c) const {
+  Vec3 g;
+  for (int d = 0; d < 3; ++d) {
+    Index3 lo = c, hi = c;
+    lo[d] = std::max(c[d] - 1, 0);
+    hi[d] = std::min(c[d] + 1, n_[d] - 1);
+    const double span = (hi[d] - lo[d]) * h_[d];
+    g[d] = span > 0 ? (pressure_[cell(hi)] - pressure_[cell(lo)]) / span : 0.0;
+  }
+  return g;
+}
+
+NativeSolver::ParticleView NativeSolver::view(std::size_t i) const {
+  ParticleView v{{0, 0, 0}, {0, 0, 0}, 0};
+  double weight = 0;
+  for (auto* s = map_.begin(i); s != map_.end(i); ++s) {
+    const Index3 ijk{s->cell % n_[0], (s->cell / n_[0]) % n_[1], s->cell / (n_[0] * n_[1])};
+    const Vec3 u = cell_velocity(s->cell);
+    const Vec3 g = cell_pressure_gradient(ijk);
+    for (int a = 0; a < 3; ++a) {
+      v.fluid_velocity[a] += s->fraction * u[a];
+      v.pressure_gradient[a] += s->fraction * g[a];
+    }
+    v.porosity += s->fraction * porosity_[s->cell];
+    weight += s->fraction;
+  }
+  if (weight > 0)
+    for (int a = 0; a < 3; ++a) {
+      v.fluid_velocity[a] /= weight;
+      v.pressure_gradient[a] /= weight;
+    }
+  v.porosity = weight > 0 ? v.porosity / weight : 1.0;
+  return v;
+}
+
+// Drag coefficients of the particles, spread over their cells as beta and beta * U_p.
+void NativeSolver::gather_drag() {
+  const auto& s = segment_.slots();
+  std::fill(beta_.begin(), beta_.end(), 0.0);
+  for (auto& b : beta_velocity_) std::fill(b.begin(), b.end(), 0.0);
+  for (std::size_t i = 0; i < map_.particles().size(); ++i) {
+    const auto k = map_.particles()[i];
+    const ParticleView pv = view(i);
+    const double* vp = &s.velocity[3 * k];
+    const double slip = std::hypot(pv.fluid_velocity[0] - vp[0], pv.fluid_velocity[1] - vp[1],
+                                   pv.fluid_velocity[2] - vp[2]);
+    const double K = drag_->coefficient({2 * s.radius[k], pv.porosity, slip, spec_.density, spec_.viscosity});
+    for (auto* sh = map_.begin(i); sh != map_.end(i); ++sh) {
+      const double share = K * sh->fraction / cell_volume_;
+      beta_[sh->cell] += share;
+      for (int a = 0; a < 3; ++a) beta_velocity_[a][sh->cell] += share * vp[a];
+    }
+  }
+}
+
+void NativeSolver::advance(double duration) {
+  map_.build(segment_.slots(), segment_.capacity(), [this](const Vec3& p) { return locate(p); });
+  const std::vector<double> eps_start = porosity_;
+  const std::vector<double> eps_end = porosity_from_particles();
+  gather_drag();
+  const int steps = std::max(1, static_cast<int>(std::ceil(duration / spec_.timestep - 1e-9)));
+  const double dt = duration / steps;
+  std::vector<double> eps_prev = eps_start, eps_next(cells_);
+  for (int s = 1; s <= steps; ++s) {
+    const double w = static_cast<double>(s) / steps;
+    for (int c = 0; c < cells_; ++c) eps_next[c] = (1 - w) * eps_start[c] + w * eps_end[c];
+    substep(dt, eps_prev, eps_next);
+    eps_prev = eps_next;
+  }
+  porosity_ = eps_end;
+  time_ += duration;
+  last_step_ = dt;
+  check_finite();
+  write_forces();
+}
+
+void NativeSolver::substep(double dt, const std::vector<double>& eps_old, const std::vector<double>& eps_new) {
+  porosity_ = eps_new;
+  predict(dt, eps_new);
+  solve_pressure(dt, eps_old, eps_new);
+  correct();
+}
+
+// Velocity of component d at the face next to f along axis e (offset -1 or +1), with
+// ghost values behind the domain's faces: no-slip walls and inlets mirror with a sign
+// change, slip walls and pressure faces mirror as they are.
+double NativeSolver::neighbour_velocity(int d, Index3 f, int e, int offset) const {
+  const double here = velocity_[d][face(d, f)];
+  f[e] += offset;
+  const int limit = e == d ? n_[e] : n_[e] - 1;
+  if (f[e] >= 0 && f[e] <= limit) return velocity_[d][face(d, f)];
+  const Boundary& b = boundary(e, offset > 0);
+  const bool mirror_negative =
+      b.kind == BoundaryKind::Velocity || (b.kind == BoundaryKind::Wall && spec_.no_slip_walls);
+  return mirror_negative ? -here : here;
+}
+
+// Component e of the velocity at the position of face f of axis d (e != d).
+double NativeSolver::velocity_at_face(int d, const Index3& f, int e) const {
+  Index3 left = f;
+  left[d] = std::max(f[d] - 1, 0);
+  Index3 right = f;
+  right[d] = std::min(f[d], n_[d] - 1);
+  double sum = 0;
+  for (const Index3& c : {left, right}) {
+    Index3 hi = c;
+    hi[e] += 1;
+    sum += velocity_[e][face(e, c)] + velocity_[e][face(e, hi)];
+  }
+  return 0.25 * sum;
+}
+
+// Momentum predictor: a_f U_f = H_f - n_f dP/dx_d, stored as diag_ and source_.
+void NativeSolver::predict(double dt, const std::vector<double>& eps) {
+  const double rho = spec_.density, mu = spec_.viscosity;
+  for (int d = 0; d < 3; ++d) {
+    Index3 s = n_;
+    s[d] += 1;
+    Index3 f;
+    for (f[2] = 0; f[2] < s[2]; ++f[2])
+      for (f[1] = 0; f[1] < s[1]; ++f[1])
+        for (f[0] = 0; f[0] < s[0]; ++f[0]) {
+          const int idx = face(d, f);
+          const bool on_min = f[d] == 0, on_max = f[d] == n_[d];
+          Index3 left = f, right = f;
+          left[d] -= 1;
+          if (on_min || on_max) {
+            const Index3 inner = on_min ? right : left;
+            const Boundary& b = boundary(d, on_max);
+            const int c = cell(inner);
+            if (b.kind == BoundaryKind::Pressure) {
+              diag_[d][idx] = eps[c] * rho / dt + beta_[c];
+              source_[d][idx] = eps[c] * rho * velocity_[d][idx] / dt + beta_velocity_[d][c];
+            } else {
+              const double inflow = b.kind == BoundaryKind::Velocity ? b.value / eps[c] : 0.0;
+              velocity_[d][idx] = on_min ? inflow : -inflow;
+            }
+            continue;
+          }
+          const int cl = cell(left), cr = cell(right);
+          const double eps_f = 0.5 * (eps[cl] + eps[cr]);
+          const double u = velocity_[d][idx];
+          double convection = 0, laplacian = 0;
+          for (int e = 0; e < 3; ++e) {
+            const double lo = neighbour_velocity(d, f, e, -1), hi = neighbour_velocity(d, f, e, +1);
+            const double carrier = e == d ? u : velocity_at_face(d, f, e);
+            convection += carrier * (carrier > 0 ? u - lo : hi - u) / h_[e];
+            laplacian += (hi - 2 * u + lo) / (h_[e] * h_[e]);
+          }
+          diag_[d][idx] = eps_f * rho / dt + 0.5 * (beta_[cl] + beta_[cr]);
+          source_[d][idx] = eps_f * (rho * (u / dt - convection) + mu * laplacian) +
+                            0.5 * (beta_velocity_[d][cl] + beta_velocity_[d][cr]);
+        }
+  }
+}
+
+// Continuity with the predictor substituted: sum_f G_f (P_c - P_nb) = -div(n H / a) - dn/dt.
+void NativeSolver::solve_pressure(double dt, const std::vector<double>& eps_old,
+                                  const std::vector<double>& eps_new) {
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(static_cast<std::size_t>(cells_) * 7);
+  Eigen::VectorXd rhs(cells_);
+  Index3 c;
+  for (c[2] = 0; c[2] < n_[2]; ++c[2])
+    for (c[1] = 0; c[1] < n_[1]; ++c[1])
+      for (c[0] = 0; c[0] < n_[0]; ++c[0]) {
+        const int row = cell(c);
+        double centre = 0, b = -(eps_new[row] - eps_old[row]) / dt;
+        for (int d = 0; d < 3; ++d)
+          for (int side : {-1, +1}) {
+            Index3 f = c;
+            if (side > 0) f[d] += 1;
+            const int idx = face(d, f);
+            Index3 nb = c;
+            nb[d] += side;
+            const bool boundary_face = nb[d] < 0 || nb[d] >= n_[d];
+            const double eps_f = boundary_face ? eps_new[row] : 0.5 * (eps_new[row] + eps_new[cell(nb)]);
+            if (boundary_face && boundary(d, side > 0).kind != BoundaryKind::Pressure) {
+              b -= side * eps_f * velocity_[d][idx] / h_[d];
+              continue;
+            }
+            const double spacing = boundary_face ? 0.5 * h_[d] : h_[d];
+            const double g = eps_f * eps_f / (diag_[d][idx] * spacing * h_[d]);
+            centre += g;
+            b -= side * eps_f * source_[d][idx] / (diag_[d][idx] * h_[d]);
+            if (boundary_face)
+              b += g * boundary(d, side > 0).value;
+            else
+              entries.emplace_back(row, cell(nb), -g);
+          }
+        entries.emplace_back(row, row, centre);
+        rhs[row] = b;
+      }
+  matrix_.resize(cells_, cells_);
+  matrix_.setFromTriplets(entries.begin(), entries.end());
+  if (!pattern_analysed_) {
+    factor_.analyzePattern(matrix_);
+    pattern_analysed_ = true;
+  }
+  factor_.factorize(matrix_);
+  if (factor_.info() != Eigen::Success)
+    throw std::runtime_error(fmt::format("fluid pressure equation could not be factorised at t = {:.6g} s", time_));
+  const Eigen::VectorXd p = factor_.solve(rhs);
+  std::copy(p.data(), p.data() + cells_, pressure_.begin());
+}
+
+void NativeSolver::correct() {
+  for (int d = 0; d < 3; ++d) {
+    Index3 s = n_;
+    s[d] += 1;
+    Index3 f;
+    for (f[2] = 0; f[2] < s[2]; ++f[2])
+      for (f[1] = 0; f[1] < s[1]; ++f[1])
+        for (f[0] = 0; f[0] < s[0]; ++f[0]) {
+          const bool on_min = f[d] == 0, on_max = f[d] == n_[d];
+          Index3 left = f, right = f;
+          left[d] -= 1;
+          const int idx = face(d, f);
+          double gradient;
+          double eps_f;
+          if (on_min || on_max) {
+            const Boundary& b = boundary(d, on_max);
+            if (b.kind != BoundaryKind::Pressure) continue;
+            const int c = cell(on_min ? right : left);
+            eps_f = porosity_[c];
+            gradient = (on_min ? pressure_[c] - b.value : b.value - pressure_[c]) / (0.5 * h_[d]);
+          } else {
+            const int cl = cell(left), cr = cell(right);
+            eps_f = 0.5 * (porosity_[cl] + porosity_[cr]);
+            gradient = (pressure_[cr] - pressure_[cl]) / h_[d];
+          }
+          velocity_[d][idx] = (source_[d][idx] - eps_f * gradient) / diag_[d][idx];
+        }
+  }
+}
+
+void NativeSolver::check_finite() const {
+  auto finite = [](const std::vector<double>& v) {
+    return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+  };
+  if (!finite(pressure_) || !finite(velocity_[0]) || !finite(velocity_[1]) || !finite(velocity_[2]))
+    throw std::runtime_error(fmt::format(
+        "the fluid solution is no longer finite at t = {:.6g} s: check the Courant number and the "
+        "coupling interval with `cfddem check`", time_));
+}
+
+// Fluid force on every particle: drag K (u_f - v) and the pressure-gradient force
+// -V grad(p), p = P + rho g.x (this is where buoyancy enters).
+void NativeSolver::write_forces() {
+  const auto& s = segment_.slots();
+  const Vec3& g = case_.dem.gravity;
+  for (std::size_t i = 0; i < map_.particles().size(); ++i) {
+    const auto k = map_.particles()[i];
+    const ParticleView pv = view(i);
+    const double* vp = &s.velocity[3 * k];
+    const double slip = std::hypot(pv.fluid_velocity[0] - vp[0], pv.fluid_velocity[1] - vp[1],
+                                   pv.fluid_velocity[2] - vp[2]);
+    const double K = drag_->coefficient({2 * s.radius[k], pv.porosity, slip, spec_.density, spec_.viscosity});
+    const double volume = 4.0 / 3.0 * M_PI * std::pow(s.radius[k], 3);
+    for (int a = 0; a < 3; ++a) {
+      const double pressure_force = -volume * (pv.pressure_gradient[a] + spec_.density * g[a]);
+      s.force_explicit[3 * k + a] =
+          pressure_force + (implicit_forces_ ? 0.0 : K * (pv.fluid_velocity[a] - vp[a]));
+      s.fluid_velocity[3 * k + a] = pv.fluid_velocity[a];
+    }
+    s.drag_coefficient[k] = implicit_forces_ ? K : 0.0;
+  }
+  segment_.header().force_step = segment_.header().dem_step;
+}
+
+void NativeSolver::observe(protocol::Reply& reply) const {
+  auto& v = reply.values;
+  v["fluid_time"] = time_;
+  double max_speed = 0, courant = 0;
+  for (int d = 0; d < 3; ++d)
+    for (double u : velocity_[d]) {
+      max_speed = std::max(max_speed, std::abs(u));
+      courant = std::max(courant, std::abs(u) * last_step_ / h_[d]);
+    }
+  v["max_fluid_speed"] = max_speed;
+  v["courant"] = courant;
+  v["min_porosity"] = *std::min_element(porosity_.begin(), porosity_.end());
+  // Per face: mean pressure of the adjacent cell layer, and the flow into the domain.
+  for (Face fc : kFaces) {
+    const int d = face_axis(fc);
+    const bool max_side = face_is_max(fc);
+    const int u = (d + 1) % 3, w = (d + 2) % 3;
+    double p_sum = 0, inflow = 0;
+    Index3 c;
+    c[d] = max_side ? n_[d] - 1 : 0;
+    for (c[u] = 0; c[u] < n_[u]; ++c[u])
+      for (c[w] = 0; c[w] < n_[w]; ++c[w]) {
+        Index3 f = c;
+        if (max_side) f[d] += 1;
+        p_sum += pressure_[cell(c)];
+        inflow += (max_side ? -1 : 1) * porosity_[cell(c)] * velocity_[d][face(d, f)] * h_[u] * h_[w];
+      }
+    v[fmt::format("pressure.{}", face_name(fc))] = p_sum / (n_[u] * n_[w]);
+    v[fmt::format("inflow.{}", face_name(fc))] = inflow;
+  }
+  // Layer averages along z, the flow axis of every scene so far.
+  std::vector<double> p(n_[2], 0), eps(n_[2], 0), flux(n_[2], 0);
+  for (int c = 0; c < cells_; ++c) {
+    const int k = c / (n_[0] * n_[1]);
+    p[k] += pressure_[c];
+    eps[k] += porosity_[c];
+    flux[k] += porosity_[c] * cell_velocity(c)[2];
+  }
+  const double layer = n_[0] * n_[1];
+  for (int k = 0; k < n_[2]; ++k) {
+    p[k] /= layer;
+    eps[k] /= layer;
+    flux[k] /= layer;
+  }
+  reply.profiles["z.pressure"] = p;
+  reply.profiles["z.porosity"] = eps;
+  reply.profiles["z.superficial_velocity"] = flux;
+}
+
+}  // namespace cfddem::cfd

@@ -1,0 +1,86 @@
+// The native fluid solver: locally averaged incompressible Navier-Stokes with porosity
+// on a structured box grid (staggered, finite volume), model-A force split:
+//   d(n)/dt + div(n U) = 0
+//   n rho (dU/dt + U.grad U) = -n grad P - beta (U - U_p) + n mu lap U
+// U is the interstitial velocity, P the pressure above hydrostatic (gravity then acts on
+// the fluid only through P), beta = sum of particle drag coefficients per unit volume.
+// Each step: explicit convection and viscosity, implicit drag, and a pressure equation
+// that carries the drag in its coefficients, so stiff beds stay stable.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+
+#include "cfddem/drag.hpp"
+#include "cfddem/segment.hpp"
+#include "fluid_solver.hpp"
+#include "particle_map.hpp"
+
+namespace cfddem::cfd {
+
+class NativeSolver final : public FluidSolver {
+ public:
+  NativeSolver(const Case& c, Segment& segment);
+  void begin_stage(const StageSpec& stage) override;
+  void advance(double duration) override;
+  void observe(protocol::Reply& reply) const override;
+
+ private:
+  using Index3 = std::array<int, 3>;
+  struct ParticleView {
+    Vec3 fluid_velocity;
+    Vec3 pressure_gradient;
+    double porosity;
+  };
+
+  int cell(const Index3& c) const { return c[0] + n_[0] * (c[1] + n_[1] * c[2]); }
+  int face(int d, const Index3& c) const;
+  int locate(const Vec3& p) const;
+  const Boundary& boundary(int axis, bool max_side) const { return bc_[2 * axis + (max_side ? 1 : 0)]; }
+
+  std::vector<double> porosity_from_particles() const;
+  void gather_drag();
+  void substep(double dt, const std::vector<double>& eps_old, const std::vector<double>& eps_new);
+  void predict(double dt, const std::vector<double>& eps);
+  void solve_pressure(double dt, const std::vector<double>& eps_old, const std::vector<double>& eps_new);
+  void correct();
+  double neighbour_velocity(int d, Index3 f, int e, int offset) const;
+  double velocity_at_face(int d, const Index3& f, int e) const;
+  Vec3 cell_velocity(int c) const;
+  Vec3 cell_pressure_gradient(const Index3& c) const;
+  ParticleView view(std::size_t i) const;
+  void write_forces();
+  void check_finite() const;
+
+  const Case& case_;
+  const FluidSpec& spec_;
+  Segment& segment_;
+  std::unique_ptr<DragLaw> drag_;
+  Index3 n_;
+  Vec3 origin_, h_;
+  double cell_volume_;
+  int cells_;
+  Boundaries bc_;
+  bool implicit_forces_;
+
+  std::array<std::vector<double>, 3> velocity_;   // interstitial, at faces
+  std::array<std::vector<double>, 3> diag_;       // a_f of the last predictor
+  std::array<std::vector<double>, 3> source_;     // H_f of the last predictor
+  std::vector<double> pressure_;                  // above hydrostatic, at cells
+  std::vector<double> porosity_;                  // at cells
+  std::vector<double> beta_;                      // drag coefficient per volume [kg/m3/s]
+  std::array<std::vector<double>, 3> beta_velocity_;  // sum K v per volume
+  ParticleMap map_;
+  double time_ = 0;
+  double last_step_ = 0;
+
+  Eigen::SparseMatrix<double> matrix_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> factor_;
+  bool pattern_analysed_ = false;
+};
+
+}  // namespace cfddem::cfd

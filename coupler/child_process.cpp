@@ -1,0 +1,95 @@
+#include "child_process.hpp"
+
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <deque>
+#include <fstream>
+#include <thread>
+
+#include <fcntl.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+namespace cfddem {
+
+ChildProcess::ChildProcess(std::string name, const std::filesystem::path& executable,
+                           const std::vector<std::string>& args, const std::filesystem::path& log)
+    : name_(std::move(name)), log_(log) {
+  std::vector<std::string> argv_strings{executable.string()};
+  argv_strings.insert(argv_strings.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& s : argv_strings) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) throw std::runtime_error(fmt::format("cannot write the log {}", log.string()));
+  const pid_t parent = ::getpid();
+  pid_ = ::fork();
+  if (pid_ < 0) throw std::runtime_error(fmt::format("cannot start {}: fork failed", name_));
+  if (pid_ == 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(127);
+    ::dup2(fd, STDOUT_FILENO);
+    ::dup2(fd, STDERR_FILENO);
+    ::close(fd);
+    ::setpgid(0, 0);  // a terminal's Ctrl-C reaches the coupler only; it stops the children
+    ::execv(argv[0], argv.data());
+    std::fprintf(stderr, "cannot execute %s\n", argv[0]);
+    ::_exit(127);
+  }
+  ::close(fd);
+}
+
+ChildProcess::~ChildProcess() {
+  if (pid_ > 0) stop(0);
+}
+
+std::string ChildProcess::describe(int status) const {
+  if (WIFEXITED(status)) return fmt::format("exited with status {}", WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) return fmt::format("was killed by signal {} ({})", WTERMSIG(status), strsignal(WTERMSIG(status)));
+  return "ended";
+}
+
+void ChildProcess::check_alive() {
+  if (pid_ <= 0) throw ChildFailure(fmt::format("{} is not running", name_));
+  int status = 0;
+  if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+    pid_ = -1;
+    throw ChildFailure(fmt::format("{} {}; last lines of {}:\n{}", name_, describe(status), log_.string(),
+                                   log_tail()));
+  }
+}
+
+std::string ChildProcess::stop(double seconds) {
+  if (pid_ <= 0) return "already ended";
+  int status = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+      pid_ = -1;
+      return describe(status);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ::kill(pid_, SIGKILL);
+  ::waitpid(pid_, &status, 0);
+  pid_ = -1;
+  return "was killed after not exiting in time";
+}
+
+std::string ChildProcess::log_tail(std::size_t lines) const {
+  std::ifstream in(log_);
+  std::deque<std::string> tail;
+  for (std::string line; std::getline(in, line);) {
+    tail.push_back(line);
+    if (tail.size() > lines) tail.pop_front();
+  }
+  std::string out;
+  for (const auto& l : tail) out += "  | " + l + "\n";
+  return out.empty() ? "  | (empty)\n" : out;
+}
+
+}  // namespace cfddem

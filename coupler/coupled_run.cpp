@@ -1,0 +1,281 @@
+#include "coupled_run.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <fstream>
+#include <optional>
+
+#include <spdlog/sinks/basic_file_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+#include <zmq.hpp>
+
+#include "cfddem/case.hpp"
+#include "cfddem/channel.hpp"
+#include "cfddem/segment.hpp"
+#include "cfddem/stability.hpp"
+#include "child_process.hpp"
+#include "results.hpp"
+#include "run_folder.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace cfddem {
+
+namespace {
+
+std::atomic<int> g_stop_signal{0};
+void on_stop_signal(int sig) { g_stop_signal = sig; }
+
+fs::path own_directory() { return fs::canonical("/proc/self/exe").parent_path(); }
+
+fs::path find_executable(const std::string& name) {
+  const fs::path p = own_directory() / name;
+  if (::access(p.c_str(), X_OK) != 0)
+    throw CaseError(fmt::format("the executable {} was not found (looked in {})", name, own_directory().string()));
+  return p;
+}
+
+bool any_fluid_stage(const Case& c) {
+  return std::any_of(c.stages.begin(), c.stages.end(), [](const StageSpec& s) { return s.fluid; });
+}
+
+// One coupled process: its process, its channel and its last reply.
+struct Peer {
+  std::unique_ptr<ChildProcess> process;
+  std::unique_ptr<Client> client;
+  protocol::Reply last;
+};
+
+class CoupledRun {
+ public:
+  CoupledRun(const Case& c, const RunFolder& folder, std::shared_ptr<spdlog::logger> log)
+      : case_(c), folder_(folder), log_(std::move(log)),
+        segment_(Segment::create(folder.segment_name(), std::max<std::uint64_t>(1, c.dem.capacity()))),
+        guard_(folder.segment_name()), results_(folder.results()) {}
+
+  json execute();
+
+ private:
+  void start_peer(Peer& peer, const std::string& name, const std::string& executable, const std::string& work);
+  protocol::Reply call(Peer& peer, protocol::Request request);
+  void alive();
+  void run_stage(int index, json& stage_summaries);
+  std::map<std::string, double> row(double wall_seconds) const;
+  void check_blow_up(const std::map<std::string, double>& values, const StageSpec& stage) const;
+  void shutdown();
+
+  const Case& case_;
+  const RunFolder& folder_;
+  std::shared_ptr<spdlog::logger> log_;
+  Segment segment_;
+  SegmentGuard guard_;
+  Results results_;
+  zmq::context_t context_;
+  Peer dem_, cfd_;
+  std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+};
+
+void CoupledRun::start_peer(Peer& peer, const std::string& name, const std::string& executable,
+                            const std::string& work) {
+  const std::string endpoint = folder_.endpoint(work);
+  peer.client = std::make_unique<Client>(context_, name, endpoint);
+  peer.process = std::make_unique<ChildProcess>(
+      name, find_executable(executable),
+      std::vector<std::string>{"--case", folder_.resolved_case().string(), "--endpoint", endpoint, "--segment",
+                               segment_.name(), "--workdir", folder_.workdir(work).string()},
+      folder_.logs() / (name + ".log"));
+}
+
+void CoupledRun::alive() {
+  dem_.process->check_alive();
+  if (cfd_.process) cfd_.process->check_alive();
+  if (g_stop_signal)
+    throw std::runtime_error(fmt::format("stopped by signal {} ({})", g_stop_signal.load(), strsignal(g_stop_signal)));
+}
+
+protocol::Reply CoupledRun::call(Peer& peer, protocol::Request request) {
+  const auto timeout = std::chrono::milliseconds(static_cast<long>(case_.supervision.reply_timeout * 1000));
+  peer.last = peer.client->call(request, timeout, [this] { alive(); });
+  return peer.last;
+}
+
+// Coupler-side observables read straight from shared memory, beside the peers' values.
+std::map<std::string, double> CoupledRun::row(double wall_seconds) const {
+  std::map<std::string, double> r;
+  for (const auto& [k, v] : dem_.last.values) r["dem." + k] = v;
+  for (const auto& [k, v] : cfd_.last.values) r["fluid." + k] = v;
+  const auto& s = segment_.slots();
+  Vec3 force{0, 0, 0}, velocity{0, 0, 0};
+  double volume = 0, height = 0, count = 0;
+  for (std::uint64_t k = 0; k < segment_.capacity(); ++k) {
+    if (!s.alive[k]) continue;
+    for (int a = 0; a < 3; ++a) {
+      force[a] += s.force_explicit[3 * k + a] +
+                  s.drag_coefficient[k] * (s.fluid_velocity[3 * k + a] - s.velocity[3 * k + a]);
+      velocity[a] += s.velocity[3 * k + a];
+    }
+    volume += 4.0 / 3.0 * M_PI * std::pow(s.radius[k], 3);
+    height += s.position[3 * k + 2];
+    count += 1;
+  }
+  for (int a = 0; a < 3; ++a) {
+    r[fmt::format("particles.fluid_force.{}", "xyz"[a])] = force[a];
+    r[fmt::format("particles.mean_velocity.{}", "xyz"[a])] = count > 0 ? velocity[a] / count : 0.0;
+  }
+  r["particles.volume"] = volume;
+  r["particles.mean_z"] = count > 0 ? height / count : 0.0;
+  r["time"] = segment_.header().dem_time;
+  r["wall_time"] = wall_seconds;
+  return r;
+}
+
+void CoupledRun::check_blow_up(const std::map<std::string, double>& values, const StageSpec& stage) const {
+  for (const auto& [k, v] : values)
+    if (!std::isfinite(v))
+      throw std::runtime_error(fmt::format("stage {}: {} is no longer finite at t = {:.6g} s; the run is unstable "
+                                           "(see `cfddem check` for the limits)", stage.name, k,
+                                           segment_.header().dem_time));
+}
+
+void CoupledRun::run_stage(int index, json& stage_summaries) {
+  const StageSpec& stage = case_.stages[index];
+  const auto stage_start = std::chrono::steady_clock::now();
+  log_->info("stage {} ({} s{})", stage.name, stage.duration, stage.fluid ? ", with fluid" : "");
+  call(dem_, {protocol::command::kBeginStage, index});
+  if (stage.fluid) call(cfd_, {protocol::command::kBeginStage, index});
+  else cfd_.last = {};
+  results_.begin_stage(stage.name);
+
+  const auto total = static_cast<std::int64_t>(std::llround(stage.duration / case_.dem.timestep));
+  const auto output_every = std::max<std::int64_t>(1, std::llround(stage.output_interval / case_.dem.timestep));
+  std::int64_t done = 0, next_output = 0, next_progress = total / 10;
+  while (done < total) {
+    const std::int64_t steps = std::min<std::int64_t>(case_.coupling_interval, total - done);
+    call(dem_, {protocol::command::kAdvance, -1, steps});
+    if (stage.fluid) call(cfd_, {protocol::command::kAdvance, -1, steps});
+    done += steps;
+    if (done >= next_output || done == total) {
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+      const auto values = row(wall);
+      check_blow_up(values, stage);
+      results_.append(values);
+      next_output += output_every;
+    }
+    if (done >= next_progress) {
+      log_->info("  {} {:3.0f} %  t = {:.4g} s", stage.name, 100.0 * done / total, segment_.header().dem_time);
+      next_progress += std::max<std::int64_t>(1, total / 10);
+    }
+  }
+  if (stage.fluid) results_.write_profiles(cfd_.last.profiles);
+  json summary = results_.stage_summary();
+  summary["wall_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - stage_start).count();
+  stage_summaries[stage.name] = summary;
+}
+
+void CoupledRun::shutdown() {
+  for (Peer* p : {&dem_, &cfd_}) {
+    if (!p->process) continue;
+    try {
+      call(*p, {protocol::command::kShutdown});
+    } catch (const std::exception& e) {
+      log_->warn("{} did not shut down cleanly: {}", p->process->name(), e.what());
+    }
+    p->process->stop(10);
+  }
+}
+
+json CoupledRun::execute() {
+  start_peer(dem_, "dem_proc", "dem_proc", "dem");
+  if (any_fluid_stage(case_)) start_peer(cfd_, "cfd_" + case_.fluid->solver, "cfd_" + case_.fluid->solver, "cfd");
+  call(dem_, {protocol::command::kReadState});
+  json stages = json::object();
+  for (int i = 0; i < static_cast<int>(case_.stages.size()); ++i) run_stage(i, stages);
+  shutdown();
+  return stages;
+}
+
+std::shared_ptr<spdlog::logger> make_logger(const fs::path& file) {
+  auto console = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
+  auto to_file = std::make_shared<spdlog::sinks::basic_file_sink_mt>(file.string(), true);
+  auto log = std::make_shared<spdlog::logger>("cfddem", spdlog::sinks_init_list{console, to_file});
+  log->set_pattern("[%H:%M:%S] %^%l%$ %v");
+  log->flush_on(spdlog::level::info);
+  return log;
+}
+
+json findings_json(const std::vector<Finding>& findings) {
+  json out = json::array();
+  for (const auto& f : findings)
+    out.push_back({{"name", f.name}, {"value", f.value}, {"limit", f.limit}, {"ok", f.ok}, {"explanation", f.explanation}});
+  return out;
+}
+
+void print_findings(const std::vector<Finding>& findings, spdlog::logger& log) {
+  for (const auto& f : findings) {
+    if (f.ok) log.info("{}: {:.3g} (limit {:.3g}) ok; {}", f.name, f.value, f.limit, f.explanation);
+    else log.warn("{}: {:.3g} (limit {:.3g}) NOT OK; {}", f.name, f.value, f.limit, f.explanation);
+  }
+}
+
+}  // namespace
+
+int check_case(const fs::path& case_path, const std::vector<std::string>& overrides) {
+  try {
+    const Case c = load_case(case_path, overrides);
+    auto log = spdlog::stderr_color_mt("check");
+    log->set_pattern("%^%l%$ %v");
+    const auto findings = stability_report(c);
+    print_findings(findings, *log);
+    return std::all_of(findings.begin(), findings.end(), [](const Finding& f) { return f.ok; }) ? 0 : 1;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  }
+}
+
+int run_case(const fs::path& case_path, const RunOptions& options) {
+  std::optional<Case> c;
+  std::optional<RunFolder> folder;
+  try {
+    c = load_case(case_path, options.overrides);
+    find_executable("dem_proc");
+    if (any_fluid_stage(*c)) find_executable("cfd_" + c->fluid->solver);
+    folder.emplace(options.out.empty() ? fs::path("runs") / c->name : options.out);
+    std::ofstream(folder->resolved_case()) << c->resolved_yaml;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  }
+  auto log = make_logger(folder->logs() / "coupler.log");
+  log->info("run {} into {}", c->name, folder->root.string());
+  const auto findings = stability_report(*c);
+  print_findings(findings, *log);
+
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  json summary = {{"case", c->name}, {"stability", findings_json(findings)}};
+  const auto started = std::chrono::steady_clock::now();
+  int status = 0;
+  try {
+    CoupledRun run(*c, *folder, log);
+    summary["stages"] = run.execute();
+    summary["status"] = "completed";
+  } catch (const std::exception& e) {
+    log->error("{}", e.what());
+    summary["status"] = g_stop_signal ? "interrupted" : "failed";
+    summary["error"] = e.what();
+    status = 1;
+  }
+  summary["wall_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  write_json_atomically(folder->summary(), summary);
+  log->info("{}: {} in {:.1f} s; results in {}", c->name, summary["status"].get<std::string>(),
+            summary["wall_time"].get<double>(), folder->root.string());
+  return status;
+}
+
+}  // namespace cfddem

@@ -1,0 +1,19 @@
+// `cfddem run` and `cfddem check`.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace cfddem {
+
+struct RunOptions {
+  std::filesystem::path out;             // empty: runs/<case name>
+  std::vector<std::string> overrides;    // key=value
+};
+
+// Exit codes: 0 done, 1 the run failed or was interrupted, 2 bad input (nothing started).
+int run_case(const std::filesystem::path& case_path, const RunOptions& options);
+int check_case(const std::filesystem::path& case_path, const std::vector<std::string>& overrides);
+
+}  // namespace cfddem

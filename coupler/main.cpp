@@ -1,0 +1,24 @@
+// cfddem: the coupled CFD-DEM driver.
+#include <CLI/CLI.hpp>
+
+#include "coupled_run.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"cfddem: coupled CFD-DEM simulations of suffusion and triaxial tests"};
+  app.require_subcommand(1);
+  std::string case_path;
+  cfddem::RunOptions options;
+
+  auto* run = app.add_subcommand("run", "run a case");
+  run->add_option("case", case_path, "case file (YAML)")->required();
+  run->add_option("--out", options.out, "run folder (default runs/<case name>)");
+  run->add_option("--set", options.overrides, "override a case key: key.sub=value (repeatable)");
+
+  auto* check = app.add_subcommand("check", "validate a case and print its stability figures");
+  check->add_option("case", case_path, "case file (YAML)")->required();
+  check->add_option("--set", options.overrides, "override a case key: key.sub=value (repeatable)");
+
+  CLI11_PARSE(app, argc, argv);
+  if (*run) return cfddem::run_case(case_path, options);
+  return cfddem::check_case(case_path, options.overrides);
+}

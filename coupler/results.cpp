@@ -1,0 +1,85 @@
+#include "results.hpp"
+
+#include <cmath>
+#include <fstream>
+
+namespace cfddem {
+
+Results::Results(const std::filesystem::path& h5_path)
+    : file_(h5_path.string(), H5F_ACC_TRUNC) {
+  file_.createGroup("/stages");
+}
+
+void Results::begin_stage(const std::string& name) {
+  stage_ = file_.createGroup("/stages/" + name);
+  stage_.createGroup("series");
+  columns_.clear();
+  datasets_.clear();
+  rows_.clear();
+}
+
+void Results::append(const std::map<std::string, double>& row) {
+  if (columns_.empty()) {
+    const hsize_t initial[1] = {0}, unlimited[1] = {H5S_UNLIMITED}, chunk[1] = {256};
+    H5::DSetCreatPropList props;
+    props.setChunk(1, chunk);
+    for (const auto& kv : row) {
+      columns_.push_back(kv.first);
+      H5::DataSpace space(1, initial, unlimited);
+      datasets_.push_back(stage_.createDataSet("series/" + kv.first, H5::PredType::NATIVE_DOUBLE,
+                                               space, props));
+    }
+  }
+  std::vector<double> values;
+  const hsize_t n = rows_.size();
+  for (std::size_t c = 0; c < columns_.size(); ++c) {
+    const auto it = row.find(columns_[c]);
+    const double v = it == row.end() ? NAN : it->second;
+    values.push_back(v);
+    const hsize_t size[1] = {n + 1}, offset[1] = {n}, count[1] = {1};
+    datasets_[c].extend(size);
+    H5::DataSpace file_space = datasets_[c].getSpace();
+    file_space.selectHyperslab(H5S_SELECT_SET, count, offset);
+    H5::DataSpace memory(1, count);
+    datasets_[c].write(&v, H5::PredType::NATIVE_DOUBLE, memory, file_space);
+  }
+  rows_.push_back(std::move(values));
+  file_.flush(H5F_SCOPE_GLOBAL);
+}
+
+void Results::write_profiles(const std::map<std::string, std::vector<double>>& profiles) {
+  H5::Group group = stage_.createGroup("profiles");
+  for (const auto& [name, values] : profiles) {
+    const hsize_t dims[1] = {values.size()};
+    H5::DataSpace space(1, dims);
+    group.createDataSet(name, H5::PredType::NATIVE_DOUBLE, space)
+        .write(values.data(), H5::PredType::NATIVE_DOUBLE);
+  }
+  file_.flush(H5F_SCOPE_GLOBAL);
+}
+
+nlohmann::json Results::stage_summary() const {
+  nlohmann::json last = nlohmann::json::object(), tail = nlohmann::json::object();
+  if (rows_.empty()) return {{"final", last}, {"mean_last_fifth", tail}};
+  const std::size_t from = rows_.size() - std::max<std::size_t>(1, rows_.size() / 5);
+  for (std::size_t c = 0; c < columns_.size(); ++c) {
+    double sum = 0;
+    for (std::size_t r = from; r < rows_.size(); ++r) sum += rows_[r][c];
+    last[columns_[c]] = rows_.back()[c];
+    tail[columns_[c]] = sum / static_cast<double>(rows_.size() - from);
+  }
+  return {{"final", last}, {"mean_last_fifth", tail}, {"rows", rows_.size()}};
+}
+
+void write_json_atomically(const std::filesystem::path& path, const nlohmann::json& j) {
+  const auto tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << j.dump(2) << "\n";
+    out.flush();
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace cfddem

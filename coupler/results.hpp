@@ -1,0 +1,37 @@
+// The run's results: one HDF5 file of time series (one group per stage, one dataset
+// per column, flushed every row) and stage-end profiles; plus summary.json.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <H5Cpp.h>
+#include <nlohmann/json.hpp>
+
+namespace cfddem {
+
+class Results {
+ public:
+  explicit Results(const std::filesystem::path& h5_path);
+  void begin_stage(const std::string& name);
+  // Appends one row; the first row of a stage fixes its columns, a missing value is NaN.
+  void append(const std::map<std::string, double>& row);
+  void write_profiles(const std::map<std::string, std::vector<double>>& profiles);
+  // Last row and means over the last fifth of the stage's rows, for the summary.
+  nlohmann::json stage_summary() const;
+
+ private:
+  H5::H5File file_;
+  H5::Group stage_;
+  std::vector<std::string> columns_;
+  std::vector<H5::DataSet> datasets_;
+  std::vector<std::vector<double>> rows_;  // kept for the summary
+};
+
+// Writes `j` to `path` atomically (temporary file, then rename).
+void write_json_atomically(const std::filesystem::path& path, const nlohmann::json& j);
+
+}  // namespace cfddem

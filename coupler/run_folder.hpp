@@ -1,0 +1,24 @@
+// The folder of one run: resolved case, logs, per-process work folders, results.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+namespace cfddem {
+
+struct RunFolder {
+  explicit RunFolder(std::filesystem::path root);
+  std::filesystem::path root;
+  std::filesystem::path logs() const { return root / "logs"; }
+  std::filesystem::path workdir(const std::string& process) const { return root / process; }
+  std::filesystem::path resolved_case() const { return root / "case.yaml"; }
+  std::filesystem::path results() const { return root / "results.h5"; }
+  std::filesystem::path summary() const { return root / "summary.json"; }
+  // Endpoint of a child's channel: a socket in the run folder, or under /tmp when the
+  // folder's path is too long for a Unix socket.
+  std::string endpoint(const std::string& process) const;
+  // Shared-memory name unique to this folder and this coupler process.
+  std::string segment_name() const;
+};
+
+}  // namespace cfddem

@@ -1,0 +1,13 @@
+# The one library all three processes link: wire format, shared memory, transport,
+# the case model and the physics models selected by name.
+add_library(cfddem_coupling STATIC
+  src/segment.cpp
+  src/channel.cpp
+  src/case.cpp
+  src/drag_laws.cpp
+  src/drag/di_felice.cpp
+  src/stability.cpp
+)
+target_include_directories(cfddem_coupling PUBLIC include)
+target_link_libraries(cfddem_coupling PUBLIC
+  Boost::boost PkgConfig::ZMQ yaml-cpp nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog rt pthread)

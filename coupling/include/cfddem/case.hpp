@@ -1,0 +1,119 @@
+// The case file: the single source of truth for a run. All units SI.
+// Loading fills every default into the YAML tree, so the tree written into the run
+// folder (`resolved_yaml`) is the complete, resolved case that every process reads.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace cfddem {
+
+using Vec3 = std::array<double, 3>;
+
+struct Box {
+  Vec3 min{}, max{};
+  Vec3 size() const { return {max[0] - min[0], max[1] - min[1], max[2] - min[2]}; }
+};
+
+// A bad case file: the message names the file, the key and what was expected.
+struct CaseError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct ContactSpec {
+  double youngs_modulus;     // [Pa]
+  double poisson_ratio;      // [-]
+  double restitution;        // [-]
+  double friction;           // sliding friction coefficient [-]
+  double rolling_friction;   // epsd2 rolling resistance coefficient [-]
+};
+
+// Particles of one size. Either explicit positions or `count` poured into `region`.
+struct ParticleGroup {
+  std::string name;
+  double diameter;           // [m]
+  double density;            // [kg/m3]
+  std::vector<Vec3> positions;
+  int count = 0;
+  Box region{};
+  std::uint64_t seed = 0;    // LIGGGHTS needs a prime above 10000
+};
+
+struct DemSpec {
+  double timestep;           // [s]
+  Box domain;
+  Vec3 gravity;              // [m/s2]
+  double skin;               // neighbour list skin [m]
+  ContactSpec contact;
+  std::vector<ParticleGroup> particles;
+  std::uint64_t capacity() const;  // shared-memory slots needed
+  double smallest_diameter() const;
+  double largest_diameter() const;
+};
+
+enum class Face { XMin, XMax, YMin, YMax, ZMin, ZMax };
+inline constexpr std::array<Face, 6> kFaces{Face::XMin, Face::XMax, Face::YMin,
+                                            Face::YMax, Face::ZMin, Face::ZMax};
+const char* face_name(Face f);
+inline int face_axis(Face f) { return static_cast<int>(f) / 2; }
+inline bool face_is_max(Face f) { return static_cast<int>(f) % 2 == 1; }
+
+// wall: no flow through; velocity: prescribed superficial velocity into the domain
+// [m/s]; pressure: prescribed pressure in excess of hydrostatic [Pa].
+enum class BoundaryKind { Wall, Velocity, Pressure };
+struct Boundary {
+  BoundaryKind kind = BoundaryKind::Wall;
+  double value = 0.0;
+};
+using Boundaries = std::array<Boundary, 6>;  // indexed by Face
+
+struct FluidSpec {
+  std::string solver;        // executable name of the fluid process, e.g. native
+  double density;            // [kg/m3]
+  double viscosity;          // dynamic [Pa s]
+  Box domain;
+  std::array<int, 3> cells;
+  double timestep;           // largest fluid step [s]; the interval is split evenly
+  std::string drag;          // drag law name
+  std::string force_treatment;  // explicit | implicit
+  double porosity_floor;     // [-]
+  bool no_slip_walls;
+  Boundaries boundaries;
+};
+
+struct StageSpec {
+  std::string name;
+  double duration;           // simulated time [s]
+  bool fluid;                // solve the fluid in this stage
+  bool integrate;            // move the particles (false: a fixed bed)
+  double output_interval;    // simulated time between time-series rows [s]
+  Boundaries boundaries;     // the fluid's, with this stage's overrides applied
+};
+
+struct SupervisionSpec {
+  double reply_timeout;      // [s] a child that does not answer within this ends the run
+};
+
+struct Case {
+  std::string name;
+  std::filesystem::path source;
+  DemSpec dem;
+  std::optional<FluidSpec> fluid;
+  int coupling_interval;     // DEM steps per exchange
+  SupervisionSpec supervision;
+  std::vector<StageSpec> stages;
+  std::string resolved_yaml; // the complete case with every default filled in
+
+  double exchange_time() const { return coupling_interval * dem.timestep; }
+};
+
+// Reads, overrides (`key.sub=value`, list items by index) and validates a case file.
+Case load_case(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
+
+}  // namespace cfddem

@@ -1,0 +1,43 @@
+// ZeroMQ request/reply between the coupler (client) and a child process (server).
+// Only small JSON commands travel here; particle arrays stay in shared memory.
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <string>
+
+#include <zmq.hpp>
+
+#include "cfddem/protocol.hpp"
+
+namespace cfddem {
+
+// Coupler side: binds the endpoint, sends one request at a time.
+class Client {
+ public:
+  Client(zmq::context_t& ctx, std::string peer_name, const std::string& endpoint);
+  // Sends a request and waits for the reply. Between poll slices it calls `alive`,
+  // which throws if the peer process has died; throws on timeout or on a reply with
+  // ok == false (with the peer's own message).
+  protocol::Reply call(const protocol::Request& request, std::chrono::milliseconds timeout,
+                       const std::function<void()>& alive);
+  const std::string& peer_name() const { return peer_name_; }
+
+ private:
+  std::string peer_name_;
+  zmq::socket_t socket_;
+};
+
+// Child side: connects to the coupler's endpoint and answers requests.
+class Server {
+ public:
+  Server(zmq::context_t& ctx, const std::string& endpoint);
+  // Answers requests with `handle` until a shutdown request has been answered. An
+  // exception from `handle` becomes a reply with ok == false and its message.
+  void serve(const std::function<protocol::Reply(const protocol::Request&)>& handle);
+
+ private:
+  zmq::socket_t socket_;
+};
+
+}  // namespace cfddem

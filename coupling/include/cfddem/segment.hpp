@@ -1,0 +1,48 @@
+// The shared-memory segment (Boost.Interprocess) that carries particle arrays.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <boost/interprocess/mapped_region.hpp>
+#include <boost/interprocess/shared_memory_object.hpp>
+
+#include "cfddem/protocol.hpp"
+
+namespace cfddem {
+
+class Segment {
+ public:
+  // The coupler creates the segment (replacing a leftover of the same name).
+  static Segment create(const std::string& name, std::uint64_t capacity);
+  // The children attach and check magic and layout version; throws with the reason.
+  static Segment attach(const std::string& name);
+  // Removes the named segment; safe to call when it does not exist.
+  static void remove(const std::string& name);
+
+  protocol::SegmentHeader& header() const { return *header_; }
+  const protocol::SlotArrays& slots() const { return slots_; }
+  std::uint64_t capacity() const { return header_->capacity; }
+  const std::string& name() const { return name_; }
+
+ private:
+  Segment(std::string name, boost::interprocess::mapped_region region);
+  std::string name_;
+  std::unique_ptr<boost::interprocess::mapped_region> region_;
+  protocol::SegmentHeader* header_ = nullptr;
+  protocol::SlotArrays slots_{};
+};
+
+// Removes a segment when it goes out of scope, on every exit path of the owner.
+class SegmentGuard {
+ public:
+  explicit SegmentGuard(std::string name) : name_(std::move(name)) {}
+  ~SegmentGuard() { Segment::remove(name_); }
+  SegmentGuard(const SegmentGuard&) = delete;
+  SegmentGuard& operator=(const SegmentGuard&) = delete;
+
+ private:
+  std::string name_;
+};
+
+}  // namespace cfddem

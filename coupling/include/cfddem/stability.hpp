@@ -1,0 +1,29 @@
+// Stability figures of a case, computed before a run (`cfddem check`) and logged by `run`.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "cfddem/case.hpp"
+#include "cfddem/drag.hpp"
+
+namespace cfddem {
+
+struct Finding {
+  std::string name;         // what is measured
+  double value;             // the case's figure
+  double limit;             // where trouble starts
+  bool ok;
+  std::string explanation;  // what it means and what to change
+};
+
+// Rayleigh time step of a sphere [s]: pi r sqrt(rho/G) / (0.1631 nu + 0.8766).
+double rayleigh_step(double radius, double density, double youngs_modulus, double poisson_ratio);
+
+// Settling speed of a sphere alone in still fluid (n = 1) from the drag law [m/s].
+double terminal_velocity(const DragLaw& law, double diameter, double particle_density,
+                         double fluid_density, double viscosity, double gravity);
+
+std::vector<Finding> stability_report(const Case& c);
+
+}  // namespace cfddem

@@ -1,0 +1,431 @@
+#include "cfddem/case.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <yaml-cpp/yaml.h>
+
+#include "cfddem/drag.hpp"
+
+namespace cfddem {
+
+const char* face_name(Face f) {
+  static const char* names[] = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
+  return names[static_cast<int>(f)];
+}
+
+std::uint64_t DemSpec::capacity() const {
+  std::uint64_t n = 0;
+  for (const auto& g : particles) n += g.positions.size() + static_cast<std::uint64_t>(g.count);
+  return n;
+}
+
+double DemSpec::smallest_diameter() const {
+  double d = INFINITY;
+  for (const auto& g : particles) d = std::min(d, g.diameter);
+  return d;
+}
+
+double DemSpec::largest_diameter() const {
+  double d = 0;
+  for (const auto& g : particles) d = std::max(d, g.diameter);
+  return d;
+}
+
+namespace {
+
+// Walks one YAML map, remembers which keys were read, writes defaults back into the
+// tree and reports a bad or unknown key with the file and the full key path.
+class Reader {
+ public:
+  Reader(YAML::Node node, std::string path, const std::string& file)
+      : node_(node), path_(std::move(path)), file_(file) {
+    if (!node_.IsMap()) fail_here("a mapping of keys");
+  }
+
+  template <class T>
+  T required(const std::string& key, const char* expected) {
+    if (!node_[key]) fail(key, expected, "nothing (the key is missing)");
+    return get<T>(key, expected);
+  }
+
+  template <class T>
+  T optional(const std::string& key, const T& fallback, const char* expected) {
+    if (!node_[key]) node_[key] = fallback;
+    return get<T>(key, expected);
+  }
+
+  double positive(const std::string& key, const char* expected) {
+    const double v = required<double>(key, expected);
+    if (!(v > 0)) fail(key, expected, fmt::format("{}", v));
+    return v;
+  }
+
+  double positive(const std::string& key, double fallback, const char* expected) {
+    const double v = optional<double>(key, fallback, expected);
+    if (!(v > 0)) fail(key, expected, fmt::format("{}", v));
+    return v;
+  }
+
+  std::string choice(const std::string& key, const std::string& fallback,
+                     const std::vector<std::string>& allowed) {
+    const std::string expected = fmt::format("one of {}", fmt::join(allowed, ", "));
+    const auto v = optional<std::string>(key, fallback, expected.c_str());
+    if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) fail(key, expected.c_str(), v);
+    return v;
+  }
+
+  Vec3 vec3(const std::string& key, const char* expected) {
+    const auto v = required<std::vector<double>>(key, expected);
+    if (v.size() != 3) fail(key, expected, fmt::format("{} numbers", v.size()));
+    return {v[0], v[1], v[2]};
+  }
+
+  Vec3 vec3(const std::string& key, const Vec3& fallback, const char* expected) {
+    if (!node_[key]) node_[key] = std::vector<double>(fallback.begin(), fallback.end());
+    return vec3(key, expected);
+  }
+
+  Box box(const std::string& key) {
+    Reader r = child(key);
+    Box b{r.vec3("min", "three numbers [m]"), r.vec3("max", "three numbers [m]")};
+    for (int a = 0; a < 3; ++a)
+      if (!(b.max[a] > b.min[a])) r.fail("max", "each component larger than min", r.text("max"));
+    r.done();
+    return b;
+  }
+
+  Box box(const std::string& key, const Box& fallback) {
+    if (!node_[key]) {
+      node_[key]["min"] = std::vector<double>(fallback.min.begin(), fallback.min.end());
+      node_[key]["max"] = std::vector<double>(fallback.max.begin(), fallback.max.end());
+    }
+    return box(key);
+  }
+
+  bool has(const std::string& key) const { return static_cast<bool>(node_[key]); }
+
+  Reader child(const std::string& key) {
+    if (!node_[key]) fail(key, "a mapping of keys", "nothing (the key is missing)");
+    used_.insert(key);
+    return Reader(node_[key], join(key), file_);
+  }
+
+  Reader child_or_empty(const std::string& key) {
+    if (!node_[key]) node_[key] = YAML::Node(YAML::NodeType::Map);
+    return child(key);
+  }
+
+  std::vector<Reader> list(const std::string& key) {
+    const YAML::Node seq = node_[key];
+    if (!seq || !seq.IsSequence() || seq.size() == 0)
+      fail(key, "a non-empty list", seq ? text(key) : "nothing (the key is missing)");
+    used_.insert(key);
+    std::vector<Reader> items;
+    for (std::size_t i = 0; i < seq.size(); ++i)
+      items.emplace_back(seq[i], fmt::format("{}[{}]", join(key), i), file_);
+    return items;
+  }
+
+  YAML::Node raw(const std::string& key) {
+    used_.insert(key);
+    return node_[key];
+  }
+
+  void done() const {
+    for (const auto& kv : node_) {
+      const auto key = kv.first.as<std::string>();
+      if (!used_.count(key)) {
+        std::vector<std::string> known(used_.begin(), used_.end());
+        throw CaseError(fmt::format("{}: unknown key '{}' (known keys here: {})", file_, join(key),
+                                    fmt::join(known, ", ")));
+      }
+    }
+  }
+
+  [[noreturn]] void fail(const std::string& key, const std::string& expected,
+                         const std::string& got) const {
+    throw CaseError(fmt::format("{}: {}: expected {}, got {}", file_, join(key), expected, got));
+  }
+
+  [[noreturn]] void fail_here(const std::string& expected) const {
+    throw CaseError(fmt::format("{}: {}: expected {}", file_, path_.empty() ? "top level" : path_,
+                                expected));
+  }
+
+  const std::string& path() const { return path_; }
+
+ private:
+  template <class T>
+  T get(const std::string& key, const char* expected) {
+    used_.insert(key);
+    T value;
+    try {
+      value = node_[key].as<T>();
+    } catch (const YAML::Exception&) {
+      fail(key, expected, fmt::format("'{}'", text(key)));
+    }
+    check_finite(key, value, expected);
+    return value;
+  }
+
+  void check_finite(const std::string& key, double v, const char* expected) const {
+    if (!std::isfinite(v)) fail(key, expected, fmt::format("{}", v));
+  }
+  void check_finite(const std::string& key, const std::vector<double>& v, const char* expected) const {
+    for (double x : v) check_finite(key, x, expected);
+  }
+  template <class T>
+  void check_finite(const std::string&, const T&, const char*) const {}
+
+  std::string text(const std::string& key) const {
+    YAML::Emitter e;
+    e << YAML::Flow << node_[key];
+    return e.c_str();
+  }
+
+  std::string join(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+  YAML::Node node_;
+  std::string path_;
+  const std::string& file_;
+  std::set<std::string> used_;
+};
+
+bool is_prime(std::uint64_t n) {
+  if (n < 2) return false;
+  for (std::uint64_t k = 2; k * k <= n; ++k)
+    if (n % k == 0) return false;
+  return true;
+}
+
+ContactSpec read_contact(Reader r) {
+  ContactSpec c{};
+  c.youngs_modulus = r.positive("youngs_modulus", "a positive number [Pa]");
+  c.poisson_ratio = r.required<double>("poisson_ratio", "a number in (0, 0.5)");
+  if (!(c.poisson_ratio > 0 && c.poisson_ratio < 0.5))
+    r.fail("poisson_ratio", "a number in (0, 0.5)", fmt::format("{}", c.poisson_ratio));
+  c.restitution = r.required<double>("restitution", "a number in (0, 1]");
+  if (!(c.restitution > 0 && c.restitution <= 1))
+    r.fail("restitution", "a number in (0, 1]", fmt::format("{}", c.restitution));
+  c.friction = r.optional<double>("friction", 0.5, "a non-negative number");
+  c.rolling_friction = r.optional<double>("rolling_friction", 0.0, "a non-negative number");
+  if (c.friction < 0) r.fail("friction", "a non-negative number", fmt::format("{}", c.friction));
+  if (c.rolling_friction < 0)
+    r.fail("rolling_friction", "a non-negative number", fmt::format("{}", c.rolling_friction));
+  r.done();
+  return c;
+}
+
+bool inside(const Box& b, const Vec3& p, double margin) {
+  for (int a = 0; a < 3; ++a)
+    if (p[a] < b.min[a] + margin || p[a] > b.max[a] - margin) return false;
+  return true;
+}
+
+ParticleGroup read_group(Reader r, const Box& domain) {
+  ParticleGroup g;
+  g.name = r.required<std::string>("name", "a name");
+  g.diameter = r.positive("diameter", "a positive number [m]");
+  g.density = r.positive("density", "a positive number [kg/m3]");
+  const auto size = domain.size();
+  if (g.diameter >= *std::min_element(size.begin(), size.end()))
+    r.fail("diameter", "a diameter smaller than the DEM domain", fmt::format("{} m", g.diameter));
+  if (r.has("positions")) {
+    for (auto& p : r.required<std::vector<std::vector<double>>>("positions", "a list of [x, y, z]")) {
+      if (p.size() != 3) r.fail("positions", "a list of [x, y, z]", fmt::format("{} numbers", p.size()));
+      Vec3 v{p[0], p[1], p[2]};
+      if (!inside(domain, v, g.diameter / 2))
+        r.fail("positions", "positions inside the DEM domain", fmt::format("[{}]", fmt::join(p, ", ")));
+      g.positions.push_back(v);
+    }
+  } else {
+    g.count = r.required<int>("count", "a positive whole number");
+    if (g.count <= 0 || g.count > 50'000'000)
+      r.fail("count", "a whole number from 1 to 50,000,000", fmt::format("{}", g.count));
+    g.region = r.box("region");
+    if (!inside(domain, g.region.min, 0) || !inside(domain, g.region.max, 0))
+      r.fail("region", "a region inside the DEM domain", "one outside it");
+    g.seed = r.optional<std::uint64_t>("seed", 15485863, "a prime above 10000");
+    if (g.seed <= 10000 || !is_prime(g.seed))
+      r.fail("seed", "a prime above 10000 (LIGGGHTS aborts on others)", fmt::format("{}", g.seed));
+  }
+  r.done();
+  return g;
+}
+
+DemSpec read_dem(Reader r) {
+  DemSpec d{};
+  d.timestep = r.positive("timestep", "a positive number [s]");
+  d.domain = r.box("domain");
+  d.gravity = r.vec3("gravity", Vec3{0, 0, -9.81}, "three numbers [m/s2]");
+  d.contact = read_contact(r.child("contact"));
+  for (auto& g : r.list("particles")) d.particles.push_back(read_group(g, d.domain));
+  d.skin = r.positive("skin", 0.25 * d.smallest_diameter(), "a positive number [m]");
+  r.done();
+  return d;
+}
+
+Boundary read_boundary(Reader r) {
+  Boundary b;
+  const auto kind = r.choice("type", "wall", {"wall", "velocity", "pressure"});
+  b.kind = kind == "wall" ? BoundaryKind::Wall
+         : kind == "velocity" ? BoundaryKind::Velocity : BoundaryKind::Pressure;
+  if (b.kind != BoundaryKind::Wall)
+    b.value = r.required<double>("value", kind == "velocity"
+                                              ? "the superficial inflow velocity [m/s]"
+                                              : "the pressure above hydrostatic [Pa]");
+  r.done();
+  return b;
+}
+
+void read_boundaries(Reader r, Boundaries& b) {
+  for (Face f : kFaces)
+    if (r.has(face_name(f))) b[static_cast<int>(f)] = read_boundary(r.child(face_name(f)));
+  r.done();
+}
+
+FluidSpec read_fluid(Reader r, const DemSpec& dem) {
+  FluidSpec f{};
+  f.solver = r.choice("solver", "native", {"native"});
+  f.density = r.positive("density", 1000.0, "a positive number [kg/m3]");
+  f.viscosity = r.positive("viscosity", 1.0e-3, "a positive number [Pa s]");
+  f.domain = r.box("domain", dem.domain);
+  const auto cells = r.required<std::vector<int>>("cells", "three positive whole numbers");
+  if (cells.size() != 3 || *std::min_element(cells.begin(), cells.end()) <= 0)
+    r.fail("cells", "three positive whole numbers", fmt::format("[{}]", fmt::join(cells, ", ")));
+  if (static_cast<long>(cells[0]) * cells[1] * cells[2] > 20'000'000)
+    r.fail("cells", "at most 20,000,000 cells", fmt::format("[{}]", fmt::join(cells, ", ")));
+  f.cells = {cells[0], cells[1], cells[2]};
+  f.timestep = r.positive("timestep", "a positive number [s]");
+  f.drag = r.choice("drag", "di_felice", drag_law_names());
+  f.force_treatment = r.choice("force_treatment", "implicit", {"explicit", "implicit"});
+  f.porosity_floor = r.optional<double>("porosity_floor", 0.1, "a number in (0, 1)");
+  if (!(f.porosity_floor > 0 && f.porosity_floor < 1))
+    r.fail("porosity_floor", "a number in (0, 1)", fmt::format("{}", f.porosity_floor));
+  f.no_slip_walls = r.choice("walls", "no_slip", {"no_slip", "slip"}) == "no_slip";
+  read_boundaries(r.child("boundaries"), f.boundaries);
+  r.done();
+  return f;
+}
+
+void check_fluid_boundaries(const Boundaries& b, const std::string& file, const std::string& where) {
+  if (std::none_of(b.begin(), b.end(), [](const Boundary& x) { return x.kind == BoundaryKind::Pressure; }))
+    throw CaseError(fmt::format("{}: {}: expected at least one face of type pressure (it fixes the "
+                                "pressure level of the incompressible fluid), got none", file, where));
+}
+
+StageSpec read_stage(Reader r, const std::optional<FluidSpec>& fluid, double exchange_time) {
+  StageSpec s{};
+  s.name = r.required<std::string>("name", "a stage name");
+  s.duration = r.positive("duration", "a positive number [s]");
+  s.fluid = r.optional<bool>("fluid", fluid.has_value(), "true or false");
+  if (s.fluid && !fluid) r.fail("fluid", "false (the case has no fluid section)", "true");
+  s.integrate = r.optional<bool>("integrate", true, "true or false");
+  s.output_interval = r.positive("output_interval", std::max(exchange_time, s.duration / 200),
+                                 "a positive number [s]");
+  if (fluid) {
+    s.boundaries = fluid->boundaries;
+    if (r.has("boundaries")) read_boundaries(r.child("boundaries"), s.boundaries);
+  } else if (r.has("boundaries")) {
+    r.fail("boundaries", "no fluid boundaries (the case has no fluid section)", "some");
+  }
+  r.done();
+  return s;
+}
+
+// `a.b[2].c=value` or `a.b.2.c=value`: walks or creates the path, the value parsed as YAML.
+void apply_override(YAML::Node root, const std::string& text, const std::string& file) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw CaseError(fmt::format("--set {}: expected key=value", text));
+  std::string path = text.substr(0, eq);
+  std::replace(path.begin(), path.end(), '[', '.');
+  path.erase(std::remove(path.begin(), path.end(), ']'), path.end());
+  std::vector<std::string> keys;
+  for (std::size_t start = 0;;) {
+    const auto dot = path.find('.', start);
+    keys.push_back(path.substr(start, dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  std::vector<YAML::Node> chain{root};
+  for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
+    YAML::Node cur = chain.back();
+    if (cur.IsSequence()) {
+      std::size_t idx = 0;
+      try { idx = std::stoul(keys[i]); } catch (...) { idx = cur.size(); }
+      if (idx >= cur.size())
+        throw CaseError(fmt::format("{}: --set {}: '{}' is not an index of that list", file, text, keys[i]));
+      chain.push_back(cur[idx]);
+    } else {
+      chain.push_back(cur[keys[i]]);
+    }
+  }
+  YAML::Node value;
+  try {
+    value = YAML::Load(text.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    throw CaseError(fmt::format("--set {}: the value is not valid YAML ({})", text, e.msg));
+  }
+  YAML::Node parent = chain.back();
+  if (parent.IsSequence()) {
+    std::size_t idx = 0;
+    try { idx = std::stoul(keys.back()); } catch (...) { idx = parent.size(); }
+    if (idx >= parent.size())
+      throw CaseError(fmt::format("{}: --set {}: '{}' is not an index of that list", file, text, keys.back()));
+    parent[idx] = value;
+  } else {
+    parent[keys.back()] = value;
+  }
+}
+
+}  // namespace
+
+Case load_case(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
+  const std::string file = path.string();
+  if (!std::filesystem::is_regular_file(path))
+    throw CaseError(fmt::format("{}: no such case file", file));
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file);
+  } catch (const YAML::Exception& e) {
+    throw CaseError(fmt::format("{}: not valid YAML: {}", file, e.what()));
+  }
+  if (!root.IsMap()) throw CaseError(fmt::format("{}: expected a mapping of keys at the top level", file));
+  for (const auto& o : overrides) apply_override(root, o, file);
+
+  Reader top(root, "", file);
+  Case c;
+  c.source = path;
+  c.name = top.optional<std::string>("name", path.stem().string(), "a run name");
+  c.dem = read_dem(top.child("dem"));
+  if (top.has("fluid")) c.fluid = read_fluid(top.child("fluid"), c.dem);
+  Reader coupling = top.child_or_empty("coupling");
+  c.coupling_interval = coupling.optional<int>("interval", 100, "a positive whole number of DEM steps");
+  if (c.coupling_interval <= 0)
+    coupling.fail("interval", "a positive whole number of DEM steps", fmt::format("{}", c.coupling_interval));
+  coupling.done();
+  Reader sup = top.child_or_empty("supervision");
+  c.supervision.reply_timeout = sup.positive("reply_timeout", 600.0, "a positive number [s]");
+  sup.done();
+  std::set<std::string> names;
+  for (auto& s : top.list("stages")) {
+    c.stages.push_back(read_stage(s, c.fluid, c.exchange_time()));
+    if (!names.insert(c.stages.back().name).second)
+      s.fail("name", "a stage name used once", c.stages.back().name);
+    if (c.stages.back().fluid)
+      check_fluid_boundaries(c.stages.back().boundaries, file, s.path() + ".boundaries");
+  }
+  top.done();
+
+  YAML::Emitter out;
+  out << root;
+  c.resolved_yaml = out.c_str();
+  return c;
+}
+
+}  // namespace cfddem

@@ -1,0 +1,113 @@
+#include "cfddem/stability.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace cfddem {
+
+double rayleigh_step(double radius, double density, double youngs_modulus, double poisson_ratio) {
+  const double shear_modulus = youngs_modulus / (2 * (1 + poisson_ratio));
+  return M_PI * radius * std::sqrt(density / shear_modulus) / (0.1631 * poisson_ratio + 0.8766);
+}
+
+double terminal_velocity(const DragLaw& law, double diameter, double particle_density,
+                         double fluid_density, double viscosity, double gravity) {
+  const double volume = M_PI * diameter * diameter * diameter / 6;
+  const double net_weight = (particle_density - fluid_density) * gravity * volume;
+  auto excess = [&](double u) {
+    return law.coefficient({diameter, 1.0, u, fluid_density, viscosity}) * u - net_weight;
+  };
+  double lo = 0, hi = 1;
+  while (excess(hi) < 0 && hi < 1e6) hi *= 2;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (excess(mid) < 0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+namespace {
+
+double norm(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+Finding rayleigh_finding(const Case& c) {
+  double dt_r = INFINITY;
+  for (const auto& g : c.dem.particles)
+    dt_r = std::min(dt_r, rayleigh_step(g.diameter / 2, g.density, c.dem.contact.youngs_modulus,
+                                        c.dem.contact.poisson_ratio));
+  const double ratio = c.dem.timestep / dt_r;
+  return {"DEM step / Rayleigh step of the smallest particle", ratio, 0.3, ratio <= 0.3,
+          fmt::format("dt_DEM = {:.3g} s, Rayleigh step = {:.3g} s; keep the ratio at 0.1 to 0.2 "
+                      "(lower dem.timestep or dem.contact.youngs_modulus)", c.dem.timestep, dt_r)};
+}
+
+// The fastest fluid speed the case can plausibly produce: inflow, the settling speed of
+// the largest particle, and the Bernoulli speed of the largest imposed pressure.
+double speed_estimate(const Case& c, const DragLaw& law) {
+  const FluidSpec& f = *c.fluid;
+  double u = 0;
+  for (const auto& g : c.dem.particles)
+    u = std::max(u, terminal_velocity(law, g.diameter, g.density, f.density, f.viscosity, norm(c.dem.gravity)));
+  for (const auto& s : c.stages)
+    for (const auto& b : s.boundaries) {
+      if (b.kind == BoundaryKind::Velocity) u = std::max(u, std::abs(b.value) / f.porosity_floor);
+      if (b.kind == BoundaryKind::Pressure) u = std::max(u, std::sqrt(2 * std::abs(b.value) / f.density));
+    }
+  return u;
+}
+
+std::vector<Finding> fluid_findings(const Case& c) {
+  const FluidSpec& f = *c.fluid;
+  const auto law = make_drag_law(f.drag);
+  const Vec3 size = f.domain.size();
+  double dx_min = INFINITY, cell_volume = 1;
+  for (int a = 0; a < 3; ++a) {
+    dx_min = std::min(dx_min, size[a] / f.cells[a]);
+    cell_volume *= size[a] / f.cells[a];
+  }
+  const double fluid_step = std::min(f.timestep, c.exchange_time());
+  const double speed = speed_estimate(c, *law);
+  const double courant = speed * fluid_step / dx_min;
+
+  double tau = INFINITY;
+  for (const auto& g : c.dem.particles) {
+    const double u_t = terminal_velocity(*law, g.diameter, g.density, f.density, f.viscosity, norm(c.dem.gravity));
+    const double mass = g.density * M_PI * std::pow(g.diameter, 3) / 6;
+    tau = std::min(tau, mass / law->coefficient({g.diameter, 1.0, u_t, f.density, f.viscosity}));
+  }
+  const double interval_ratio = c.exchange_time() / tau;
+  const bool explicit_forces = f.force_treatment == "explicit";
+  const double volume_ratio =
+      cell_volume / (M_PI * std::pow(c.dem.largest_diameter(), 3) / 6);
+
+  return {
+      {"fluid Courant number", courant, 1.0, courant < 1.0,
+       fmt::format("|U| <= {:.3g} m/s (estimated), fluid step {:.3g} s, smallest cell {:.3g} m; "
+                   "lower fluid.timestep or coarsen fluid.cells", speed, fluid_step, dx_min)},
+      {"exchange interval / particle relaxation time", interval_ratio, explicit_forces ? 0.5 : 1e9,
+       !explicit_forces || interval_ratio < 0.5,
+       fmt::format("interval {:.3g} s, drag relaxation time of the smallest particle {:.3g} s; "
+                   "{}", c.exchange_time(), tau,
+                   explicit_forces ? "explicit forces oscillate and grow past about half of it: lower "
+                                     "coupling.interval or use fluid.force_treatment: implicit"
+                                   : "implicit forces are re-evaluated every DEM step")},
+      {"cell volume / largest particle volume", volume_ratio, 1.0, volume_ratio >= 1.0,
+       fmt::format("cells smaller than a particle are allowed (its volume is spread over the cells "
+                   "it overlaps), but porosity then varies strongly from cell to cell")},
+  };
+}
+
+}  // namespace
+
+std::vector<Finding> stability_report(const Case& c) {
+  std::vector<Finding> findings{rayleigh_finding(c)};
+  if (c.fluid) {
+    auto more = fluid_findings(c);
+    findings.insert(findings.end(), more.begin(), more.end());
+  }
+  return findings;
+}
+
+}  // namespace cfddem

@@ -1,0 +1,179 @@
+#include "dem_session.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+
+#include <fmt/format.h>
+#include <mpi.h>
+
+#include <liggghts/atom.h>
+#include <liggghts/fix_external.h>
+#include <liggghts/lammps.h>
+#include <liggghts/library.h>
+#include <liggghts/modify.h>
+#include <liggghts/update.h>
+
+#include "liggghts_script.hpp"
+
+namespace cfddem::dem {
+
+namespace {
+
+void fluid_force_callback(void* self, LAMMPS_NS::bigint, int nlocal, int* tags, double**, double** force) {
+  static_cast<const DemSession*>(self)->fill_fluid_force(nlocal, tags, force);
+}
+
+}  // namespace
+
+DemSession::DemSession(const Case& c, Segment& segment, const std::filesystem::path& workdir)
+    : case_(c), segment_(segment), workdir_(workdir) {
+  const std::string screen = (workdir_ / "liggghts.screen").string();
+  const std::string log = (workdir_ / "liggghts.log").string();
+  const char* args[] = {"liggghts", "-screen", screen.c_str(), "-log", log.c_str()};
+  void* handle = nullptr;
+  lammps_open(5, const_cast<char**>(args), MPI_COMM_WORLD, &handle);
+  lmp_ = static_cast<LAMMPS_NS::LAMMPS*>(handle);
+  // LIGGGHTS calls MPI_Abort on an error; unbuffered streams make sure its own message
+  // is on disk first. The screen goes to this process's log, which the coupler shows.
+  std::fclose(lmp_->screen);
+  lmp_->screen = stdout;
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  std::setvbuf(lmp_->logfile, nullptr, _IONBF, 0);
+
+  std::ofstream script(workdir_ / "setup.liggghts");
+  for (const auto& cmd : setup_commands(case_.dem, workdir_)) {
+    script << cmd << "\n";
+    command(cmd);
+  }
+  auto* modify = lmp_->modify;
+  auto* fix = static_cast<LAMMPS_NS::FixExternal*>(modify->fix[modify->find_fix(kFluidForceFix)]);
+  fix->set_callback(fluid_force_callback, this);
+}
+
+DemSession::~DemSession() { lammps_close(lmp_); }
+
+void DemSession::command(const std::string& text) { lammps_command(lmp_, const_cast<char*>(text.c_str())); }
+
+void DemSession::fill_fluid_force(int nlocal, const int* tags, double** force) const {
+  if (!fluid_forces_) {
+    for (int i = 0; i < nlocal; ++i) force[i][0] = force[i][1] = force[i][2] = 0;
+    return;
+  }
+  const auto& s = segment_.slots();
+  double** v = lmp_->atom->v;
+  for (int i = 0; i < nlocal; ++i) {
+    const std::size_t k = static_cast<std::size_t>(tags[i] - 1);
+    const double drag = s.drag_coefficient[k];
+    for (int a = 0; a < 3; ++a)
+      force[i][a] = s.force_explicit[3 * k + a] + drag * (s.fluid_velocity[3 * k + a] - v[i][a]);
+  }
+}
+
+void DemSession::begin_stage(int index) {
+  if (index < 0 || index >= static_cast<int>(case_.stages.size()))
+    throw std::runtime_error(fmt::format("no stage {} in the case", index));
+  const StageSpec& stage = case_.stages[index];
+  fluid_forces_ = stage.fluid;
+  if (stage.integrate != integrating_) {
+    if (stage.integrate) {
+      command(fmt::format("fix {} all nve/sphere", kIntegrationFix));
+    } else {
+      command(fmt::format("unfix {}", kIntegrationFix));
+      command("velocity all set 0 0 0");
+      command("set group all omega 0 0 0");
+    }
+    integrating_ = stage.integrate;
+  }
+}
+
+void DemSession::advance(std::int64_t steps) {
+  // The first run sets everything up (inserts particles); later ones skip set-up.
+  command(fmt::format("run {} {}", steps, first_run_ ? "" : "pre no post no"));
+  first_run_ = false;
+  publish_state();
+}
+
+void DemSession::publish_state() {
+  const auto& s = segment_.slots();
+  auto& h = segment_.header();
+  const std::uint64_t cap = h.capacity;
+  std::memset(s.alive, 0, cap);
+  const auto* atom = lmp_->atom;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    const std::size_t k = static_cast<std::size_t>(atom->tag[i] - 1);
+    if (k >= cap) throw std::runtime_error(fmt::format("particle tag {} exceeds the segment's {} slots",
+                                                       atom->tag[i], cap));
+    s.alive[k] = 1;
+    s.type[k] = atom->type[i];
+    s.radius[k] = atom->radius[i];
+    for (int a = 0; a < 3; ++a) {
+      s.position[3 * k + a] = atom->x[i][a];
+      s.velocity[3 * k + a] = atom->v[i][a];
+    }
+  }
+  h.live_count = static_cast<std::uint64_t>(atom->nlocal);
+  h.dem_step = static_cast<std::uint64_t>(lmp_->update->ntimestep);
+  h.dem_time = static_cast<double>(h.dem_step) * case_.dem.timestep;
+}
+
+void DemSession::set_wall_motion(const nlohmann::json& walls) {
+  for (const auto& [name, velocity] : walls.items()) {
+    if (std::none_of(kFaces.begin(), kFaces.end(), [&](Face f) { return name == face_name(f); }))
+      throw std::runtime_error(fmt::format("no wall named '{}' (walls: x_min x_max y_min y_max z_min z_max)", name));
+    const Vec3 vel = velocity.get<Vec3>();
+    if (moving_walls_.erase(name)) command(fmt::format("unfix move_{}", name));
+    if (vel[0] == 0 && vel[1] == 0 && vel[2] == 0) continue;
+    for (const auto& cmd : wall_motion_commands(name, vel)) command(cmd);
+    moving_walls_.insert(name);
+  }
+}
+
+std::map<std::string, double> DemSession::observables() {
+  std::map<std::string, double> out;
+  const auto* atom = lmp_->atom;
+  double kinetic = 0, max_speed = 0;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    const double* v = atom->v[i];
+    const double speed2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    kinetic += 0.5 * atom->rmass[i] * speed2;
+    max_speed = std::max(max_speed, std::sqrt(speed2));
+  }
+  out["particles"] = atom->nlocal;
+  out["kinetic_energy"] = kinetic;
+  out["max_particle_speed"] = max_speed;
+  out["time"] = segment_.header().dem_time;
+  for (Face f : kFaces) {
+    for (int a = 0; a < 3; ++a) {
+      auto* value = static_cast<double*>(lammps_extract_fix(lmp_, const_cast<char*>(face_name(f)), 0, 1, a, 0));
+      if (!value) continue;
+      out[fmt::format("wall_force.{}.{}", face_name(f), "xyz"[a])] = *value;
+      std::free(value);
+    }
+  }
+  return out;
+}
+
+protocol::Reply DemSession::handle(const protocol::Request& r) {
+  namespace cmd = protocol::command;
+  protocol::Reply reply;
+  if (r.command == cmd::kBeginStage) {
+    begin_stage(r.stage);
+  } else if (r.command == cmd::kAdvance) {
+    if (r.steps <= 0) throw std::runtime_error("advance needs a positive number of steps");
+    advance(r.steps);
+  } else if (r.command == cmd::kSetWallMotion) {
+    set_wall_motion(r.walls);
+  } else if (r.command == cmd::kWriteRestart) {
+    command(fmt::format("write_restart {}", r.path));
+  } else if (r.command == cmd::kReadState || r.command == cmd::kShutdown) {
+  } else {
+    throw std::runtime_error(fmt::format("unknown command '{}'", r.command));
+  }
+  reply.values = observables();
+  return reply;
+}
+
+}  // namespace cfddem::dem

@@ -1,0 +1,46 @@
+// One LIGGGHTS instance driven by the coupler's commands.
+#pragma once
+
+#include <filesystem>
+#include <set>
+#include <string>
+
+#include "cfddem/case.hpp"
+#include "cfddem/protocol.hpp"
+#include "cfddem/segment.hpp"
+
+namespace LAMMPS_NS { class LAMMPS; }
+
+namespace cfddem::dem {
+
+class DemSession {
+ public:
+  DemSession(const Case& c, Segment& segment, const std::filesystem::path& workdir);
+  ~DemSession();
+  DemSession(const DemSession&) = delete;
+  DemSession& operator=(const DemSession&) = delete;
+
+  protocol::Reply handle(const protocol::Request& request);
+
+  // Called by LIGGGHTS every DEM step: the fluid force of every local particle.
+  void fill_fluid_force(int nlocal, const int* tags, double** force) const;
+
+ private:
+  void command(const std::string& text);
+  void begin_stage(int index);
+  void advance(std::int64_t steps);
+  void publish_state();
+  void set_wall_motion(const nlohmann::json& walls);
+  std::map<std::string, double> observables();
+
+  const Case& case_;
+  Segment& segment_;
+  std::filesystem::path workdir_;
+  LAMMPS_NS::LAMMPS* lmp_ = nullptr;
+  bool fluid_forces_ = false;
+  bool integrating_ = true;
+  bool first_run_ = true;
+  std::set<std::string> moving_walls_;
+};
+
+}  // namespace cfddem::dem

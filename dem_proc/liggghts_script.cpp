@@ -1,0 +1,156 @@
+#include "liggghts_script.hpp"
+
+#include <fstream>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+namespace cfddem::dem {
+
+namespace {
+
+// The simulation box reaches beyond the walls so that moving walls stay inside it.
+constexpr double kBoxMargin = 0.1;
+
+std::uint64_t next_prime(std::uint64_t n) {
+  auto prime = [](std::uint64_t k) {
+    for (std::uint64_t d = 2; d * d <= k; ++d)
+      if (k % d == 0) return false;
+    return k > 1;
+  };
+  do ++n; while (!prime(n));
+  return n;
+}
+
+// One rectangle as two triangles, in the plane of `face` of `b`.
+void write_face_stl(const std::filesystem::path& path, const Box& b, Face face) {
+  const int axis = face_axis(face);
+  const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+  const double level = face_is_max(face) ? b.max[axis] : b.min[axis];
+  auto corner = [&](int cu, int cv) {
+    Vec3 p{};
+    p[axis] = level;
+    p[u] = cu ? b.max[u] : b.min[u];
+    p[v] = cv ? b.max[v] : b.min[v];
+    return fmt::format("{:.9g} {:.9g} {:.9g}", p[0], p[1], p[2]);
+  };
+  Vec3 normal{};
+  normal[axis] = face_is_max(face) ? -1 : 1;
+  std::ofstream out(path);
+  out << "solid " << face_name(face) << "\n";
+  for (auto tri : {std::array<std::pair<int, int>, 3>{{{0, 0}, {1, 0}, {1, 1}}},
+                   std::array<std::pair<int, int>, 3>{{{0, 0}, {1, 1}, {0, 1}}}}) {
+    out << fmt::format(" facet normal {} {} {}\n  outer loop\n", normal[0], normal[1], normal[2]);
+    for (auto [cu, cv] : tri) out << "   vertex " << corner(cu, cv) << "\n";
+    out << "  endloop\n endfacet\n";
+  }
+  out << "endsolid " << face_name(face) << "\n";
+}
+
+std::string repeated(std::size_t n, double value) {
+  std::vector<std::string> v(n, fmt::format("{:.9g}", value));
+  return fmt::format("{}", fmt::join(v, " "));
+}
+
+std::vector<std::string> material_commands(const DemSpec& dem) {
+  const auto n = dem.particles.size();
+  const auto& c = dem.contact;
+  std::vector<std::string> cmds{
+      fmt::format("fix m_E all property/global youngsModulus peratomtype {}", repeated(n, c.youngs_modulus)),
+      fmt::format("fix m_nu all property/global poissonsRatio peratomtype {}", repeated(n, c.poisson_ratio)),
+      fmt::format("fix m_e all property/global coefficientRestitution peratomtypepair {} {}", n,
+                  repeated(n * n, c.restitution)),
+      fmt::format("fix m_mu all property/global coefficientFriction peratomtypepair {} {}", n,
+                  repeated(n * n, c.friction)),
+  };
+  if (c.rolling_friction > 0)
+    cmds.push_back(fmt::format("fix m_mur all property/global coefficientRollingFriction peratomtypepair {} {}",
+                               n, repeated(n * n, c.rolling_friction)));
+  return cmds;
+}
+
+std::string contact_model(const DemSpec& dem) {
+  return dem.contact.rolling_friction > 0 ? "model hertz tangential history rolling_friction epsd2"
+                                          : "model hertz tangential history";
+}
+
+std::vector<std::string> wall_commands(const DemSpec& dem, const std::filesystem::path& workdir) {
+  std::vector<std::string> cmds, names;
+  for (Face f : kFaces) {
+    const auto stl = workdir / fmt::format("{}.stl", face_name(f));
+    write_face_stl(stl, dem.domain, f);
+    cmds.push_back(fmt::format("fix {} all mesh/surface/stress file {} type 1", face_name(f), stl.string()));
+    names.push_back(face_name(f));
+  }
+  cmds.push_back(fmt::format("fix walls all wall/gran {} mesh n_meshes {} meshes {}", contact_model(dem),
+                             names.size(), fmt::join(names, " ")));
+  return cmds;
+}
+
+std::vector<std::string> particle_commands(const DemSpec& dem) {
+  std::vector<std::string> cmds;
+  std::uint64_t tag = 0;
+  for (std::size_t gi = 0; gi < dem.particles.size(); ++gi) {
+    const auto& g = dem.particles[gi];
+    const int type = static_cast<int>(gi) + 1;
+    for (const auto& p : g.positions) {
+      cmds.push_back(fmt::format("create_atoms {} single {:.9g} {:.9g} {:.9g} units box", type, p[0], p[1], p[2]));
+      cmds.push_back(fmt::format("set atom {} diameter {:.9g} density {:.9g}", ++tag, g.diameter, g.density));
+    }
+    if (g.count == 0) continue;
+    const auto seed2 = next_prime(g.seed), seed3 = next_prime(seed2);
+    const auto& r = g.region;
+    cmds.push_back(fmt::format("region pour_{} block {} {} {} {} {} {} units box", g.name, r.min[0], r.max[0],
+                               r.min[1], r.max[1], r.min[2], r.max[2]));
+    cmds.push_back(fmt::format("fix template_{0} all particletemplate/sphere {1} atom_type {2} density constant "
+                               "{3:.9g} radius constant {4:.9g}", g.name, g.seed, type, g.density, g.diameter / 2));
+    cmds.push_back(fmt::format("fix distribution_{0} all particledistribution/discrete {1} 1 template_{0} 1.0",
+                               g.name, seed2));
+    cmds.push_back(fmt::format("fix insert_{0} all insert/pack seed {1} distributiontemplate distribution_{0} "
+                               "vel constant 0 0 0 insert_every once overlapcheck yes all_in yes "
+                               "particles_in_region {2} region pour_{0}", g.name, seed3, g.count));
+  }
+  return cmds;
+}
+
+}  // namespace
+
+std::vector<std::string> setup_commands(const DemSpec& dem, const std::filesystem::path& workdir) {
+  const auto size = dem.domain.size();
+  std::vector<std::string> cmds{
+      "atom_style granular",
+      "atom_modify map array sort 0 0",
+      "boundary f f f",
+      "newton off",
+      "communicate single vel yes",
+      "units si",
+      fmt::format("region simulation_box block {} {} {} {} {} {} units box",
+                  dem.domain.min[0] - kBoxMargin * size[0], dem.domain.max[0] + kBoxMargin * size[0],
+                  dem.domain.min[1] - kBoxMargin * size[1], dem.domain.max[1] + kBoxMargin * size[1],
+                  dem.domain.min[2] - kBoxMargin * size[2], dem.domain.max[2] + kBoxMargin * size[2]),
+      fmt::format("create_box {} simulation_box", dem.particles.size()),
+      fmt::format("neighbor {:.9g} bin", dem.skin),
+      "neigh_modify delay 0",
+  };
+  for (auto& c : material_commands(dem)) cmds.push_back(c);
+  cmds.push_back(fmt::format("pair_style gran {}", contact_model(dem)));
+  cmds.push_back("pair_coeff * *");
+  cmds.push_back(fmt::format("timestep {:.9g}", dem.timestep));
+  const double g = std::sqrt(dem.gravity[0] * dem.gravity[0] + dem.gravity[1] * dem.gravity[1] +
+                             dem.gravity[2] * dem.gravity[2]);
+  if (g > 0)
+    cmds.push_back(fmt::format("fix gravity all gravity {:.9g} vector {:.9g} {:.9g} {:.9g}", g,
+                               dem.gravity[0] / g, dem.gravity[1] / g, dem.gravity[2] / g));
+  for (auto& c : wall_commands(dem, workdir)) cmds.push_back(c);
+  for (auto& c : particle_commands(dem)) cmds.push_back(c);
+  cmds.push_back(fmt::format("fix {} all nve/sphere", kIntegrationFix));
+  cmds.push_back(fmt::format("fix {} all external pf/callback 1 1", kFluidForceFix));
+  return cmds;
+}
+
+std::vector<std::string> wall_motion_commands(const std::string& name, const Vec3& velocity) {
+  return {fmt::format("fix move_{0} all move/mesh mesh {0} linear {1:.9g} {2:.9g} {3:.9g}", name,
+                      velocity[0], velocity[1], velocity[2])};
+}
+
+}  // namespace cfddem::dem
