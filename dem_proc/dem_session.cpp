@@ -22,6 +22,22 @@ namespace cfddem::dem {
 
 namespace {
 
+// LIGGGHTS's screen, as a stdio stream that passes whole lines to this process's
+// stdout (the coupler shows its tail when we die): every line during set-up, then only
+// errors and warnings, so the per-interval thermo lines do not flood the log.
+template <class Filter>
+ssize_t filter_screen(void* cookie, const char* data, size_t size) {
+  auto* f = static_cast<Filter*>(cookie);
+  f->pending.append(data, size);
+  for (std::size_t end; (end = f->pending.find('\n')) != std::string::npos;) {
+    const std::string line = f->pending.substr(0, end + 1);
+    f->pending.erase(0, end + 1);
+    if (f->verbose || line.find("ERROR") != std::string::npos || line.find("WARNING") != std::string::npos)
+      std::fwrite(line.data(), 1, line.size(), stdout);
+  }
+  return static_cast<ssize_t>(size);
+}
+
 void fluid_force_callback(void* self, LAMMPS_NS::bigint, int nlocal, int* tags, double**, double** force) {
   static_cast<const DemSession*>(self)->fill_fluid_force(nlocal, tags, force);
 }
@@ -30,18 +46,17 @@ void fluid_force_callback(void* self, LAMMPS_NS::bigint, int nlocal, int* tags, 
 
 DemSession::DemSession(const Case& c, Segment& segment, const std::filesystem::path& workdir)
     : case_(c), segment_(segment), workdir_(workdir) {
-  const std::string screen = (workdir_ / "liggghts.screen").string();
-  const std::string log = (workdir_ / "liggghts.log").string();
-  const char* args[] = {"liggghts", "-screen", screen.c_str(), "-log", log.c_str()};
+  const char* args[] = {"liggghts", "-screen", "/dev/null", "-log", "none"};
   void* handle = nullptr;
   lammps_open(5, const_cast<char**>(args), MPI_COMM_WORLD, &handle);
   lmp_ = static_cast<LAMMPS_NS::LAMMPS*>(handle);
-  // LIGGGHTS calls MPI_Abort on an error; unbuffered streams make sure its own message
-  // is on disk first. The screen goes to this process's log, which the coupler shows.
+  // LIGGGHTS calls MPI_Abort on an error: unbuffered streams get its own message out
+  // before the process ends.
   std::fclose(lmp_->screen);
-  lmp_->screen = stdout;
-  std::setvbuf(stdout, nullptr, _IOLBF, 0);
-  std::setvbuf(lmp_->logfile, nullptr, _IONBF, 0);
+  cookie_io_functions_t io{nullptr, filter_screen<ScreenFilter>, nullptr, nullptr};
+  lmp_->screen = fopencookie(&screen_filter_, "w", io);
+  std::setvbuf(lmp_->screen, nullptr, _IONBF, 0);
+  std::setvbuf(stdout, nullptr, _IONBF, 0);
 
   std::ofstream script(workdir_ / "setup.liggghts");
   for (const auto& cmd : setup_commands(case_.dem, workdir_)) {
@@ -51,9 +66,14 @@ DemSession::DemSession(const Case& c, Segment& segment, const std::filesystem::p
   auto* modify = lmp_->modify;
   auto* fix = static_cast<LAMMPS_NS::FixExternal*>(modify->fix[modify->find_fix(kFluidForceFix)]);
   fix->set_callback(fluid_force_callback, this);
+  // A zero-step run inserts the particles, so the fluid sees them before the first interval.
+  advance(0);
+  screen_filter_.verbose = false;
 }
 
-DemSession::~DemSession() { lammps_close(lmp_); }
+DemSession::~DemSession() {
+  lammps_close(lmp_);
+}
 
 void DemSession::command(const std::string& text) { lammps_command(lmp_, const_cast<char*>(text.c_str())); }
 
@@ -83,14 +103,13 @@ void DemSession::begin_stage(int index) {
     } else {
       command(fmt::format("unfix {}", kIntegrationFix));
       command("velocity all set 0 0 0");
-      command("set group all omega 0 0 0");
     }
     integrating_ = stage.integrate;
   }
 }
 
 void DemSession::advance(std::int64_t steps) {
-  // The first run sets everything up (inserts particles); later ones skip set-up.
+  // The first run sets everything up; later ones skip set-up.
   command(fmt::format("run {} {}", steps, first_run_ ? "" : "pre no post no"));
   first_run_ = false;
   publish_state();

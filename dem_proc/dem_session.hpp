@@ -41,6 +41,10 @@ class DemSession {
   bool integrating_ = true;
   bool first_run_ = true;
   std::set<std::string> moving_walls_;
+  struct ScreenFilter {
+    bool verbose = true;   // during set-up everything is shown
+    std::string pending;   // the part of a line not yet ended
+  } screen_filter_;
 };
 
 }  // namespace cfddem::dem

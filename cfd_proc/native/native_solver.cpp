@@ -10,15 +10,12 @@ namespace cfddem::cfd {
 
 NativeSolver::NativeSolver(const Case& c, Segment& segment)
     : case_(c), spec_(*c.fluid), segment_(segment), drag_(make_drag_law(c.fluid->drag)),
-      n_(c.fluid->cells), origin_(c.fluid->domain.min), bc_(c.fluid->boundaries),
-      implicit_forces_(c.fluid->force_treatment == "implicit") {
+      n_(c.fluid->cells), bc_(c.fluid->boundaries), implicit_forces_(c.fluid->force_treatment == "implicit") {
   const Vec3 size = spec_.domain.size();
-  cell_volume_ = 1;
-  for (int a = 0; a < 3; ++a) {
-    h_[a] = size[a] / n_[a];
-    cell_volume_ *= h_[a];
-  }
-  cells_ = n_[0] * n_[1] * n_[2];
+  for (int a = 0; a < 3; ++a) h_[a] = size[a] / n_[a];
+  grid_ = {spec_.domain.min, h_, n_};
+  cell_volume_ = grid_.cell_volume();
+  cells_ = grid_.count();
   for (int d = 0; d < 3; ++d) {
     Index3 s = n_;
     s[d] += 1;
@@ -30,8 +27,7 @@ NativeSolver::NativeSolver(const Case& c, Segment& segment)
   }
   pressure_.assign(cells_, 0.0);
   beta_.assign(cells_, 0.0);
-  map_.build(segment_.slots(), segment_.capacity(), [this](const Vec3& p) { return locate(p); });
-  porosity_ = porosity_from_particles();
+  porosity_.assign(cells_, 1.0);
 }
 
 int NativeSolver::face(int d, const Index3& c) const {
@@ -40,17 +36,14 @@ int NativeSolver::face(int d, const Index3& c) const {
   return c[0] + s[0] * (c[1] + s[1] * c[2]);
 }
 
-int NativeSolver::locate(const Vec3& p) const {
-  Index3 c;
-  for (int a = 0; a < 3; ++a) {
-    const double x = (p[a] - origin_[a]) / h_[a];
-    if (!(x >= 0 && x < n_[a])) return -1;
-    c[a] = static_cast<int>(x);
-  }
-  return cell(c);
+// The particles may have moved while the fluid rested: take their porosity as it is
+// now (no spurious dn/dt) and give them their forces before the first interval.
+void NativeSolver::begin_stage(const StageSpec& stage) {
+  bc_ = stage.boundaries;
+  map_.build(segment_.slots(), segment_.capacity(), grid_);
+  porosity_ = porosity_from_particles();
+  write_forces();
 }
-
-void NativeSolver::begin_stage(const StageSpec& stage) { bc_ = stage.boundaries; }
 
 std::vector<double> NativeSolver::porosity_from_particles() const {
   std::vector<double> eps = map_.solid_volume(segment_.slots(), cells_);
@@ -126,7 +119,7 @@ void NativeSolver::gather_drag() {
 }
 
 void NativeSolver::advance(double duration) {
-  map_.build(segment_.slots(), segment_.capacity(), [this](const Vec3& p) { return locate(p); });
+  map_.build(segment_.slots(), segment_.capacity(), grid_);
   const std::vector<double> eps_start = porosity_;
   const std::vector<double> eps_end = porosity_from_particles();
   gather_drag();

@@ -37,9 +37,8 @@ class NativeSolver final : public FluidSolver {
     double porosity;
   };
 
-  int cell(const Index3& c) const { return c[0] + n_[0] * (c[1] + n_[1] * c[2]); }
+  int cell(const Index3& c) const { return grid_.index(c[0], c[1], c[2]); }
   int face(int d, const Index3& c) const;
-  int locate(const Vec3& p) const;
   const Boundary& boundary(int axis, bool max_side) const { return bc_[2 * axis + (max_side ? 1 : 0)]; }
 
   std::vector<double> porosity_from_particles() const;
@@ -60,8 +59,9 @@ class NativeSolver final : public FluidSolver {
   const FluidSpec& spec_;
   Segment& segment_;
   std::unique_ptr<DragLaw> drag_;
+  StructuredGrid grid_;
   Index3 n_;
-  Vec3 origin_, h_;
+  Vec3 h_;
   double cell_volume_;
   int cells_;
   Boundaries bc_;
