@@ -23,7 +23,9 @@ pkg_check_modules(ZMQ REQUIRED IMPORTED_TARGET libzmq)
 find_library(LIGGGHTS_LIBRARY NAMES liggghts REQUIRED)
 find_path(LIGGGHTS_INCLUDE_DIR liggghts/library.h REQUIRED)
 
-add_compile_options(-Wall -Wextra)
+# Aggregates with default members are set partly on purpose; HDF5's C++ classes trip
+# -Wdeprecated-copy in their own headers.
+add_compile_options(-Wall -Wextra -Wno-missing-field-initializers -Wno-deprecated-copy)
 
 add_subdirectory(coupling)
 add_subdirectory(dem_proc)

@@ -1,1 +1,31 @@
-# placeholder until tests land
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(unit_tests
+  unit/test_case.cpp
+  unit/test_drag.cpp
+  unit/test_segment.cpp
+  unit/test_channel.cpp
+  unit/test_particle_map.cpp
+)
+target_link_libraries(unit_tests PRIVATE cfddem_coupling cfd_common GTest::gtest_main)
+target_compile_definitions(unit_tests PRIVATE CFDDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(unit_tests)
+
+# Integration tests: real dem_proc, cfd_native and coupler processes, driven through
+# the cfddem command line and checked against physics in Python (Debian's python3).
+set(CFDDEM_PYTHON /usr/bin/python3)
+function(integration_test name script)
+  add_test(NAME ${name}
+           COMMAND ${CFDDEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/integration/${script}
+                   --cfddem $<TARGET_FILE:cfddem> --root ${CMAKE_SOURCE_DIR}
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/runs/${name} ${ARGN})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300)
+endfunction()
+
+integration_test(settling_implicit settling.py --treatment implicit)
+integration_test(settling_explicit settling.py --treatment explicit)
+integration_test(packed_bed packed_bed.py)
+integration_test(fluidisation fluidisation.py)
+integration_test(bad_input bad_input.py)
+integration_test(killed_child killed_child.py)

@@ -48,7 +48,7 @@ class Reader {
 
   template <class T>
   T required(const std::string& key, const char* expected) {
-    if (!node_[key]) fail(key, expected, "nothing (the key is missing)");
+    if (!node_[key]) fail(key, expected, missing(key));
     return get<T>(key, expected);
   }
 
@@ -109,7 +109,7 @@ class Reader {
   bool has(const std::string& key) const { return static_cast<bool>(node_[key]); }
 
   Reader child(const std::string& key) {
-    if (!node_[key]) fail(key, "a mapping of keys", "nothing (the key is missing)");
+    if (!node_[key]) fail(key, "a mapping of keys", missing(key));
     used_.insert(key);
     return Reader(node_[key], join(key), file_);
   }
@@ -122,7 +122,7 @@ class Reader {
   std::vector<Reader> list(const std::string& key) {
     const YAML::Node seq = node_[key];
     if (!seq || !seq.IsSequence() || seq.size() == 0)
-      fail(key, "a non-empty list", seq ? text(key) : "nothing (the key is missing)");
+      fail(key, "a non-empty list", seq ? text(key) : missing(key));
     used_.insert(key);
     std::vector<Reader> items;
     for (std::size_t i = 0; i < seq.size(); ++i)
@@ -159,6 +159,34 @@ class Reader {
   const std::string& path() const { return path_; }
 
  private:
+  // "nothing", with the likeliest typo among this section's keys when there is one.
+  std::string missing(const std::string& key) const {
+    std::string best;
+    std::size_t best_distance = 4;
+    for (const auto& kv : node_) {
+      const auto other = kv.first.as<std::string>();
+      const auto d = edit_distance(key, other);
+      if (!used_.count(other) && d < best_distance) best = other, best_distance = d;
+    }
+    return best.empty() ? "nothing (the key is missing)"
+                        : fmt::format("nothing (the key is missing; unknown key '{}' here looks like a typo of it)", join(best));
+  }
+
+  static std::size_t edit_distance(const std::string& a, const std::string& b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+      std::size_t diagonal = row[0];
+      row[0] = i;
+      for (std::size_t j = 1; j <= b.size(); ++j) {
+        const std::size_t up = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+        diagonal = up;
+      }
+    }
+    return row[b.size()];
+  }
+
   template <class T>
   T get(const std::string& key, const char* expected) {
     used_.insert(key);

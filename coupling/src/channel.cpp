@@ -27,17 +27,24 @@ Client::Client(zmq::context_t& ctx, std::string peer_name, const std::string& en
   socket_.bind(endpoint);
 }
 
-protocol::Reply Client::call(const protocol::Request& request, std::chrono::milliseconds timeout,
-                             const std::function<void()>& alive) {
-  send_json(socket_, request);
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  zmq::pollitem_t item{static_cast<void*>(socket_), 0, ZMQ_POLLIN, 0};
+// Waits for `events` on the socket in short slices, checking the peer between them.
+void Client::wait_for(short events, const char* what, const std::string& command,
+                      std::chrono::steady_clock::time_point deadline, const std::function<void()>& alive) {
+  zmq::pollitem_t item{static_cast<void*>(socket_), 0, events, 0};
   while (zmq::poll(&item, 1, kPollSlice) == 0) {
     alive();
     if (std::chrono::steady_clock::now() > deadline)
-      throw std::runtime_error(fmt::format("{} did not answer '{}' within {:.0f} s", peer_name_,
-                                           request.command, timeout.count() / 1000.0));
+      throw std::runtime_error(fmt::format("{} did not {} '{}' in time", peer_name_, what, command));
   }
+}
+
+protocol::Reply Client::call(const protocol::Request& request, std::chrono::milliseconds timeout,
+                             const std::function<void()>& alive) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  // A request socket blocks on send until its peer has connected: wait for that too.
+  wait_for(ZMQ_POLLOUT, "connect to receive", request.command, deadline, alive);
+  send_json(socket_, request);
+  wait_for(ZMQ_POLLIN, "answer", request.command, deadline, alive);
   auto reply = receive_json(socket_).get<protocol::Reply>();
   if (!reply.ok)
     throw std::runtime_error(fmt::format("{} failed on '{}': {}", peer_name_, request.command,

@@ -24,6 +24,8 @@ class Client {
   const std::string& peer_name() const { return peer_name_; }
 
  private:
+  void wait_for(short events, const char* what, const std::string& command,
+                std::chrono::steady_clock::time_point deadline, const std::function<void()>& alive);
   std::string peer_name_;
   zmq::socket_t socket_;
 };

@@ -1,0 +1,122 @@
+"""Shared helpers of the integration tests: run cfddem, read its results, compare
+with the reference summaries in tests/reference/."""
+import argparse
+import glob
+import json
+import os
+import subprocess
+import sys
+
+import h5py
+import numpy as np
+
+
+def arguments(extra=None):
+    p = argparse.ArgumentParser()
+    p.add_argument("--cfddem", required=True)
+    p.add_argument("--root", required=True)
+    p.add_argument("--work", required=True)
+    for name, kwargs in (extra or {}).items():
+        p.add_argument(name, **kwargs)
+    return p.parse_args()
+
+
+def run(args, case, out, *overrides, timeout=280):
+    """Runs `cfddem run`; returns (exit code, stderr text, run folder)."""
+    cmd = [args.cfddem, "run", os.path.join(args.root, case), "--out", out]
+    for o in overrides:
+        cmd += ["--set", o]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    return p.returncode, p.stderr, out
+
+
+def summary(folder):
+    with open(os.path.join(folder, "summary.json")) as f:
+        return json.load(f)
+
+
+def series(folder, stage):
+    """The time series of one stage as a dict of numpy arrays."""
+    with h5py.File(os.path.join(folder, "results.h5"), "r") as f:
+        g = f[f"stages/{stage}/series"]
+        return {k: g[k][:] for k in g}
+
+
+def profiles(folder, stage):
+    with h5py.File(os.path.join(folder, "results.h5"), "r") as f:
+        g = f[f"stages/{stage}/profiles"]
+        return {k: g[k][:] for k in g}
+
+
+def leftovers():
+    """Shared-memory segments and processes of cfddem that still exist."""
+    segments = glob.glob("/dev/shm/cfddem-*")
+    ps = subprocess.run(["ps", "-eo", "comm"], capture_output=True, text=True).stdout.split()
+    procs = [p for p in ps if p in ("dem_proc", "cfd_native")]
+    return segments, procs
+
+
+class Checks:
+    """Collects named assertions and prints them; exits non-zero if any failed."""
+
+    def __init__(self):
+        self.failed = []
+
+    def near(self, name, value, expected, rel):
+        ok = abs(value - expected) <= rel * abs(expected)
+        self._report(ok, f"{name}: {value:.6g} vs {expected:.6g} (tolerance {rel:.1%})")
+
+    def true(self, name, ok, detail=""):
+        self._report(bool(ok), f"{name} {detail}")
+
+    def _report(self, ok, text):
+        print(("ok    " if ok else "FAIL  ") + text)
+        if not ok:
+            self.failed.append(text)
+
+    def reference(self, scene, measured, rel):
+        """Compares measured numbers with tests/reference/<scene>.json; a change in
+        results beyond `rel` shows up here even while the physics checks still pass.
+        CFDDEM_UPDATE_REFERENCE=1 rewrites the file instead."""
+        path = os.path.join(os.path.dirname(__file__), "..", "reference", f"{scene}.json")
+        if os.environ.get("CFDDEM_UPDATE_REFERENCE"):
+            # After a change that is meant to shift results: record the new numbers.
+            with open(path, "w") as f:
+                json.dump(measured, f, indent=2, sort_keys=True)
+                f.write("\n")
+            print(f"updated {path}")
+            return
+        with open(path) as f:
+            ref = json.load(f)
+        for key, value in measured.items():
+            if key not in ref:
+                self._report(False, f"reference {scene}: no value for {key} (measured {value:.6g})")
+            else:
+                self.near(f"reference {scene}.{key}", value, ref[key], rel)
+
+    def finish(self):
+        if self.failed:
+            print(f"{len(self.failed)} check(s) failed")
+            sys.exit(1)
+        print("all checks passed")
+
+
+def di_felice_total_force(d, n, slip, rho, mu):
+    """The reference paper's eq. (5), written out independently of the C++ code."""
+    re = max(n * rho * d * slip / mu, 1e-12)
+    cd = (0.63 + 4.8 / np.sqrt(re)) ** 2
+    chi = 3.7 - 0.65 * np.exp(-((1.5 - np.log10(re)) ** 2) / 2)
+    return 0.125 * cd * rho * np.pi * d * d * slip * slip * n ** (1 - chi)
+
+
+def bisect(f, lo, hi, iterations=200):
+    """Root of f between lo and hi (SciPy is not among the project's packages)."""
+    flo = f(lo)
+    for _ in range(iterations):
+        mid = 0.5 * (lo + hi)
+        fm = f(mid)
+        if (fm < 0) == (flo < 0):
+            lo, flo = mid, fm
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)

@@ -1,0 +1,58 @@
+"""A killed child ends the run cleanly: the message names it and its signal, the
+summary says failed, and no process or shared-memory segment of the run is left."""
+import glob
+import os
+import signal
+import subprocess
+import time
+import harness
+
+args = harness.arguments()
+checks = harness.Checks()
+
+
+def pids_with(text):
+    out = subprocess.run(["pgrep", "-f", text], capture_output=True, text=True).stdout.split()
+    return [int(p) for p in out]
+
+
+def command_name(pid):
+    try:
+        with open(f"/proc/{pid}/comm") as f:
+            return f.read().strip()
+    except OSError:
+        return None
+
+
+def kill_during_run(victim, executable):
+    out = os.path.join(args.work, f"kill_{victim}")
+    cmd = [args.cfddem, "run", os.path.join(args.root, "cases/validation/settling.yaml"), "--out", out,
+           "--set", "stages[0].duration=60"]
+    coupler = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True)
+    victim_pid = []
+    deadline = time.time() + 30
+    while not victim_pid and time.time() < deadline:
+        time.sleep(0.5)
+        victim_pid = [p for p in pids_with(out) if command_name(p) == executable]
+    time.sleep(1.0)  # let it get into its stride
+    checks.true(f"{victim}: found running", bool(victim_pid))
+    if not victim_pid:
+        coupler.kill()
+        return
+    os.kill(victim_pid[0], signal.SIGKILL)
+    killed_at = time.time()
+    _, err = coupler.communicate(timeout=60)
+    took = time.time() - killed_at
+    checks.true(f"{victim}: coupler exits with 1", coupler.returncode == 1, f"(got {coupler.returncode})")
+    checks.true(f"{victim}: ends within 5 s", took < 5, f"({took:.1f} s)")
+    checks.true(f"{victim}: message names the process and the signal",
+                f"{victim} was killed by signal 9" in err, f"(said: {err.strip()[-400:]})")
+    checks.true(f"{victim}: summary says failed", harness.summary(out)["status"] == "failed")
+    time.sleep(0.5)
+    checks.true(f"{victim}: no process of the run left", not pids_with(out), f"({pids_with(out)})")
+    checks.true(f"{victim}: no shared-memory segment left", not glob.glob(f"/dev/shm/cfddem-*-{coupler.pid}"))
+
+
+kill_during_run("dem_proc", "dem_proc")
+kill_during_run("cfd_native", "cfd_native")
+checks.finish()

@@ -1,0 +1,47 @@
+"""Packed bed: steady momentum balance (dp A = fluid force on the particles less their
+buoyancy) within 1 %, and the bed's pressure gradient within 20 % of Ergun at every
+velocity, over particle Reynolds numbers 2 to 200."""
+import numpy as np
+import harness
+
+args = harness.arguments()
+rc, err, out = harness.run(args, "cases/validation/packed_bed.yaml", args.work)
+checks = harness.Checks()
+checks.true("run completed", rc == 0, err[-2000:] if rc else "")
+if rc:
+    checks.finish()
+
+rho, mu, d, g = 1000.0, 1.0e-3, 0.002, 9.81
+area = 0.02 * 0.02
+z_faces = np.linspace(-0.02, 0.06, 41)
+z = 0.5 * (z_faces[1:] + z_faces[:-1])
+stages = ["flow_re2", "flow_re6", "flow_re20", "flow_re60", "flow_re200"]
+reynolds, measured = [], {}
+for stage in stages:
+    s = harness.series(out, stage)
+    p = harness.profiles(out, stage)
+    u = s["fluid.inflow.z_min"][-1] / area
+    reynolds.append(rho * d * u / mu)
+    dp = s["fluid.pressure.z_min"][-1] - s["fluid.pressure.z_max"][-1]
+    drag = s["particles.fluid_force.z"][-1] - rho * g * s["particles.volume"][-1]
+    checks.near(f"{stage}: fluid force on bed / (dp A)", drag / (dp * area), 1.0, 0.01)
+    # Gradient and porosity over the bed's core, away from its floor and its surface.
+    eps_profile = p["z.porosity"]
+    bed = np.where(eps_profile < 0.6)[0]
+    core = (z > z[bed[0]] + 2 * d) & (z < z[bed[-1]] - 2 * d)
+    gradient = -np.polyfit(z[core], p["z.pressure"][core], 1)[0]
+    eps = eps_profile[core].mean()
+    ergun = 150 * mu * (1 - eps) ** 2 * u / (eps ** 3 * d * d) + 1.75 * rho * (1 - eps) * u * u / (eps ** 3 * d)
+    checks.near(f"{stage}: bed pressure gradient against Ergun (Re {reynolds[-1]:.0f}, n {eps:.3f})",
+                gradient, ergun, 0.20)
+    measured[f"{stage}.pressure_gradient"] = gradient
+    if stage == stages[0]:
+        checks.true("bed porosity in 0.35 to 0.45", 0.35 <= eps <= 0.45, f"({eps:.3f})")
+        measured["porosity"] = eps
+    # Steady: the last rows of the stage agree.
+    tail = s["fluid.pressure.z_min"][-5:]
+    checks.true(f"{stage}: steady", np.ptp(tail) < 0.002 * abs(tail.mean()), f"(spread {np.ptp(tail):.3g} Pa)")
+checks.true("five velocities spanning Re 2 to 200", len(reynolds) >= 5 and min(reynolds) <= 2.01 and max(reynolds) >= 199,
+            f"({', '.join(f'{r:.0f}' for r in reynolds)})")
+checks.reference("packed_bed", measured, 0.01)
+checks.finish()

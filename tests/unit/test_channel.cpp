@@ -1,0 +1,77 @@
+#include <chrono>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+#include <zmq.hpp>
+
+#include "cfddem/channel.hpp"
+
+using namespace std::chrono_literals;
+namespace protocol = cfddem::protocol;
+
+namespace {
+std::string endpoint(const char* what) {
+  return "ipc:///tmp/cfddem-test-" + std::string(what) + "-" + std::to_string(::getpid()) + ".ipc";
+}
+void nothing() {}
+}  // namespace
+
+TEST(Channel, RequestAndReplyCarryCommandsAndValues) {
+  zmq::context_t ctx;
+  const auto ep = endpoint("roundtrip");
+  cfddem::Client client(ctx, "peer", ep);
+  std::thread server_thread([&] {
+    cfddem::Server server(ctx, ep);
+    server.serve([](const protocol::Request& r) {
+      protocol::Reply reply;
+      reply.values["steps_seen"] = static_cast<double>(r.steps);
+      reply.profiles["z"] = {1.0, 2.0};
+      return reply;
+    });
+  });
+  const auto reply = client.call({protocol::command::kAdvance, -1, 77}, 5s, nothing);
+  EXPECT_DOUBLE_EQ(reply.values.at("steps_seen"), 77);
+  EXPECT_EQ(reply.profiles.at("z").size(), 2u);
+  client.call({protocol::command::kShutdown}, 5s, nothing);
+  server_thread.join();
+}
+
+TEST(Channel, PeerErrorsArriveWithThePeersMessage) {
+  zmq::context_t ctx;
+  const auto ep = endpoint("error");
+  cfddem::Client client(ctx, "dem_proc", ep);
+  std::thread server_thread([&] {
+    cfddem::Server server(ctx, ep);
+    server.serve([](const protocol::Request& r) -> protocol::Reply {
+      if (r.command == protocol::command::kShutdown) return {};
+      throw std::runtime_error("no wall named 'top'");
+    });
+  });
+  try {
+    client.call({protocol::command::kSetWallMotion}, 5s, nothing);
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("dem_proc failed on 'set_wall_motion': no wall named 'top'"),
+              std::string::npos) << e.what();
+  }
+  client.call({protocol::command::kShutdown}, 5s, nothing);
+  server_thread.join();
+}
+
+TEST(Channel, SilentPeerTimesOutAndSupervisionInterrupts) {
+  zmq::context_t ctx;
+  cfddem::Client silent(ctx, "cfd_native", endpoint("silent"));
+  try {
+    silent.call({protocol::command::kReadState}, 200ms, nothing);
+    FAIL() << "no timeout";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cfd_native did not connect to receive 'read_state'"), std::string::npos) << e.what();
+  }
+  cfddem::Client watched(ctx, "dem_proc", endpoint("watched"));
+  int polls = 0;
+  EXPECT_THROW(watched.call({protocol::command::kReadState}, 10s,
+                            [&] { if (++polls == 3) throw std::runtime_error("dem_proc died"); }),
+               std::runtime_error);
+  EXPECT_EQ(polls, 3);
+}

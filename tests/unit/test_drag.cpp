@@ -1,0 +1,60 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "cfddem/drag.hpp"
+#include "cfddem/stability.hpp"
+
+using cfddem::DragQuery;
+
+namespace {
+constexpr double kRho = 1000, kMu = 1e-3, kD = 0.002;
+}
+
+TEST(DiFelice, StaysFiniteAsTheSlipVanishes) {
+  const auto law = cfddem::make_drag_law("di_felice");
+  const double k0 = law->coefficient({kD, 1.0, 0.0, kRho, kMu});
+  EXPECT_TRUE(std::isfinite(k0));
+  // Cd -> 23.04 / Re at low Re: K -> 2.88 pi mu d, 4 % below Stokes.
+  EXPECT_NEAR(k0 / (2.88 * M_PI * kMu * kD), 1.0, 1e-3);
+  EXPECT_NEAR(law->coefficient({kD, 1.0, 1e-9, kRho, kMu}), k0, 1e-3 * k0);
+}
+
+TEST(DiFelice, MatchesTheClosedFormAtModerateReynolds) {
+  const auto law = cfddem::make_drag_law("di_felice");
+  const double n = 0.4, u = 0.05;
+  const double re = n * kRho * kD * u / kMu;
+  const double cd = std::pow(0.63 + 4.8 / std::sqrt(re), 2);
+  const double chi = 3.7 - 0.65 * std::exp(-std::pow(1.5 - std::log10(re), 2) / 2);
+  // Model-A drag is n times the paper's total force 1/8 Cd rho pi d^2 u^2 n^(1-chi).
+  const double total = 0.125 * cd * kRho * M_PI * kD * kD * u * u * std::pow(n, 1 - chi);
+  EXPECT_NEAR(law->coefficient({kD, n, u, kRho, kMu}) * u, n * total, 1e-9 * total);
+}
+
+TEST(DiFelice, DenserBedsDragMore) {
+  const auto law = cfddem::make_drag_law("di_felice");
+  EXPECT_GT(law->coefficient({kD, 0.4, 0.01, kRho, kMu}), 5 * law->coefficient({kD, 1.0, 0.01, kRho, kMu}));
+}
+
+TEST(DragRegistry, UnknownNameListsTheValidOnes) {
+  try {
+    cfddem::make_drag_law("stokes_typo");
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("stokes_typo"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("di_felice"), std::string::npos);
+  }
+}
+
+TEST(Stability, TerminalVelocityBalancesTheBuoyantWeight) {
+  const auto law = cfddem::make_drag_law("di_felice");
+  const double u = cfddem::terminal_velocity(*law, kD, 2720, kRho, kMu, 9.81);
+  const double weight = (2720 - kRho) * 9.81 * M_PI * std::pow(kD, 3) / 6;
+  EXPECT_NEAR(law->coefficient({kD, 1.0, u, kRho, kMu}) * u, weight, 1e-9 * weight);
+  EXPECT_NEAR(u, 0.25, 0.01);
+}
+
+TEST(Stability, RayleighStepOfAFineGrain) {
+  // pi r sqrt(rho / G) / (0.1631 nu + 0.8766), G = E / (2 (1 + nu)), worked by hand.
+  EXPECT_NEAR(cfddem::rayleigh_step(1e-3, 2720, 1e7, 0.3), 9.03e-5, 0.01e-5);
+}
