@@ -58,15 +58,24 @@ DemSession::DemSession(const Case& c, Segment& segment, const std::filesystem::p
   std::setvbuf(lmp_->screen, nullptr, _IONBF, 0);
   std::setvbuf(stdout, nullptr, _IONBF, 0);
 
-  std::ofstream script(workdir_ / "setup.liggghts");
-  for (const auto& cmd : setup_commands(case_.dem, workdir_)) {
+  set_up("");
+}
+
+// Builds the scene (from the case, or from a restart file), hooks the fluid force in
+// and runs zero steps, which inserts the particles: the fluid sees them from the start.
+void DemSession::set_up(const std::string& restart) {
+  screen_filter_.verbose = true;
+  std::ofstream script(workdir_ / (restart.empty() ? "setup.liggghts" : "restart.liggghts"));
+  for (const auto& cmd : setup_commands(case_.dem, workdir_, restart)) {
     script << cmd << "\n";
     command(cmd);
   }
   auto* modify = lmp_->modify;
   auto* fix = static_cast<LAMMPS_NS::FixExternal*>(modify->fix[modify->find_fix(kFluidForceFix)]);
   fix->set_callback(fluid_force_callback, this);
-  // A zero-step run inserts the particles, so the fluid sees them before the first interval.
+  integrating_ = true;
+  moving_walls_.clear();
+  needs_setup_ = true;
   advance(0);
   screen_filter_.verbose = false;
 }
@@ -105,13 +114,13 @@ void DemSession::begin_stage(int index) {
       command("velocity all set 0 0 0");
     }
     integrating_ = stage.integrate;
+    needs_setup_ = true;
   }
 }
 
 void DemSession::advance(std::int64_t steps) {
-  // The first run sets everything up; later ones skip set-up.
-  command(fmt::format("run {} {}", steps, first_run_ ? "" : "pre no post no"));
-  first_run_ = false;
+  command(fmt::format("run {} {}", steps, needs_setup_ ? "post no" : "pre no post no"));
+  needs_setup_ = false;
   publish_state();
 }
 
@@ -148,6 +157,7 @@ void DemSession::set_wall_motion(const nlohmann::json& walls) {
     for (const auto& cmd : wall_motion_commands(name, vel)) command(cmd);
     moving_walls_.insert(name);
   }
+  needs_setup_ = true;
 }
 
 std::map<std::string, double> DemSession::observables() {
@@ -187,6 +197,11 @@ protocol::Reply DemSession::handle(const protocol::Request& r) {
     set_wall_motion(r.walls);
   } else if (r.command == cmd::kWriteRestart) {
     command(fmt::format("write_restart {}", r.path));
+  } else if (r.command == cmd::kReadRestart) {
+    if (!std::filesystem::is_regular_file(r.path))
+      throw std::runtime_error(fmt::format("no restart file {}", r.path));
+    command("clear");
+    set_up(r.path);
   } else if (r.command == cmd::kReadState || r.command == cmd::kShutdown) {
   } else {
     throw std::runtime_error(fmt::format("unknown command '{}'", r.command));

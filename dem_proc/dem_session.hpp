@@ -27,6 +27,7 @@ class DemSession {
 
  private:
   void command(const std::string& text);
+  void set_up(const std::string& restart);
   void begin_stage(int index);
   void advance(std::int64_t steps);
   void publish_state();
@@ -39,7 +40,7 @@ class DemSession {
   LAMMPS_NS::LAMMPS* lmp_ = nullptr;
   bool fluid_forces_ = false;
   bool integrating_ = true;
-  bool first_run_ = true;
+  bool needs_setup_ = true;  // after a fix changed, LIGGGHTS must set up before running
   std::set<std::string> moving_walls_;
   struct ScreenFilter {
     bool verbose = true;   // during set-up everything is shown

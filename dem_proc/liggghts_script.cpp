@@ -115,23 +115,24 @@ std::vector<std::string> particle_commands(const DemSpec& dem) {
 
 }  // namespace
 
-std::vector<std::string> setup_commands(const DemSpec& dem, const std::filesystem::path& workdir) {
+std::vector<std::string> setup_commands(const DemSpec& dem, const std::filesystem::path& workdir,
+                                        const std::string& restart) {
   const auto size = dem.domain.size();
-  std::vector<std::string> cmds{
-      "atom_style granular",
-      "atom_modify map array sort 0 0",
-      "boundary f f f",
-      "newton off",
-      "communicate single vel yes",
-      "units si",
-      fmt::format("region simulation_box block {} {} {} {} {} {} units box",
-                  dem.domain.min[0] - kBoxMargin * size[0], dem.domain.max[0] + kBoxMargin * size[0],
-                  dem.domain.min[1] - kBoxMargin * size[1], dem.domain.max[1] + kBoxMargin * size[1],
-                  dem.domain.min[2] - kBoxMargin * size[2], dem.domain.max[2] + kBoxMargin * size[2]),
-      fmt::format("create_box {} simulation_box", dem.particles.size()),
-      fmt::format("neighbor {:.9g} bin", dem.skin),
-      "neigh_modify delay 0",
-  };
+  std::vector<std::string> cmds{"atom_modify map array sort 0 0"};
+  if (restart.empty()) {
+    for (const char* c : {"atom_style granular", "boundary f f f", "newton off", "units si"}) cmds.push_back(c);
+    cmds.push_back(fmt::format("region simulation_box block {} {} {} {} {} {} units box",
+                               dem.domain.min[0] - kBoxMargin * size[0], dem.domain.max[0] + kBoxMargin * size[0],
+                               dem.domain.min[1] - kBoxMargin * size[1], dem.domain.max[1] + kBoxMargin * size[1],
+                               dem.domain.min[2] - kBoxMargin * size[2], dem.domain.max[2] + kBoxMargin * size[2]));
+    cmds.push_back(fmt::format("create_box {} simulation_box", dem.particles.size()));
+  } else {
+    cmds.push_back(fmt::format("read_restart {}", restart));
+    cmds.push_back("newton off");  // not kept in the restart; granular history needs it
+  }
+  cmds.push_back("communicate single vel yes");
+  cmds.push_back(fmt::format("neighbor {:.9g} bin", dem.skin));
+  cmds.push_back("neigh_modify delay 0");
   for (auto& c : material_commands(dem)) cmds.push_back(c);
   cmds.push_back(fmt::format("pair_style gran {}", contact_model(dem)));
   cmds.push_back("pair_coeff * *");
@@ -142,7 +143,8 @@ std::vector<std::string> setup_commands(const DemSpec& dem, const std::filesyste
     cmds.push_back(fmt::format("fix gravity all gravity {:.9g} vector {:.9g} {:.9g} {:.9g}", g,
                                dem.gravity[0] / g, dem.gravity[1] / g, dem.gravity[2] / g));
   for (auto& c : wall_commands(dem, workdir)) cmds.push_back(c);
-  for (auto& c : particle_commands(dem)) cmds.push_back(c);
+  if (restart.empty())
+    for (auto& c : particle_commands(dem)) cmds.push_back(c);
   cmds.push_back(fmt::format("fix {} all nve/sphere", kIntegrationFix));
   cmds.push_back(fmt::format("fix {} all external pf/callback 1 1", kFluidForceFix));
   return cmds;

@@ -12,6 +12,14 @@ target_link_libraries(unit_tests PRIVATE cfddem_coupling cfd_common GTest::gtest
 target_compile_definitions(unit_tests PRIVATE CFDDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(unit_tests)
 
+# dem_proc as a real process, driven through the protocol.
+add_executable(dem_proc_tests unit/test_dem_proc.cpp)
+target_link_libraries(dem_proc_tests PRIVATE cfddem_driver GTest::gtest_main)
+target_compile_definitions(dem_proc_tests PRIVATE CFDDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                           CFDDEM_DEM_PROC="$<TARGET_FILE:dem_proc>")
+add_dependencies(dem_proc_tests dem_proc)
+gtest_discover_tests(dem_proc_tests PROPERTIES TIMEOUT 120)
+
 # Integration tests: real dem_proc, cfd_native and coupler processes, driven through
 # the cfddem command line and checked against physics in Python (Debian's python3).
 set(CFDDEM_PYTHON /usr/bin/python3)

@@ -3,6 +3,7 @@
 # rho d U / mu = 2 to 200). Known answers: at steady state the pressure drop times the
 # cross-section equals the total fluid force on the particles less their buoyancy
 # (slip walls, so no wall shear), and the pressure gradient in the bed follows Ergun.
+# A last stage drives the flow by a pressure difference instead of an inflow.
 name: packed_bed
 dem:
   timestep: 1.0e-5
@@ -31,5 +32,9 @@ stages:
   - {name: flow_re2, duration: 0.03, integrate: false, boundaries: {z_min: {type: velocity, value: 0.001}}}
   - {name: flow_re6, duration: 0.03, integrate: false, boundaries: {z_min: {type: velocity, value: 0.003}}}
   - {name: flow_re20, duration: 0.03, integrate: false, boundaries: {z_min: {type: velocity, value: 0.01}}}
+  # Driven by a pressure difference instead (a hydraulic gradient of about 40 / (rho g L)),
+  # next to the stage it resembles so the fluid column need not slow down much: the
+  # flow must lie on the drop-velocity curve of the velocity-driven stages.
+  - {name: pressure_driven, duration: 0.04, integrate: false, boundaries: {z_min: {type: pressure, value: 40}}}
   - {name: flow_re60, duration: 0.03, integrate: false, boundaries: {z_min: {type: velocity, value: 0.03}}}
   - {name: flow_re200, duration: 0.03, integrate: false, boundaries: {z_min: {type: velocity, value: 0.1}}}

@@ -236,9 +236,10 @@ ContactSpec read_contact(Reader r) {
   c.poisson_ratio = r.required<double>("poisson_ratio", "a number in (0, 0.5)");
   if (!(c.poisson_ratio > 0 && c.poisson_ratio < 0.5))
     r.fail("poisson_ratio", "a number in (0, 0.5)", fmt::format("{}", c.poisson_ratio));
-  c.restitution = r.required<double>("restitution", "a number in (0, 1]");
-  if (!(c.restitution > 0 && c.restitution <= 1))
-    r.fail("restitution", "a number in (0, 1]", fmt::format("{}", c.restitution));
+  // LIGGGHTS's own range: it aborts at or below 0.05.
+  c.restitution = r.required<double>("restitution", "a number in (0.05, 1]");
+  if (!(c.restitution > 0.05 && c.restitution <= 1))
+    r.fail("restitution", "a number in (0.05, 1]", fmt::format("{}", c.restitution));
   c.friction = r.optional<double>("friction", 0.5, "a non-negative number");
   c.rolling_friction = r.optional<double>("rolling_friction", 0.0, "a non-negative number");
   if (c.friction < 0) r.fail("friction", "a non-negative number", fmt::format("{}", c.friction));

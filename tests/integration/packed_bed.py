@@ -16,7 +16,7 @@ area = 0.02 * 0.02
 z_faces = np.linspace(-0.02, 0.06, 41)
 z = 0.5 * (z_faces[1:] + z_faces[:-1])
 stages = ["flow_re2", "flow_re6", "flow_re20", "flow_re60", "flow_re200"]
-reynolds, measured = [], {}
+reynolds, measured, drops, speeds = [], {}, [], []
 for stage in stages:
     s = harness.series(out, stage)
     p = harness.profiles(out, stage)
@@ -25,6 +25,8 @@ for stage in stages:
     dp = s["fluid.pressure.z_min"][-1] - s["fluid.pressure.z_max"][-1]
     drag = s["particles.fluid_force.z"][-1] - rho * g * s["particles.volume"][-1]
     checks.near(f"{stage}: fluid force on bed / (dp A)", drag / (dp * area), 1.0, 0.01)
+    drops.append(dp)
+    speeds.append(u)
     # Gradient and porosity over the bed's core, away from its floor and its surface.
     eps_profile = p["z.porosity"]
     bed = np.where(eps_profile < 0.6)[0]
@@ -43,5 +45,17 @@ for stage in stages:
     checks.true(f"{stage}: steady", np.ptp(tail) < 0.002 * abs(tail.mean()), f"(spread {np.ptp(tail):.3g} Pa)")
 checks.true("five velocities spanning Re 2 to 200", len(reynolds) >= 5 and min(reynolds) <= 2.01 and max(reynolds) >= 199,
             f"({', '.join(f'{r:.0f}' for r in reynolds)})")
+# Pressure-driven: the imposed drop, on the curve dp = a U + b U^2 of the stages above,
+# gives back the flow that the solver found.
+s = harness.series(out, "pressure_driven")
+dp = s["fluid.pressure.z_min"][-1] - s["fluid.pressure.z_max"][-1]
+weights = 1 / np.array(drops)  # relative residuals: the curve spans two decades
+a, b = np.linalg.lstsq(np.column_stack([speeds, np.square(speeds)]) * weights[:, None], np.ones(len(drops)),
+                       rcond=None)[0]
+expected = (-a + np.sqrt(a * a + 4 * b * dp)) / (2 * b)
+inflow, outflow = s["fluid.inflow.z_min"][-1] / area, -s["fluid.inflow.z_max"][-1] / area
+checks.near("pressure-driven flow against the velocity-driven curve", inflow, expected, 0.02)
+checks.near("pressure-driven: what enters leaves", outflow, inflow, 1e-6)
+measured["pressure_driven.superficial_velocity"] = inflow
 checks.reference("packed_bed", measured, 0.01)
 checks.finish()

@@ -72,6 +72,7 @@ inline constexpr const char* kAdvance = "advance";          // steps: DEM steps 
 inline constexpr const char* kReadState = "read_state";     // returns observables only
 inline constexpr const char* kSetWallMotion = "set_wall_motion";  // walls: {name: [vx,vy,vz]}
 inline constexpr const char* kWriteRestart = "write_restart";     // path
+inline constexpr const char* kReadRestart = "read_restart";       // path: replaces the scene
 inline constexpr const char* kShutdown = "shutdown";
 }  // namespace command
 

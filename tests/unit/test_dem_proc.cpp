@@ -1,0 +1,161 @@
+// dem_proc as a real process (real LIGGGHTS, shared memory and ZeroMQ), driven through
+// the protocol the coupler speaks.
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+#include <zmq.hpp>
+
+#include "cfddem/case.hpp"
+#include "cfddem/channel.hpp"
+#include "cfddem/segment.hpp"
+#include "child_process.hpp"
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+namespace protocol = cfddem::protocol;
+
+namespace {
+
+constexpr double kDt = 1e-5, kG = 9.81;
+constexpr double kMass = 2720 * M_PI * 0.002 * 0.002 * 0.002 / 6;
+
+class DemProc : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    dir_ = fs::temp_directory_path() / fmt::format("cfddem-dem-proc-{}-{}", name, ::getpid());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "dem");
+    // The settling scene: one grain at rest, fluid forces on in its only stage.
+    const auto c = cfddem::load_case(fs::path(CFDDEM_SOURCE_DIR) / "cases/validation/settling.yaml", overrides());
+    std::ofstream(dir_ / "case.yaml") << c.resolved_yaml;
+    segment_name_ = fmt::format("cfddem-test-dem-{}", ::getpid());
+    segment_ = std::make_unique<cfddem::Segment>(cfddem::Segment::create(segment_name_, 1));
+    const std::string endpoint = "ipc://" + (dir_ / "dem.ipc").string();
+    client_ = std::make_unique<cfddem::Client>(ctx_, "dem_proc", endpoint);
+    process_ = std::make_unique<cfddem::ChildProcess>(
+        "dem_proc", CFDDEM_DEM_PROC,
+        std::vector<std::string>{"--case", (dir_ / "case.yaml").string(), "--endpoint", endpoint, "--segment",
+                                 segment_name_, "--workdir", (dir_ / "dem").string()},
+        dir_ / "dem_proc.log");
+    call({protocol::command::kBeginStage, 0});
+  }
+
+  void TearDown() override {
+    if (process_) {
+      try {
+        call({protocol::command::kShutdown});
+      } catch (...) {
+      }
+      process_->stop(5);
+    }
+    process_.reset();
+    client_.reset();
+    segment_.reset();
+    cfddem::Segment::remove(segment_name_);
+    fs::remove_all(dir_);
+  }
+
+  virtual std::vector<std::string> overrides() const { return {}; }
+
+  protocol::Reply call(protocol::Request r) {
+    return client_->call(r, 60s, [this] { process_->check_alive(); });
+  }
+
+  double vz() const { return segment_->slots().velocity[2]; }
+  double z() const { return segment_->slots().position[2]; }
+  void fluid_force(double fz, double drag, double fluid_vz) {
+    auto& s = segment_->slots();
+    s.force_explicit[2] = fz;
+    s.drag_coefficient[0] = drag;
+    s.fluid_velocity[2] = fluid_vz;
+  }
+
+  fs::path dir_;
+  std::string segment_name_;
+  zmq::context_t ctx_;
+  std::unique_ptr<cfddem::Segment> segment_;
+  std::unique_ptr<cfddem::Client> client_;
+  std::unique_ptr<cfddem::ChildProcess> process_;
+};
+
+}  // namespace
+
+TEST_F(DemProc, PublishesTheParticleBeforeTheFirstInterval) {
+  EXPECT_EQ(segment_->slots().alive[0], 1);
+  EXPECT_NEAR(z(), 0.14, 1e-12);
+  EXPECT_NEAR(segment_->slots().radius[0], 0.001, 1e-12);
+}
+
+TEST_F(DemProc, ExplicitForceActsAtEveryStep) {
+  fluid_force(2 * kMass * kG, 0, 0);  // twice the weight upwards: net acceleration +g
+  call({protocol::command::kAdvance, -1, 1000});
+  // Velocity Verlet: the first half-kick of an interval still uses the force of the
+  // step before it (here the weight alone), so the new force acts for N - 1/2 steps.
+  EXPECT_NEAR(vz(), kG * 999 * kDt, 1e-6 * kG * 1000 * kDt);
+}
+
+TEST_F(DemProc, ImplicitDragRelaxesTowardsTheFluidVelocity) {
+  const double tau = 2e-3, fluid_vz = 0.1;
+  fluid_force(kMass * kG, kMass / tau, fluid_vz);  // weight balanced, drag K (u_f - v)
+  call({protocol::command::kAdvance, -1, 200});
+  EXPECT_NEAR(vz(), fluid_vz * (1 - std::exp(-1.0)), 5e-3 * fluid_vz);
+  call({protocol::command::kAdvance, -1, 2000});
+  EXPECT_NEAR(vz(), fluid_vz, 1e-4 * fluid_vz);
+}
+
+// The grain starts just above the floor and barely bounces.
+class DemProcOnFloor : public DemProc {
+  std::vector<std::string> overrides() const override {
+    return {"dem.particles[0].positions=[[0.015, 0.015, 0.0011]]", "dem.contact.restitution=0.1"};
+  }
+};
+
+TEST_F(DemProcOnFloor, MovingFloorCarriesTheGrainAndFeelsItsWeight) {
+  call({protocol::command::kAdvance, -1, 5000});
+  EXPECT_NEAR(z(), 0.001, 2e-5);
+  call({protocol::command::kSetWallMotion, -1, 0, "", {{"z_min", {0.0, 0.0, 0.1}}}});
+  const auto reply = call({protocol::command::kAdvance, -1, 5000});
+  EXPECT_NEAR(vz(), 0.1, 0.01);
+  EXPECT_NEAR(z(), 0.001 + 0.1 * 5000 * kDt, 2e-4);
+  EXPECT_NEAR(std::abs(reply.values.at("wall_force.z_min.z")), kMass * kG, 0.1 * kMass * kG);
+  call({protocol::command::kSetWallMotion, -1, 0, "", {{"z_min", {0.0, 0.0, 0.0}}}});
+  call({protocol::command::kAdvance, -1, 20000});  // thrown up at 0.1 m/s, it lands on the stopped floor
+  EXPECT_NEAR(z(), 0.001 + 0.1 * 5000 * kDt, 2e-5);
+  EXPECT_NEAR(vz(), 0.0, 1e-3);
+  EXPECT_THROW(call({protocol::command::kSetWallMotion, -1, 0, "", {{"roof", {0.0, 0.0, 1.0}}}}), std::runtime_error);
+}
+
+TEST_F(DemProc, RestartContinuesWhereTheRunWas) {
+  call({protocol::command::kAdvance, -1, 500});
+  const std::string restart = (dir_ / "dem" / "state.restart").string();
+  call({protocol::command::kWriteRestart, -1, 0, restart});
+  call({protocol::command::kAdvance, -1, 500});
+  const double z_continued = z(), v_continued = vz();
+  call({protocol::command::kReadRestart, -1, 0, restart});
+  EXPECT_EQ(segment_->header().dem_step, 500u);
+  call({protocol::command::kBeginStage, 0});
+  call({protocol::command::kAdvance, -1, 500});
+  EXPECT_NEAR(z(), z_continued, 1e-9);
+  EXPECT_NEAR(vz(), v_continued, 1e-9);
+}
+
+TEST_F(DemProc, LiggghtsErrorReachesTheCouplerWithItsOwnMessage) {
+  const auto garbage = dir_ / "garbage.restart";
+  std::ofstream(garbage) << "this is not a restart file";
+  try {
+    call({protocol::command::kReadRestart, -1, 0, garbage.string()});
+    FAIL() << "dem_proc survived a corrupt restart file";
+  } catch (const cfddem::ChildFailure& e) {
+    // LIGGGHTS aborts; its own "ERROR ..." line is in the tail the coupler shows.
+    EXPECT_NE(std::string(e.what()).find("ERROR"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("dem_proc"), std::string::npos) << e.what();
+    process_.reset();
+  }
+}
