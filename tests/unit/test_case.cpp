@@ -61,7 +61,8 @@ TEST(Case, StageBoundariesOverrideTheFluidsOwn) {
   const auto c = load_case(fs::path(CFDDEM_SOURCE_DIR) / "cases/validation/packed_bed.yaml");
   const auto inlet = static_cast<int>(cfddem::Face::ZMin);
   EXPECT_DOUBLE_EQ(c.stages[1].boundaries[inlet].value, 0.001);
-  EXPECT_DOUBLE_EQ(c.stages[5].boundaries[inlet].value, 0.1);
+  EXPECT_DOUBLE_EQ(c.stages.back().boundaries[inlet].value, 0.1);
+  EXPECT_EQ(c.stages[4].boundaries[inlet].kind, cfddem::BoundaryKind::Pressure);
   EXPECT_FALSE(c.stages[1].integrate);
   EXPECT_FALSE(c.stages[0].fluid);
 }
