@@ -31,6 +31,7 @@ add_subdirectory(coupling)
 add_subdirectory(dem_proc)
 add_subdirectory(cfd_proc)
 add_subdirectory(coupler)
+add_subdirectory(bench)
 
 enable_testing()
 add_subdirectory(tests)

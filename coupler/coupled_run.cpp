@@ -49,6 +49,7 @@ struct Peer {
   std::unique_ptr<ChildProcess> process;
   std::unique_ptr<Client> client;
   protocol::Reply last;
+  double busy_seconds = 0;  // wall time spent waiting for this peer in the current stage
 };
 
 class CoupledRun {
@@ -100,7 +101,9 @@ void CoupledRun::alive() {
 
 protocol::Reply CoupledRun::call(Peer& peer, protocol::Request request) {
   const auto timeout = std::chrono::milliseconds(static_cast<long>(case_.supervision.reply_timeout * 1000));
+  const auto start = std::chrono::steady_clock::now();
   peer.last = peer.client->call(request, timeout, [this] { alive(); });
+  peer.busy_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return peer.last;
 }
 
@@ -150,6 +153,7 @@ void CoupledRun::run_stage(int index, json& stage_summaries) {
   if (stage.fluid) call(cfd_, {protocol::command::kBeginStage, index});
   else cfd_.last = {};
   results_.begin_stage(stage.name);
+  dem_.busy_seconds = cfd_.busy_seconds = 0;
 
   const auto total = static_cast<std::int64_t>(std::llround(stage.duration / case_.dem.timestep));
   const auto output_every = std::max<std::int64_t>(1, std::llround(stage.output_interval / case_.dem.timestep));
@@ -174,6 +178,9 @@ void CoupledRun::run_stage(int index, json& stage_summaries) {
   if (stage.fluid) results_.write_profiles(cfd_.last.profiles);
   json summary = results_.stage_summary();
   summary["wall_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - stage_start).count();
+  summary["dem_wall_time"] = dem_.busy_seconds;
+  summary["fluid_wall_time"] = cfd_.busy_seconds;
+  summary["steps"] = total;
   stage_summaries[stage.name] = summary;
 }
 
@@ -211,14 +218,16 @@ std::shared_ptr<spdlog::logger> make_logger(const fs::path& file) {
 json findings_json(const std::vector<Finding>& findings) {
   json out = json::array();
   for (const auto& f : findings)
-    out.push_back({{"name", f.name}, {"value", f.value}, {"limit", f.limit}, {"ok", f.ok}, {"explanation", f.explanation}});
+    out.push_back({{"name", f.name}, {"value", f.value}, {"limit", std::isinf(f.limit) ? json() : json(f.limit)},
+                   {"ok", f.ok}, {"explanation", f.explanation}});
   return out;
 }
 
 void print_findings(const std::vector<Finding>& findings, spdlog::logger& log) {
   for (const auto& f : findings) {
-    if (f.ok) log.info("{}: {:.3g} (limit {:.3g}) ok; {}", f.name, f.value, f.limit, f.explanation);
-    else log.warn("{}: {:.3g} (limit {:.3g}) NOT OK; {}", f.name, f.value, f.limit, f.explanation);
+    const auto limit = std::isinf(f.limit) ? std::string("no limit") : fmt::format("limit {:.3g}", f.limit);
+    if (f.ok) log.info("{}: {:.3g} ({}) ok; {}", f.name, f.value, limit, f.explanation);
+    else log.warn("{}: {:.3g} ({}) NOT OK; {}", f.name, f.value, limit, f.explanation);
   }
 }
 

@@ -12,11 +12,13 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "run a case");
   run->add_option("case", case_path, "case file (YAML)")->required();
   run->add_option("--out", options.out, "run folder (default runs/<case name>)");
-  run->add_option("--set", options.overrides, "override a case key: key.sub=value (repeatable)");
+  run->add_option("--set", options.overrides, "override a case key: key.sub=value (repeatable)")
+      ->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 
   auto* check = app.add_subcommand("check", "validate a case and print its stability figures");
   check->add_option("case", case_path, "case file (YAML)")->required();
-  check->add_option("--set", options.overrides, "override a case key: key.sub=value (repeatable)");
+  check->add_option("--set", options.overrides, "override a case key: key.sub=value (repeatable)")
+      ->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 
   CLI11_PARSE(app, argc, argv);
   if (*run) return cfddem::run_case(case_path, options);

@@ -86,7 +86,7 @@ std::vector<Finding> fluid_findings(const Case& c) {
       {"fluid Courant number", courant, 1.0, courant < 1.0,
        fmt::format("|U| <= {:.3g} m/s (estimated), fluid step {:.3g} s, smallest cell {:.3g} m; "
                    "lower fluid.timestep or coarsen fluid.cells", speed, fluid_step, dx_min)},
-      {"exchange interval / particle relaxation time", interval_ratio, explicit_forces ? 0.5 : 1e9,
+      {"exchange interval / particle relaxation time", interval_ratio, explicit_forces ? 0.5 : INFINITY,
        !explicit_forces || interval_ratio < 0.5,
        fmt::format("interval {:.3g} s, drag relaxation time of the smallest particle {:.3g} s; "
                    "{}", c.exchange_time(), tau,

@@ -1,0 +1,160 @@
+// The cost of one coupling exchange against a plain memcpy of the same bytes.
+//
+// Two real processes stand in for dem_proc and the fluid process and do exactly their
+// share of an exchange, with no physics: on `advance` the DEM peer writes radius,
+// type, position and velocity of N particles into the shared segment (slot = tag - 1)
+// and the fluid peer reads them and writes force, drag coefficient and fluid velocity.
+// The coupler side times the two request/reply round trips (ZeroMQ over ipc).
+//   bench_exchange [--particles 10000,50000] [--repeats 2000]
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <numeric>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <unistd.h>
+#include <zmq.hpp>
+
+#include "cfddem/channel.hpp"
+#include "cfddem/segment.hpp"
+#include "child_process.hpp"
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+namespace protocol = cfddem::protocol;
+
+namespace {
+
+// What each peer owns locally, as LIGGGHTS and the fluid solver would.
+struct LocalParticles {
+  explicit LocalParticles(std::size_t n) : radius(n, 0.001), x(3 * n, 0.01), v(3 * n, 0.1), type(n, 1) {}
+  std::vector<double> radius, x, v;
+  std::vector<int> type;
+};
+
+void dem_share(cfddem::Segment& seg, const LocalParticles& p) {
+  const auto& s = seg.slots();
+  const std::size_t n = p.radius.size();
+  std::memset(s.alive, 0, seg.capacity());
+  for (std::size_t k = 0; k < n; ++k) {
+    s.alive[k] = 1;
+    s.type[k] = p.type[k];
+    s.radius[k] = p.radius[k];
+    for (int a = 0; a < 3; ++a) {
+      s.position[3 * k + a] = p.x[3 * k + a];
+      s.velocity[3 * k + a] = p.v[3 * k + a];
+    }
+  }
+  seg.header().live_count = n;
+}
+
+void fluid_share(cfddem::Segment& seg, LocalParticles& p) {
+  const auto& s = seg.slots();
+  for (std::size_t k = 0; k < seg.capacity(); ++k) {
+    if (!s.alive[k]) continue;
+    p.radius[k] = s.radius[k];
+    for (int a = 0; a < 3; ++a) {
+      p.x[3 * k + a] = s.position[3 * k + a];
+      p.v[3 * k + a] = s.velocity[3 * k + a];
+      s.force_explicit[3 * k + a] = 1e-5 * p.v[3 * k + a];
+      s.fluid_velocity[3 * k + a] = 0.5 * p.v[3 * k + a];
+    }
+    s.drag_coefficient[k] = 1e-4 * p.radius[k];
+  }
+}
+
+int serve_peer(const std::string& role, const std::string& segment_name, const std::string& endpoint) {
+  cfddem::Segment seg = cfddem::Segment::attach(segment_name);
+  LocalParticles local(seg.capacity());
+  zmq::context_t ctx;
+  cfddem::Server server(ctx, endpoint);
+  server.serve([&](const protocol::Request& r) {
+    if (r.command == protocol::command::kAdvance) {
+      if (role == "dem") dem_share(seg, local);
+      else fluid_share(seg, local);
+    }
+    return protocol::Reply{};
+  });
+  return 0;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+void measure(std::size_t particles, int repeats, const fs::path& self) {
+  const std::string name = fmt::format("cfddem-bench-{}-{}", ::getpid(), particles);
+  cfddem::SegmentGuard guard(name);
+  cfddem::Segment seg = cfddem::Segment::create(name, particles);
+  zmq::context_t ctx;
+  const fs::path dir = fs::temp_directory_path();
+  const auto endpoint = [&](const char* role) { return fmt::format("ipc://{}/{}-{}.ipc", dir.string(), name, role); };
+  cfddem::Client dem(ctx, "dem", endpoint("dem")), fluid(ctx, "fluid", endpoint("fluid"));
+  cfddem::ChildProcess dem_proc("dem", self, {"--peer", "dem", "--segment", name, "--endpoint", endpoint("dem")},
+                                dir / (name + "-dem.log"));
+  cfddem::ChildProcess fluid_proc("fluid", self, {"--peer", "fluid", "--segment", name, "--endpoint", endpoint("fluid")},
+                                  dir / (name + "-fluid.log"));
+  const auto alive = [&] { dem_proc.check_alive(); fluid_proc.check_alive(); };
+  const auto timeout = std::chrono::seconds(30);
+
+  std::vector<double> exchange, sync;
+  for (int i = 0; i < repeats + repeats / 10; ++i) {
+    auto t0 = Clock::now();
+    dem.call({protocol::command::kAdvance, -1, 1}, timeout, alive);
+    fluid.call({protocol::command::kAdvance, -1, 1}, timeout, alive);
+    auto t1 = Clock::now();
+    dem.call({protocol::command::kReadState}, timeout, alive);
+    fluid.call({protocol::command::kReadState}, timeout, alive);
+    auto t2 = Clock::now();
+    if (i < repeats / 10) continue;  // warm-up
+    exchange.push_back(std::chrono::duration<double>(t1 - t0).count());
+    sync.push_back(std::chrono::duration<double>(t2 - t1).count());
+  }
+  dem.call({protocol::command::kShutdown}, timeout, alive);
+  fluid.call({protocol::command::kShutdown}, timeout, alive);
+  dem_proc.stop(5);
+  fluid_proc.stop(5);
+
+  // The same bytes by memcpy: state one way (radius, type, alive, position, velocity),
+  // forces the other (force, drag coefficient, fluid velocity).
+  const std::size_t bytes = particles * (8 * (1 + 3 + 3) + 4 + 1) + particles * 8 * (3 + 1 + 3);
+  std::vector<char> from(bytes, 1), to(bytes, 0);
+  std::vector<double> copies;
+  for (int i = 0; i < repeats; ++i) {
+    auto t0 = Clock::now();
+    std::memcpy(to.data(), from.data(), bytes);
+    copies.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    from[i % bytes] = static_cast<char>(i);
+  }
+  const double e = median(exchange), s = median(sync), m = median(copies);
+  fmt::print("{:>9} {:>9.2f} MB {:>12.1f} us {:>14.1f} us {:>12.1f} us {:>8.1f}\n", particles, bytes / 1e6, e * 1e6,
+             s * 1e6, m * 1e6, e / m);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"cost of one coupling exchange"};
+  std::vector<std::size_t> counts{10000, 50000};
+  int repeats = 2000;
+  std::string peer, segment, endpoint;
+  app.add_option("--particles", counts, "particle counts")->delimiter(',');
+  app.add_option("--repeats", repeats, "exchanges per count");
+  app.add_option("--peer", peer, "internal: run as the dem or fluid peer");
+  app.add_option("--segment", segment, "internal");
+  app.add_option("--endpoint", endpoint, "internal");
+  CLI11_PARSE(app, argc, argv);
+  if (!peer.empty()) return serve_peer(peer, segment, endpoint);
+
+  const fs::path self = fs::canonical("/proc/self/exe");
+  fmt::print("median of {} exchanges (two request/reply round trips with the particle copies in\n"
+             "the peers), of the round trips alone, and of a memcpy of the same bytes\n\n", repeats);
+  fmt::print("{:>9} {:>12} {:>15} {:>17} {:>15} {:>8}\n", "particles", "bytes", "exchange", "round trips only",
+             "memcpy", "ratio");
+  for (auto n : counts) measure(n, repeats, self);
+  return 0;
+}
