@@ -1,3 +1,3 @@
 # Benchmarks: programs that print measured numbers (never run as tests).
 add_executable(bench_exchange exchange.cpp)
-target_link_libraries(bench_exchange PRIVATE cfddem_driver CLI11::CLI11)
+target_link_libraries(bench_exchange PRIVATE cfddem_driver)

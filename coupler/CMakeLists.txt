@@ -5,4 +5,4 @@ target_link_libraries(cfddem_driver PUBLIC cfddem_coupling ${HDF5_CXX_LIBRARIES}
 target_include_directories(cfddem_driver PUBLIC ${HDF5_INCLUDE_DIRS})
 
 add_executable(cfddem main.cpp)
-target_link_libraries(cfddem PRIVATE cfddem_driver CLI11::CLI11)
+target_link_libraries(cfddem PRIVATE cfddem_driver)

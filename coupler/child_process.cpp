@@ -1,11 +1,14 @@
 #include "child_process.hpp"
 
 #include <chrono>
+#include <cstdio>
+#include <filesystem>
 #include <csignal>
 #include <cstring>
 #include <deque>
 #include <fstream>
 #include <thread>
+#include <vector>
 
 #include <fcntl.h>
 #include <sys/prctl.h>
@@ -34,7 +37,9 @@ ChildProcess::ChildProcess(std::string name, const std::filesystem::path& execut
     if (::getppid() != parent) ::_exit(127);
     ::dup2(fd, STDOUT_FILENO);
     ::dup2(fd, STDERR_FILENO);
-    ::close(fd);
+    // Nothing else of the coupler's is inherited: not its sockets, and not the results
+    // file, whose HDF5 lock would outlive the coupler in MPI's helper processes.
+    ::close_range(3, ~0U, 0);
     ::setpgid(0, 0);  // a terminal's Ctrl-C reaches the coupler only; it stops the children
     ::execv(argv[0], argv.data());
     std::fprintf(stderr, "cannot execute %s\n", argv[0]);
@@ -78,6 +83,40 @@ std::string ChildProcess::stop(double seconds) {
   ::waitpid(pid_, &status, 0);
   pid_ = -1;
   return "was killed after not exiting in time";
+}
+
+void adopt_orphans() { ::prctl(PR_SET_CHILD_SUBREAPER, 1); }
+
+namespace {
+std::vector<pid_t> own_children() {
+  std::vector<pid_t> children;
+  const pid_t self = ::getpid();
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(entry.path() / "stat");
+    std::string line;
+    std::getline(stat, line);
+    const auto close = line.rfind(')');  // the command name may hold spaces
+    if (close == std::string::npos) continue;
+    char state = 0;
+    int ppid = 0;
+    if (std::sscanf(line.c_str() + close + 1, " %c %d", &state, &ppid) == 2 && ppid == self)
+      children.push_back(std::stoi(name));
+  }
+  return children;
+}
+}  // namespace
+
+void end_orphans(double seconds) {
+  for (pid_t p : own_children()) ::kill(p, SIGTERM);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (!own_children().empty() && std::chrono::steady_clock::now() < deadline) {
+    while (::waitpid(-1, nullptr, WNOHANG) > 0) {}
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  for (pid_t p : own_children()) ::kill(p, SIGKILL);
+  while (::waitpid(-1, nullptr, 0) > 0) {}
 }
 
 std::string ChildProcess::log_tail(std::size_t lines) const {

@@ -39,4 +39,9 @@ class ChildProcess {
   pid_t pid_ = -1;
 };
 
+// The coupler adopts its children's orphans (MPI's orted outlives a killed dem_proc);
+// ending them is then its job: adopt_orphans() at start, end_orphans() at the end.
+void adopt_orphans();
+void end_orphans(double seconds);
+
 }  // namespace cfddem

@@ -267,6 +267,7 @@ int run_case(const fs::path& case_path, const RunOptions& options) {
 
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
+  adopt_orphans();
   json summary = {{"case", c->name}, {"stability", findings_json(findings)}};
   const auto started = std::chrono::steady_clock::now();
   int status = 0;
@@ -280,6 +281,7 @@ int run_case(const fs::path& case_path, const RunOptions& options) {
     summary["error"] = e.what();
     status = 1;
   }
+  end_orphans(2.0);
   summary["wall_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   write_json_atomically(folder->summary(), summary);
   log->info("{}: {} in {:.1f} s; results in {}", c->name, summary["status"].get<std::string>(),

@@ -10,4 +10,4 @@ add_library(cfddem_coupling STATIC
 )
 target_include_directories(cfddem_coupling PUBLIC include)
 target_link_libraries(cfddem_coupling PUBLIC
-  Boost::boost PkgConfig::ZMQ yaml-cpp nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog rt pthread)
+  CLI11::CLI11 Boost::boost PkgConfig::ZMQ yaml-cpp nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog rt pthread)

@@ -3,32 +3,29 @@
 #include <cstdio>
 #include <exception>
 
-#include <CLI/CLI.hpp>
 #include <mpi.h>
 #include <zmq.hpp>
 
 #include "cfddem/case.hpp"
 #include "cfddem/channel.hpp"
+#include "cfddem/child_options.hpp"
 #include "cfddem/segment.hpp"
 #include "dem_session.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"cfddem DEM process (LIGGGHTS)"};
-  std::string case_path, endpoint, segment_name, workdir;
-  app.add_option("--case", case_path, "resolved case file")->required();
-  app.add_option("--endpoint", endpoint, "ZeroMQ endpoint of the coupler")->required();
-  app.add_option("--segment", segment_name, "shared-memory segment name")->required();
-  app.add_option("--workdir", workdir, "folder for LIGGGHTS input, log and walls")->required();
+  cfddem::ChildOptions options;
+  cfddem::add_child_options(app, options);
   CLI11_PARSE(app, argc, argv);
 
   MPI_Init(&argc, &argv);
   int status = 0;
   try {
-    const cfddem::Case c = cfddem::load_case(case_path);
-    cfddem::Segment segment = cfddem::Segment::attach(segment_name);
+    const cfddem::Case c = cfddem::load_case(options.case_path);
+    cfddem::Segment segment = cfddem::Segment::attach(options.segment);
     zmq::context_t ctx;
-    cfddem::Server server(ctx, endpoint);
-    cfddem::dem::DemSession session(c, segment, workdir);
+    cfddem::Server server(ctx, options.endpoint);
+    cfddem::dem::DemSession session(c, segment, options.workdir);
     server.serve([&](const cfddem::protocol::Request& r) { return session.handle(r); });
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dem_proc: %s\n", e.what());

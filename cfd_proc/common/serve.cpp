@@ -2,11 +2,11 @@
 
 #include <cstdio>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <zmq.hpp>
 
 #include "cfddem/channel.hpp"
+#include "cfddem/child_options.hpp"
 
 namespace cfddem::cfd {
 
@@ -33,18 +33,15 @@ protocol::Reply handle(FluidSolver& solver, const Case& c, const protocol::Reque
 
 int serve(int argc, char** argv, const std::string& solver_name, const SolverFactory& make_solver) {
   CLI::App app{fmt::format("cfddem fluid process ({})", solver_name)};
-  std::string case_path, endpoint, segment_name, workdir;
-  app.add_option("--case", case_path, "resolved case file")->required();
-  app.add_option("--endpoint", endpoint, "ZeroMQ endpoint of the coupler")->required();
-  app.add_option("--segment", segment_name, "shared-memory segment name")->required();
-  app.add_option("--workdir", workdir, "folder for the solver's own files")->required();
+  ChildOptions options;
+  add_child_options(app, options);
   CLI11_PARSE(app, argc, argv);
   try {
-    const Case c = load_case(case_path);
-    Segment segment = Segment::attach(segment_name);
-    auto solver = make_solver(c, segment, workdir);
+    const Case c = load_case(options.case_path);
+    Segment segment = Segment::attach(options.segment);
+    auto solver = make_solver(c, segment, options.workdir);
     zmq::context_t ctx;
-    Server server(ctx, endpoint);
+    Server server(ctx, options.endpoint);
     server.serve([&](const protocol::Request& r) { return handle(*solver, c, r); });
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cfd_%s: %s\n", solver_name.c_str(), e.what());

@@ -52,7 +52,7 @@ std::vector<double> NativeSolver::porosity_from_particles() const {
 }
 
 Vec3 NativeSolver::cell_velocity(int c) const {
-  const Index3 ijk{c % n_[0], (c / n_[0]) % n_[1], c / (n_[0] * n_[1])};
+  const Index3 ijk = cell_index(c);
   Vec3 u;
   for (int d = 0; d < 3; ++d) {
     Index3 hi = ijk;
@@ -79,9 +79,8 @@ NativeSolver::ParticleView NativeSolver::view(std::size_t i) const {
   ParticleView v{{0, 0, 0}, {0, 0, 0}, 0};
   double weight = 0;
   for (auto* s = map_.begin(i); s != map_.end(i); ++s) {
-    const Index3 ijk{s->cell % n_[0], (s->cell / n_[0]) % n_[1], s->cell / (n_[0] * n_[1])};
     const Vec3 u = cell_velocity(s->cell);
-    const Vec3 g = cell_pressure_gradient(ijk);
+    const Vec3 g = cell_pressure_gradient(cell_index(s->cell));
     for (int a = 0; a < 3; ++a) {
       v.fluid_velocity[a] += s->fraction * u[a];
       v.pressure_gradient[a] += s->fraction * g[a];
@@ -98,6 +97,14 @@ NativeSolver::ParticleView NativeSolver::view(std::size_t i) const {
   return v;
 }
 
+double NativeSolver::drag_coefficient(std::uint64_t slot, const ParticleView& pv) const {
+  const auto& s = segment_.slots();
+  const double* vp = &s.velocity[3 * slot];
+  const double slip = std::hypot(pv.fluid_velocity[0] - vp[0], pv.fluid_velocity[1] - vp[1],
+                                 pv.fluid_velocity[2] - vp[2]);
+  return drag_->coefficient({2 * s.radius[slot], pv.porosity, slip, spec_.density, spec_.viscosity});
+}
+
 // Drag coefficients of the particles, spread over their cells as beta and beta * U_p.
 void NativeSolver::gather_drag() {
   const auto& s = segment_.slots();
@@ -107,9 +114,7 @@ void NativeSolver::gather_drag() {
     const auto k = map_.particles()[i];
     const ParticleView pv = view(i);
     const double* vp = &s.velocity[3 * k];
-    const double slip = std::hypot(pv.fluid_velocity[0] - vp[0], pv.fluid_velocity[1] - vp[1],
-                                   pv.fluid_velocity[2] - vp[2]);
-    const double K = drag_->coefficient({2 * s.radius[k], pv.porosity, slip, spec_.density, spec_.viscosity});
+    const double K = drag_coefficient(k, pv);
     for (auto* sh = map_.begin(i); sh != map_.end(i); ++sh) {
       const double share = K * sh->fraction / cell_volume_;
       beta_[sh->cell] += share;
@@ -318,9 +323,7 @@ void NativeSolver::write_forces() {
     const auto k = map_.particles()[i];
     const ParticleView pv = view(i);
     const double* vp = &s.velocity[3 * k];
-    const double slip = std::hypot(pv.fluid_velocity[0] - vp[0], pv.fluid_velocity[1] - vp[1],
-                                   pv.fluid_velocity[2] - vp[2]);
-    const double K = drag_->coefficient({2 * s.radius[k], pv.porosity, slip, spec_.density, spec_.viscosity});
+    const double K = drag_coefficient(k, pv);
     const double volume = 4.0 / 3.0 * M_PI * std::pow(s.radius[k], 3);
     for (int a = 0; a < 3; ++a) {
       const double pressure_force = -volume * (pv.pressure_gradient[a] + spec_.density * g[a]);

@@ -38,6 +38,7 @@ class NativeSolver final : public FluidSolver {
   };
 
   int cell(const Index3& c) const { return grid_.index(c[0], c[1], c[2]); }
+  Index3 cell_index(int c) const { return {c % n_[0], (c / n_[0]) % n_[1], c / (n_[0] * n_[1])}; }
   int face(int d, const Index3& c) const;
   const Boundary& boundary(int axis, bool max_side) const { return bc_[2 * axis + (max_side ? 1 : 0)]; }
 
@@ -52,6 +53,7 @@ class NativeSolver final : public FluidSolver {
   Vec3 cell_velocity(int c) const;
   Vec3 cell_pressure_gradient(const Index3& c) const;
   ParticleView view(std::size_t i) const;
+  double drag_coefficient(std::uint64_t slot, const ParticleView& pv) const;
   void write_forces();
   void check_finite() const;
 

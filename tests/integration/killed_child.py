@@ -16,6 +16,25 @@ def pids_with(text):
     return [int(p) for p in out]
 
 
+def descendants(pid):
+    """Every process below `pid` (children, grandchildren such as MPI's orted)."""
+    table = [line.split() for line in subprocess.run(["ps", "-eo", "pid=,ppid="], capture_output=True,
+                                                     text=True).stdout.splitlines()]
+    found, frontier = set(), {pid}
+    while frontier:
+        frontier = {int(c) for c, p in table if int(p) in frontier} - found
+        found |= frontier
+    return found
+
+
+def alive(pid):
+    try:
+        os.kill(pid, 0)
+        return command_name(pid) is not None
+    except OSError:
+        return False
+
+
 def command_name(pid):
     try:
         with open(f"/proc/{pid}/comm") as f:
@@ -39,6 +58,7 @@ def kill_during_run(victim, executable):
     if not victim_pid:
         coupler.kill()
         return
+    family = descendants(coupler.pid)
     os.kill(victim_pid[0], signal.SIGKILL)
     killed_at = time.time()
     _, err = coupler.communicate(timeout=60)
@@ -49,7 +69,9 @@ def kill_during_run(victim, executable):
                 f"{victim} was killed by signal 9" in err, f"(said: {err.strip()[-400:]})")
     checks.true(f"{victim}: summary says failed", harness.summary(out)["status"] == "failed")
     time.sleep(0.5)
-    checks.true(f"{victim}: no process of the run left", not pids_with(out), f"({pids_with(out)})")
+    left = [p for p in family if alive(p)]
+    checks.true(f"{victim}: no process of the run left ({len(family)} were running)", not left,
+                f"({[command_name(p) for p in left]})")
     checks.true(f"{victim}: no shared-memory segment left", not glob.glob(f"/dev/shm/cfddem-*-{coupler.pid}"))
 
 
