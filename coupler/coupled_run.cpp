@@ -102,7 +102,13 @@ void CoupledRun::alive() {
 protocol::Reply CoupledRun::call(Peer& peer, protocol::Request request) {
   const auto timeout = std::chrono::milliseconds(static_cast<long>(case_.supervision.reply_timeout * 1000));
   const auto start = std::chrono::steady_clock::now();
-  peer.last = peer.client->call(request, timeout, [this] { alive(); });
+  try {
+    peer.last = peer.client->call(request, timeout, [this] { alive(); });
+  } catch (const PeerTimeout& e) {
+    throw ChildFailure(fmt::format("{} (it still runs but gave no answer for {:.0f} s, supervision.reply_timeout); "
+                                   "last lines of its log:\n{}", e.what(), case_.supervision.reply_timeout,
+                                   peer.process->log_tail()));
+  }
   peer.busy_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return peer.last;
 }

@@ -34,7 +34,7 @@ void Client::wait_for(short events, const char* what, const std::string& command
   while (zmq::poll(&item, 1, kPollSlice) == 0) {
     alive();
     if (std::chrono::steady_clock::now() > deadline)
-      throw std::runtime_error(fmt::format("{} did not {} '{}' in time", peer_name_, what, command));
+      throw PeerTimeout(fmt::format("{} did not {} '{}' in time", peer_name_, what, command));
   }
 }
 

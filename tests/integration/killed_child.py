@@ -43,10 +43,12 @@ def command_name(pid):
         return None
 
 
-def kill_during_run(victim, executable):
-    out = os.path.join(args.work, f"kill_{victim}")
+def kill_during_run(victim, executable, sig=signal.SIGKILL, expected=None, within=5):
+    """Sends `sig` to the child `executable` during a run; the coupler must say `expected`."""
+    expected = expected or f"{victim} was killed by signal 9"
+    out = os.path.join(args.work, f"kill_{victim}_{sig}")
     cmd = [args.cfddem, "run", os.path.join(args.root, "cases/validation/settling.yaml"), "--out", out,
-           "--set", "stages[0].duration=60"]
+           "--set", "stages[0].duration=60", "--set", "supervision.reply_timeout=2"]
     coupler = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True)
     victim_pid = []
     deadline = time.time() + 30
@@ -59,14 +61,15 @@ def kill_during_run(victim, executable):
         coupler.kill()
         return
     family = descendants(coupler.pid)
-    os.kill(victim_pid[0], signal.SIGKILL)
+    os.kill(victim_pid[0], sig)
     killed_at = time.time()
     _, err = coupler.communicate(timeout=60)
     took = time.time() - killed_at
     checks.true(f"{victim}: coupler exits with 1", coupler.returncode == 1, f"(got {coupler.returncode})")
-    checks.true(f"{victim}: ends within 5 s", took < 5, f"({took:.1f} s)")
-    checks.true(f"{victim}: message names the process and the signal",
-                f"{victim} was killed by signal 9" in err, f"(said: {err.strip()[-400:]})")
+    checks.true(f"{victim}: ends within {within} s", took < within, f"({took:.1f} s)")
+    checks.true(f"{victim}: message names the process and what happened", expected in err,
+                f"(said: {err.strip()[-600:]})")
+    checks.true(f"{victim}: message shows the tail of its log", "  | " in err)
     checks.true(f"{victim}: summary says failed", harness.summary(out)["status"] == "failed")
     time.sleep(0.5)
     left = [p for p in family if alive(p)]
@@ -77,4 +80,6 @@ def kill_during_run(victim, executable):
 
 kill_during_run("dem_proc", "dem_proc")
 kill_during_run("cfd_native", "cfd_native")
+# A child that hangs (stopped, not dead) is caught by the reply timeout, 2 s here.
+kill_during_run("dem_proc", "dem_proc", signal.SIGSTOP, "dem_proc did not answer 'advance' in time", within=5)
 checks.finish()

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <functional>
+#include <stdexcept>
 #include <string>
 
 #include <zmq.hpp>
@@ -12,13 +13,18 @@
 
 namespace cfddem {
 
+// The peer did not take or answer a request in time.
+struct PeerTimeout : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 // Coupler side: binds the endpoint, sends one request at a time.
 class Client {
  public:
   Client(zmq::context_t& ctx, std::string peer_name, const std::string& endpoint);
   // Sends a request and waits for the reply. Between poll slices it calls `alive`,
-  // which throws if the peer process has died; throws on timeout or on a reply with
-  // ok == false (with the peer's own message).
+  // which throws if the peer process has died; throws PeerTimeout on timeout and
+  // std::runtime_error on a reply with ok == false (with the peer's own message).
   protocol::Reply call(const protocol::Request& request, std::chrono::milliseconds timeout,
                        const std::function<void()>& alive);
   const std::string& peer_name() const { return peer_name_; }
