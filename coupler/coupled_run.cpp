@@ -288,6 +288,7 @@ int run_case(const fs::path& case_path, const RunOptions& options) {
     status = 1;
   }
   end_orphans(2.0);
+  folder->remove_endpoints();
   summary["wall_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   write_json_atomically(folder->summary(), summary);
   log->info("{}: {} in {:.1f} s; results in {}", c->name, summary["status"].get<std::string>(),

@@ -16,10 +16,16 @@ constexpr std::size_t kUnixSocketPathLimit = 100;
 RunFolder::RunFolder(fs::path r) : root(fs::absolute(std::move(r))) {
   // Results of an earlier run in the same folder are replaced, never mixed with new ones.
   for (const auto& stale : {results(), summary(), resolved_case()}) fs::remove(stale);
-  for (const auto& dir : {logs(), workdir("dem"), workdir("cfd")}) {
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+  fs::remove_all(logs());
+  fs::create_directories(logs());
+  for (const char* process : kChildWorkdirs) {
+    fs::remove_all(workdir(process));
+    fs::create_directories(workdir(process));
   }
+}
+
+void RunFolder::remove_endpoints() const {
+  for (const char* process : kChildWorkdirs) fs::remove(endpoint(process).substr(std::string("ipc://").size()));
 }
 
 std::string RunFolder::endpoint(const std::string& process) const {

@@ -6,6 +6,8 @@
 
 namespace cfddem {
 
+inline constexpr const char* kChildWorkdirs[] = {"dem", "cfd"};
+
 struct RunFolder {
   explicit RunFolder(std::filesystem::path root);
   std::filesystem::path root;
@@ -17,6 +19,8 @@ struct RunFolder {
   // Endpoint of a child's channel: a socket in the run folder, or under /tmp when the
   // folder's path is too long for a Unix socket.
   std::string endpoint(const std::string& process) const;
+  // Removes the socket files of the children's endpoints (ZeroMQ leaves them).
+  void remove_endpoints() const;
   // Shared-memory name unique to this folder and this coupler process.
   std::string segment_name() const;
 };

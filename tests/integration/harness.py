@@ -1,7 +1,6 @@
 """Shared helpers of the integration tests: run cfddem, read its results, compare
 with the reference summaries in tests/reference/."""
 import argparse
-import glob
 import json
 import os
 import subprocess
@@ -46,14 +45,6 @@ def profiles(folder, stage):
     with h5py.File(os.path.join(folder, "results.h5"), "r") as f:
         g = f[f"stages/{stage}/profiles"]
         return {k: g[k][:] for k in g}
-
-
-def leftovers():
-    """Shared-memory segments and processes of cfddem that still exist."""
-    segments = glob.glob("/dev/shm/cfddem-*")
-    ps = subprocess.run(["ps", "-eo", "comm"], capture_output=True, text=True).stdout.split()
-    procs = [p for p in ps if p in ("dem_proc", "cfd_native")]
-    return segments, procs
 
 
 class Checks:

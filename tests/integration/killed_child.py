@@ -76,6 +76,7 @@ def kill_during_run(victim, executable, sig=signal.SIGKILL, expected=None, withi
     checks.true(f"{victim}: no process of the run left ({len(family)} were running)", not left,
                 f"({[command_name(p) for p in left]})")
     checks.true(f"{victim}: no shared-memory segment left", not glob.glob(f"/dev/shm/cfddem-*-{coupler.pid}"))
+    checks.true(f"{victim}: no socket left in the run folder", not glob.glob(os.path.join(out, "*.ipc")))
 
 
 kill_during_run("dem_proc", "dem_proc")

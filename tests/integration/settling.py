@@ -1,5 +1,9 @@
 """Settling: one 2 mm grain reaches the terminal velocity of the drag law at n = 1."""
+import glob
+import os
+
 import numpy as np
+
 import harness
 
 args = harness.arguments({"--treatment": {"choices": ["implicit", "explicit"], "required": True}})
@@ -14,6 +18,8 @@ d, rho_p, rho, mu, g = 0.002, 2720.0, 1000.0, 1.0e-3, 9.81
 weight = (rho_p - rho) * g * np.pi * d ** 3 / 6
 u_t = harness.bisect(lambda u: harness.di_felice_total_force(d, 1.0, u, rho, mu) - weight, 1e-6, 10.0)
 
+checks.true("completed, with no socket left in the run folder", not glob.glob(os.path.join(out, "*.ipc"))
+            and harness.summary(out)["status"] == "completed")
 s = harness.series(out, "settle")
 t, v = s["time"], -s["particles.mean_velocity.z"]
 late = t > 0.25
