@@ -1,16 +1,21 @@
 #include "native_solver.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include <fmt/format.h>
-
 namespace cfddem::cfd {
 
 NativeSolver::NativeSolver(const Case& c, Segment& segment)
-    : case_(c), spec_(*c.fluid), segment_(segment), drag_(make_drag_law(c.fluid->drag)),
-      n_(c.fluid->cells), bc_(c.fluid->boundaries), implicit_forces_(c.fluid->force_treatment == "implicit") {
+    : case_(c),
+      spec_(*c.fluid),
+      segment_(segment),
+      drag_(make_drag_law(c.fluid->drag)),
+      n_(c.fluid->cells),
+      bc_(c.fluid->boundaries),
+      implicit_forces_(c.fluid->force_treatment == "implicit") {
   const Vec3 size = spec_.domain.size();
   for (int a = 0; a < 3; ++a) h_[a] = size[a] / n_[a];
   grid_ = {spec_.domain.min, h_, n_};
@@ -100,8 +105,8 @@ NativeSolver::ParticleView NativeSolver::view(std::size_t i) const {
 double NativeSolver::drag_coefficient(std::uint64_t slot, const ParticleView& pv) const {
   const auto& s = segment_.slots();
   const double* vp = &s.velocity[3 * slot];
-  const double slip = std::hypot(pv.fluid_velocity[0] - vp[0], pv.fluid_velocity[1] - vp[1],
-                                 pv.fluid_velocity[2] - vp[2]);
+  const double slip =
+      std::hypot(pv.fluid_velocity[0] - vp[0], pv.fluid_velocity[1] - vp[1], pv.fluid_velocity[2] - vp[2]);
   return drag_->coefficient({2 * s.radius[slot], pv.porosity, slip, spec_.density, spec_.viscosity});
 }
 
@@ -183,50 +188,42 @@ double NativeSolver::velocity_at_face(int d, const Index3& f, int e) const {
 // Momentum predictor: a_f U_f = H_f - n_f dP/dx_d, stored as diag_ and source_.
 void NativeSolver::predict(double dt, const std::vector<double>& eps) {
   const double rho = spec_.density, mu = spec_.viscosity;
-  for (int d = 0; d < 3; ++d) {
-    Index3 s = n_;
-    s[d] += 1;
-    Index3 f;
-    for (f[2] = 0; f[2] < s[2]; ++f[2])
-      for (f[1] = 0; f[1] < s[1]; ++f[1])
-        for (f[0] = 0; f[0] < s[0]; ++f[0]) {
-          const int idx = face(d, f);
-          const bool on_min = f[d] == 0, on_max = f[d] == n_[d];
-          Index3 left = f, right = f;
-          left[d] -= 1;
-          if (on_min || on_max) {
-            const Index3 inner = on_min ? right : left;
-            const Boundary& b = boundary(d, on_max);
-            const int c = cell(inner);
-            if (b.kind == BoundaryKind::Pressure) {
-              diag_[d][idx] = eps[c] * rho / dt + beta_[c];
-              source_[d][idx] = eps[c] * rho * velocity_[d][idx] / dt + beta_velocity_[d][c];
-            } else {
-              const double inflow = b.kind == BoundaryKind::Velocity ? b.value / eps[c] : 0.0;
-              velocity_[d][idx] = on_min ? inflow : -inflow;
-            }
-            continue;
-          }
-          const int cl = cell(left), cr = cell(right);
-          const double eps_f = 0.5 * (eps[cl] + eps[cr]);
-          const double u = velocity_[d][idx];
-          double convection = 0, laplacian = 0;
-          for (int e = 0; e < 3; ++e) {
-            const double lo = neighbour_velocity(d, f, e, -1), hi = neighbour_velocity(d, f, e, +1);
-            const double carrier = e == d ? u : velocity_at_face(d, f, e);
-            convection += carrier * (carrier > 0 ? u - lo : hi - u) / h_[e];
-            laplacian += (hi - 2 * u + lo) / (h_[e] * h_[e]);
-          }
-          diag_[d][idx] = eps_f * rho / dt + 0.5 * (beta_[cl] + beta_[cr]);
-          source_[d][idx] = eps_f * (rho * (u / dt - convection) + mu * laplacian) +
-                            0.5 * (beta_velocity_[d][cl] + beta_velocity_[d][cr]);
+  for (int d = 0; d < 3; ++d)
+    for_each_face(d, [&](const Index3& f, int idx) {
+      const bool on_min = f[d] == 0, on_max = f[d] == n_[d];
+      Index3 left = f, right = f;
+      left[d] -= 1;
+      if (on_min || on_max) {
+        const Index3 inner = on_min ? right : left;
+        const Boundary& b = boundary(d, on_max);
+        const int c = cell(inner);
+        if (b.kind == BoundaryKind::Pressure) {
+          diag_[d][idx] = eps[c] * rho / dt + beta_[c];
+          source_[d][idx] = eps[c] * rho * velocity_[d][idx] / dt + beta_velocity_[d][c];
+        } else {
+          const double inflow = b.kind == BoundaryKind::Velocity ? b.value / eps[c] : 0.0;
+          velocity_[d][idx] = on_min ? inflow : -inflow;
         }
-  }
+        return;
+      }
+      const int cl = cell(left), cr = cell(right);
+      const double eps_f = 0.5 * (eps[cl] + eps[cr]);
+      const double u = velocity_[d][idx];
+      double convection = 0, laplacian = 0;
+      for (int e = 0; e < 3; ++e) {
+        const double lo = neighbour_velocity(d, f, e, -1), hi = neighbour_velocity(d, f, e, +1);
+        const double carrier = e == d ? u : velocity_at_face(d, f, e);
+        convection += carrier * (carrier > 0 ? u - lo : hi - u) / h_[e];
+        laplacian += (hi - 2 * u + lo) / (h_[e] * h_[e]);
+      }
+      diag_[d][idx] = eps_f * rho / dt + 0.5 * (beta_[cl] + beta_[cr]);
+      source_[d][idx] = eps_f * (rho * (u / dt - convection) + mu * laplacian) +
+                        0.5 * (beta_velocity_[d][cl] + beta_velocity_[d][cr]);
+    });
 }
 
 // Continuity with the predictor substituted: sum_f G_f (P_c - P_nb) = -div(n H / a) - dn/dt.
-void NativeSolver::solve_pressure(double dt, const std::vector<double>& eps_old,
-                                  const std::vector<double>& eps_new) {
+void NativeSolver::solve_pressure(double dt, const std::vector<double>& eps_old, const std::vector<double>& eps_new) {
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(static_cast<std::size_t>(cells_) * 7);
   Eigen::VectorXd rhs(cells_);
@@ -275,33 +272,26 @@ void NativeSolver::solve_pressure(double dt, const std::vector<double>& eps_old,
 }
 
 void NativeSolver::correct() {
-  for (int d = 0; d < 3; ++d) {
-    Index3 s = n_;
-    s[d] += 1;
-    Index3 f;
-    for (f[2] = 0; f[2] < s[2]; ++f[2])
-      for (f[1] = 0; f[1] < s[1]; ++f[1])
-        for (f[0] = 0; f[0] < s[0]; ++f[0]) {
-          const bool on_min = f[d] == 0, on_max = f[d] == n_[d];
-          Index3 left = f, right = f;
-          left[d] -= 1;
-          const int idx = face(d, f);
-          double gradient;
-          double eps_f;
-          if (on_min || on_max) {
-            const Boundary& b = boundary(d, on_max);
-            if (b.kind != BoundaryKind::Pressure) continue;
-            const int c = cell(on_min ? right : left);
-            eps_f = porosity_[c];
-            gradient = (on_min ? pressure_[c] - b.value : b.value - pressure_[c]) / (0.5 * h_[d]);
-          } else {
-            const int cl = cell(left), cr = cell(right);
-            eps_f = 0.5 * (porosity_[cl] + porosity_[cr]);
-            gradient = (pressure_[cr] - pressure_[cl]) / h_[d];
-          }
-          velocity_[d][idx] = (source_[d][idx] - eps_f * gradient) / diag_[d][idx];
-        }
-  }
+  for (int d = 0; d < 3; ++d)
+    for_each_face(d, [&](const Index3& f, int idx) {
+      const bool on_min = f[d] == 0, on_max = f[d] == n_[d];
+      Index3 left = f, right = f;
+      left[d] -= 1;
+      double gradient;
+      double eps_f;
+      if (on_min || on_max) {
+        const Boundary& b = boundary(d, on_max);
+        if (b.kind != BoundaryKind::Pressure) return;
+        const int c = cell(on_min ? right : left);
+        eps_f = porosity_[c];
+        gradient = (on_min ? pressure_[c] - b.value : b.value - pressure_[c]) / (0.5 * h_[d]);
+      } else {
+        const int cl = cell(left), cr = cell(right);
+        eps_f = 0.5 * (porosity_[cl] + porosity_[cr]);
+        gradient = (pressure_[cr] - pressure_[cl]) / h_[d];
+      }
+      velocity_[d][idx] = (source_[d][idx] - eps_f * gradient) / diag_[d][idx];
+    });
 }
 
 void NativeSolver::check_finite() const {
@@ -309,9 +299,10 @@ void NativeSolver::check_finite() const {
     return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
   };
   if (!finite(pressure_) || !finite(velocity_[0]) || !finite(velocity_[1]) || !finite(velocity_[2]))
-    throw std::runtime_error(fmt::format(
-        "the fluid solution is no longer finite at t = {:.6g} s: check the Courant number and the "
-        "coupling interval with `cfddem check`", time_));
+    throw std::runtime_error(
+        fmt::format("the fluid solution is no longer finite at t = {:.6g} s: check the Courant number and the "
+                    "coupling interval with `cfddem check`",
+                    time_));
 }
 
 // Fluid force on every particle: drag K (u_f - v) and the pressure-gradient force
@@ -327,8 +318,7 @@ void NativeSolver::write_forces() {
     const double volume = 4.0 / 3.0 * M_PI * std::pow(s.radius[k], 3);
     for (int a = 0; a < 3; ++a) {
       const double pressure_force = -volume * (pv.pressure_gradient[a] + spec_.density * g[a]);
-      s.force_explicit[3 * k + a] =
-          pressure_force + (implicit_forces_ ? 0.0 : K * (pv.fluid_velocity[a] - vp[a]));
+      s.force_explicit[3 * k + a] = pressure_force + (implicit_forces_ ? 0.0 : K * (pv.fluid_velocity[a] - vp[a]));
       s.fluid_velocity[3 * k + a] = pv.fluid_velocity[a];
     }
     s.drag_coefficient[k] = implicit_forces_ ? K : 0.0;

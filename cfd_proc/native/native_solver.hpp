@@ -40,6 +40,16 @@ class NativeSolver final : public FluidSolver {
   int cell(const Index3& c) const { return grid_.index(c[0], c[1], c[2]); }
   Index3 cell_index(int c) const { return {c % n_[0], (c / n_[0]) % n_[1], c / (n_[0] * n_[1])}; }
   int face(int d, const Index3& c) const;
+  // Calls visit(face index triple, face number) for every face normal to axis d.
+  template <class Visit>
+  void for_each_face(int d, Visit&& visit) const {
+    Index3 s = n_;
+    s[d] += 1;
+    Index3 f;
+    for (f[2] = 0; f[2] < s[2]; ++f[2])
+      for (f[1] = 0; f[1] < s[1]; ++f[1])
+        for (f[0] = 0; f[0] < s[0]; ++f[0]) visit(f, face(d, f));
+  }
   const Boundary& boundary(int axis, bool max_side) const { return bc_[2 * axis + (max_side ? 1 : 0)]; }
 
   std::vector<double> porosity_from_particles() const;
