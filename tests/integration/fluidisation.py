@@ -4,11 +4,7 @@ import numpy as np
 import harness
 
 args = harness.arguments()
-rc, err, out = harness.run(args, "cases/validation/fluidisation.yaml", args.work)
-checks = harness.Checks()
-checks.true("run completed", rc == 0, err[-2000:] if rc else "")
-if rc:
-    checks.finish()
+checks, out = harness.run_scene(args, "cases/validation/fluidisation.yaml")
 
 rho, rho_p, g, area = 1000.0, 2720.0, 9.81, 0.02 * 0.02
 

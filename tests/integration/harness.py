@@ -29,6 +29,17 @@ def run(args, case, out, *overrides, timeout=280):
     return p.returncode, p.stderr, out
 
 
+def run_scene(args, case, *overrides):
+    """Runs a scene that must complete; returns (checks, run folder). A failed run is
+    reported with the end of cfddem's message and ends the test."""
+    rc, err, out = run(args, case, args.work, *overrides)
+    checks = Checks()
+    checks.true("run completed", rc == 0, err[-2000:] if rc else "")
+    if rc:
+        checks.finish()
+    return checks, out
+
+
 def summary(folder):
     with open(os.path.join(folder, "summary.json")) as f:
         return json.load(f)

@@ -5,11 +5,7 @@ import numpy as np
 import harness
 
 args = harness.arguments()
-rc, err, out = harness.run(args, "cases/validation/packed_bed.yaml", args.work)
-checks = harness.Checks()
-checks.true("run completed", rc == 0, err[-2000:] if rc else "")
-if rc:
-    checks.finish()
+checks, out = harness.run_scene(args, "cases/validation/packed_bed.yaml")
 
 rho, mu, d, g = 1000.0, 1.0e-3, 0.002, 9.81
 area = 0.02 * 0.02

@@ -7,12 +7,8 @@ import numpy as np
 import harness
 
 args = harness.arguments({"--treatment": {"choices": ["implicit", "explicit"], "required": True}})
-rc, err, out = harness.run(args, "cases/validation/settling.yaml", args.work,
-                           f"fluid.force_treatment={args.treatment}")
-checks = harness.Checks()
-checks.true("run completed", rc == 0, err[-2000:] if rc else "")
-if rc:
-    checks.finish()
+checks, out = harness.run_scene(args, "cases/validation/settling.yaml",
+                                  f"fluid.force_treatment={args.treatment}")
 
 d, rho_p, rho, mu, g = 0.002, 2720.0, 1000.0, 1.0e-3, 9.81
 weight = (rho_p - rho) * g * np.pi * d ** 3 / 6
