@@ -10,7 +10,9 @@
 #include <mpi.h>
 
 #include <liggghts/atom.h>
+#include <liggghts/abstract_mesh.h>
 #include <liggghts/fix_external.h>
+#include <liggghts/fix_mesh.h>
 #include <liggghts/lammps.h>
 #include <liggghts/library.h>
 #include <liggghts/modify.h>
@@ -74,7 +76,7 @@ void DemSession::set_up(const std::string& restart) {
   auto* fix = static_cast<LAMMPS_NS::FixExternal*>(modify->fix[modify->find_fix(kFluidForceFix)]);
   fix->set_callback(fluid_force_callback, this);
   integrating_ = true;
-  moving_walls_.clear();
+  wall_velocities_ = {};
   needs_setup_ = true;
   advance(0);
   screen_filter_.verbose = false;
@@ -149,15 +151,15 @@ void DemSession::publish_state() {
 
 void DemSession::set_wall_motion(const nlohmann::json& walls) {
   for (const auto& [name, velocity] : walls.items()) {
-    if (std::none_of(kFaces.begin(), kFaces.end(), [&](Face f) { return name == face_name(f); }))
+    const auto face = std::find_if(kFaces.begin(), kFaces.end(), [&](Face f) { return name == face_name(f); });
+    if (face == kFaces.end())
       throw std::runtime_error(fmt::format("no wall named '{}' (walls: x_min x_max y_min y_max z_min z_max)", name));
     const Vec3 vel = velocity.get<Vec3>();
-    if (moving_walls_.erase(name)) command(fmt::format("unfix move_{}", name));
-    if (vel[0] == 0 && vel[1] == 0 && vel[2] == 0) continue;
-    for (const auto& cmd : wall_motion_commands(name, vel)) command(cmd);
-    moving_walls_.insert(name);
+    if (!std::all_of(vel.begin(), vel.end(), [](double v) { return std::isfinite(v); }))
+      throw std::runtime_error(fmt::format("wall {}: velocity is not finite", name));
+    wall_velocities_[static_cast<int>(*face)] = vel;
   }
-  needs_setup_ = true;
+  for (const auto& cmd : wall_velocity_commands(wall_velocities_)) command(cmd);
 }
 
 std::map<std::string, double> DemSession::observables() {
@@ -175,6 +177,12 @@ std::map<std::string, double> DemSession::observables() {
   out["max_particle_speed"] = max_speed;
   out["time"] = segment_.header().dem_time;
   for (Face f : kFaces) {
+    auto* mesh = static_cast<LAMMPS_NS::FixMesh*>(lmp_->modify->fix[lmp_->modify->find_fix(face_name(f))])->mesh();
+    if (mesh->sizeLocal() > 0) {
+      double node[3];
+      mesh->node_slow(0, 0, node);
+      out[fmt::format("wall_position.{}", face_name(f))] = node[face_axis(f)];
+    }
     for (int a = 0; a < 3; ++a) {
       auto* value = static_cast<double*>(lammps_extract_fix(lmp_, const_cast<char*>(face_name(f)), 0, 1, a, 0));
       if (!value) continue;

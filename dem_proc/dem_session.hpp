@@ -2,12 +2,12 @@
 #pragma once
 
 #include <filesystem>
-#include <set>
 #include <string>
 
 #include "cfddem/case.hpp"
 #include "cfddem/protocol.hpp"
 #include "cfddem/segment.hpp"
+#include "liggghts_script.hpp"
 
 namespace LAMMPS_NS { class LAMMPS; }
 
@@ -40,8 +40,8 @@ class DemSession {
   LAMMPS_NS::LAMMPS* lmp_ = nullptr;
   bool fluid_forces_ = false;
   bool integrating_ = true;
-  bool needs_setup_ = true;  // after a fix changed, LIGGGHTS must set up before running
-  std::set<std::string> moving_walls_;
+  bool needs_setup_ = true;
+  WallVelocities wall_velocities_{};  // after a fix changed, LIGGGHTS must set up before running
   struct ScreenFilter {
     bool verbose = true;   // during set-up everything is shown
     std::string pending;   // the part of a line not yet ended

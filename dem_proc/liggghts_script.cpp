@@ -84,6 +84,9 @@ std::vector<std::string> wall_commands(const DemSpec& dem, const std::filesystem
   }
   cmds.push_back(fmt::format("fix walls all wall/gran {} mesh n_meshes {} meshes {}", contact_model(dem),
                              names.size(), fmt::join(names, " ")));
+  for (auto& c : wall_velocity_commands(WallVelocities{})) cmds.push_back(c);
+  for (const auto& name : names)
+    cmds.push_back(fmt::format("fix move_{0} all move/mesh mesh {0} linear/variable v_{0}_vx v_{0}_vy v_{0}_vz", name));
   return cmds;
 }
 
@@ -150,9 +153,13 @@ std::vector<std::string> setup_commands(const DemSpec& dem, const std::filesyste
   return cmds;
 }
 
-std::vector<std::string> wall_motion_commands(const std::string& name, const Vec3& velocity) {
-  return {fmt::format("fix move_{0} all move/mesh mesh {0} linear {1:.9g} {2:.9g} {3:.9g}", name,
-                      velocity[0], velocity[1], velocity[2])};
+std::vector<std::string> wall_velocity_commands(const WallVelocities& velocities) {
+  std::vector<std::string> cmds;
+  for (Face f : kFaces)
+    for (int a = 0; a < 3; ++a)
+      cmds.push_back(fmt::format("variable {}_v{} equal {:.12g}", face_name(f), "xyz"[a],
+                                 velocities[static_cast<int>(f)][a]));
+  return cmds;
 }
 
 }  // namespace cfddem::dem

@@ -1,6 +1,7 @@
 // Translates the case's DEM section into LIGGGHTS input commands.
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -19,7 +20,14 @@ inline constexpr const char* kFluidForceFix = "fluid_force";
 std::vector<std::string> setup_commands(const DemSpec& dem, const std::filesystem::path& workdir,
                                         const std::string& restart = "");
 
-// Commands that move wall `name` at a constant velocity from now on.
-std::vector<std::string> wall_motion_commands(const std::string& name, const Vec3& velocity);
+using WallVelocities = std::array<Vec3, 6>;  // indexed by Face
+
+// Commands that set the velocities of all six walls from now on. Every wall moves by
+// `fix move/mesh linear/variable` on three equal-style variables defined with the walls,
+// so a new velocity is a variable redefinition: no fix change, no LIGGGHTS set-up (4 ms
+// for 1000 particles here). LIGGGHTS moves a redefined variable to the end of its list
+// while the fixes keep the index they found at set-up; redefining all eighteen, in
+// the order of definition and after every other variable, restores every index.
+std::vector<std::string> wall_velocity_commands(const WallVelocities& velocities);
 
 }  // namespace cfddem::dem

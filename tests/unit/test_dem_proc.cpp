@@ -120,11 +120,16 @@ class DemProcOnFloor : public DemProc {
 TEST_F(DemProcOnFloor, MovingFloorCarriesTheGrainAndFeelsItsWeight) {
   call({protocol::command::kAdvance, -1, 5000});
   EXPECT_NEAR(z(), 0.001, 2e-5);
-  call({protocol::command::kSetWallMotion, -1, 0, "", {{"z_min", {0.0, 0.0, 0.1}}}});
+  // The roof moves too, and is then changed alone: each wall keeps its own velocity.
+  call({protocol::command::kSetWallMotion, -1, 0, "", {{"z_min", {0.0, 0.0, 0.1}}, {"z_max", {0.0, 0.0, -0.3}}}});
+  call({protocol::command::kSetWallMotion, -1, 0, "", {{"z_max", {0.0, 0.0, -0.2}}}});
   const auto reply = call({protocol::command::kAdvance, -1, 5000});
+  EXPECT_NEAR(reply.values.at("wall_position.z_max"), 0.15 - 0.2 * 5000 * kDt, 1e-9);
+  EXPECT_NEAR(reply.values.at("wall_position.x_min"), 0.0, 1e-12);
   EXPECT_NEAR(vz(), 0.1, 0.01);
   EXPECT_NEAR(z(), 0.001 + 0.1 * 5000 * kDt, 2e-4);
   EXPECT_NEAR(std::abs(reply.values.at("wall_force.z_min.z")), kMass * kG, 0.1 * kMass * kG);
+  EXPECT_NEAR(reply.values.at("wall_position.z_min"), 0.1 * 5000 * kDt, 1e-9);
   call({protocol::command::kSetWallMotion, -1, 0, "", {{"z_min", {0.0, 0.0, 0.0}}}});
   call({protocol::command::kAdvance, -1, 20000});  // thrown up at 0.1 m/s, it lands on the stopped floor
   EXPECT_NEAR(z(), 0.001 + 0.1 * 5000 * kDt, 2e-5);
