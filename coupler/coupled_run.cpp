@@ -20,6 +20,7 @@
 #include "child_process.hpp"
 #include "results.hpp"
 #include "run_folder.hpp"
+#include "wall_servo.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -161,17 +162,22 @@ void CoupledRun::run_stage(int index, json& stage_summaries) {
   results_.begin_stage(stage.name);
   dem_.busy_seconds = cfd_.busy_seconds = 0;
 
+  std::optional<WallServo> servo;
+  if (stage.servo) servo.emplace(*stage.servo);
   const auto total = static_cast<std::int64_t>(std::llround(stage.duration / case_.dem.timestep));
   const auto output_every = std::max<std::int64_t>(1, std::llround(stage.output_interval / case_.dem.timestep));
   std::int64_t done = 0, next_output = 0, next_progress = total / 10;
   while (done < total) {
     const std::int64_t steps = std::min<std::int64_t>(case_.coupling_interval, total - done);
     call(dem_, {protocol::command::kAdvance, -1, steps});
+    const auto dem_values = dem_.last.values;  // the walls as this interval left them
     if (stage.fluid) call(cfd_, {protocol::command::kAdvance, -1, steps});
+    if (servo) call(dem_, {protocol::command::kSetWallMotion, -1, 0, "", servo->update(dem_values, case_.exchange_time())});
     done += steps;
     if (done >= next_output || done == total) {
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
-      const auto values = row(wall);
+      auto values = row(wall);
+      if (servo) servo->record(dem_values, values);
       check_blow_up(values, stage);
       results_.append(values);
       next_output += output_every;
@@ -181,6 +187,7 @@ void CoupledRun::run_stage(int index, json& stage_summaries) {
       next_progress += std::max<std::int64_t>(1, total / 10);
     }
   }
+  if (servo) call(dem_, {protocol::command::kSetWallMotion, -1, 0, "", servo->halt()});
   if (stage.fluid) results_.write_profiles(cfd_.last.profiles);
   json summary = results_.stage_summary();
   summary["wall_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - stage_start).count();

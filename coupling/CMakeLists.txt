@@ -7,6 +7,8 @@ add_library(cfddem_coupling STATIC
   src/drag_laws.cpp
   src/drag/di_felice.cpp
   src/stability.cpp
+  src/servo_laws.cpp
+  src/servo/adaptive.cpp
 )
 target_include_directories(cfddem_coupling PUBLIC include)
 target_link_libraries(cfddem_coupling PUBLIC

@@ -7,6 +7,7 @@ add_executable(unit_tests
   unit/test_segment.cpp
   unit/test_channel.cpp
   unit/test_particle_map.cpp
+  unit/test_servo.cpp
 )
 target_link_libraries(unit_tests PRIVATE cfddem_coupling cfd_common GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE CFDDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -35,5 +36,6 @@ integration_test(settling_implicit settling.py --treatment implicit)
 integration_test(settling_explicit settling.py --treatment explicit)
 integration_test(packed_bed packed_bed.py)
 integration_test(fluidisation fluidisation.py)
+integration_test(consolidation consolidation.py)
 integration_test(bad_input bad_input.py)
 integration_test(killed_child killed_child.py)

@@ -9,6 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "cfddem/drag.hpp"
+#include "cfddem/servo.hpp"
 
 namespace cfddem {
 
@@ -347,6 +348,24 @@ void check_fluid_boundaries(const Boundaries& b, const std::string& file, const 
                                 "pressure level of the incompressible fluid), got none", file, where));
 }
 
+ServoSpec read_servo(Reader r) {
+  ServoSpec s{};
+  s.controller = r.choice("controller", "adaptive", servo_names());
+  std::vector<std::string> all;
+  for (Face f : kFaces) all.push_back(face_name(f));
+  for (const auto& name : r.optional<std::vector<std::string>>("walls", all, "a list of wall names")) {
+    const auto it = std::find(all.begin(), all.end(), name);
+    if (it == all.end()) r.fail("walls", fmt::format("wall names from {}", fmt::join(all, ", ")), name);
+    s.walls.push_back(kFaces[it - all.begin()]);
+  }
+  s.target_stress = r.positive("target_stress", "a positive stress [Pa]");
+  s.max_wall_speed = r.positive("max_wall_speed", "a positive speed [m/s]");
+  s.gain = r.optional<double>("gain", 0.5, "a number in (0, 1]");
+  if (!(s.gain > 0 && s.gain <= 1)) r.fail("gain", "a number in (0, 1]", fmt::format("{}", s.gain));
+  r.done();
+  return s;
+}
+
 StageSpec read_stage(Reader r, const std::optional<FluidSpec>& fluid, double exchange_time) {
   StageSpec s{};
   s.name = r.required<std::string>("name", "a stage name");
@@ -362,6 +381,7 @@ StageSpec read_stage(Reader r, const std::optional<FluidSpec>& fluid, double exc
   } else if (r.has("boundaries")) {
     r.fail("boundaries", "no fluid boundaries (the case has no fluid section)", "some");
   }
+  if (r.has("servo")) s.servo = read_servo(r.child("servo"));
   r.done();
   return s;
 }

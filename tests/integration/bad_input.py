@@ -44,6 +44,10 @@ attempt("outside_domain", settling, ["dem.particles[0].positions=[[0.5, 0.015, 0
         ["dem.particles[0].positions", "inside the DEM domain"])
 attempt("unknown_drag_law", settling, ["fluid.drag=stokes_typo"], ["fluid.drag", "di_felice"])
 attempt("no_pressure_face", settling, ["fluid.boundaries.z_max={type: wall}"], ["at least one face of type pressure"])
+attempt("unknown_servo_wall", settling, ["stages[0].servo={target_stress: 1000, max_wall_speed: 0.01, walls: [roof]}"],
+        ["stages[0].servo.walls", "x_min", "roof"])
+attempt("unknown_servo", settling, ["stages[0].servo={controller: pid, target_stress: 1000, max_wall_speed: 0.01}"],
+        ["stages[0].servo.controller", "adaptive"])
 attempt("bad_override", settling, ["stages.7.duration=1"], ["stages.7.duration", "not an index"])
 attempt("truncated_yaml", write("truncated.yaml", text[: len(text) // 2] + "\n  - [unclosed"), [],
         ["truncated.yaml", "not valid YAML"])

@@ -87,6 +87,15 @@ struct FluidSpec {
   Boundaries boundaries;
 };
 
+// Walls held at a target stress by the coupler's servo during a stage.
+struct ServoSpec {
+  std::string controller;    // servo controller name
+  std::vector<Face> walls;   // the servo walls (the others keep their velocity)
+  double target_stress;      // [Pa], compression positive
+  double max_wall_speed;     // [m/s]
+  double gain;               // fraction of the stress error closed per interval
+};
+
 struct StageSpec {
   std::string name;
   double duration;           // simulated time [s]
@@ -94,6 +103,7 @@ struct StageSpec {
   bool integrate;            // move the particles (false: a fixed bed)
   double output_interval;    // simulated time between time-series rows [s]
   Boundaries boundaries;     // the fluid's, with this stage's overrides applied
+  std::optional<ServoSpec> servo;
 };
 
 struct SupervisionSpec {

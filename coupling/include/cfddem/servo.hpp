@@ -1,0 +1,35 @@
+// Servo controllers for the specimen's walls, selected by name (`stages[].servo.controller`).
+// The coupler runs them once per coupling interval: each servo wall has its own
+// controller, which turns the stress the wall carries into the wall's inward speed.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace cfddem {
+
+struct ServoSettings {
+  double target_stress;   // [Pa], compression positive
+  double max_speed;       // [m/s] the wall never moves faster
+  double gain;            // fraction of the stress error to close per update, in (0, 1]
+};
+
+struct WallReading {
+  double force;           // compressive normal force on the wall [N]
+  double position;        // inward displacement of the wall [m] (any fixed origin)
+  double area;            // current loaded area [m2]
+};
+
+class ServoController {
+ public:
+  virtual ~ServoController() = default;
+  // Inward wall speed [m/s] to hold until the next update, `interval` seconds from now.
+  virtual double velocity(const WallReading& wall, double interval) = 0;
+};
+
+// Throws std::invalid_argument listing the valid names when `name` is unknown.
+std::unique_ptr<ServoController> make_servo(const std::string& name, const ServoSettings& settings);
+std::vector<std::string> servo_names();
+
+}  // namespace cfddem

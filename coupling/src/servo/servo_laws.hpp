@@ -1,0 +1,24 @@
+// The servo controllers compiled into the library; each is defined in its own file.
+#pragma once
+
+#include "cfddem/servo.hpp"
+
+namespace cfddem {
+
+// Proportional control with the gain set from the specimen's measured stiffness
+// against the wall (secant dF/dx of successive updates), so the same settings are
+// stable for soft and stiff specimens: each update closes `gain` of the stress error.
+// Before the wall touches the specimen it approaches at the largest speed.
+class AdaptiveServo final : public ServoController {
+ public:
+  explicit AdaptiveServo(const ServoSettings& s) : settings_(s) {}
+  double velocity(const WallReading& wall, double interval) override;
+
+ private:
+  ServoSettings settings_;
+  double stiffness_ = 0;   // [N/m], 0 until measured
+  bool has_last_ = false;
+  WallReading last_{};
+};
+
+}  // namespace cfddem

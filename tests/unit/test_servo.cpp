@@ -1,0 +1,59 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "cfddem/servo.hpp"
+
+namespace {
+
+// A wall against a model specimen whose force grows with the wall's inward travel as
+// k x^p (p = 1: linear springs, p = 1.5: Hertzian contacts), once past first contact.
+struct ModelSpecimen {
+  double stiffness, exponent, gap;
+  double force(double x) const { return x > gap ? stiffness * std::pow(x - gap, exponent) : 0.0; }
+};
+
+// Runs the servo for `updates` intervals; returns the stresses it produced.
+std::vector<double> drive(const ModelSpecimen& m, double target, int updates) {
+  const double area = 1e-3, interval = 1e-4;
+  auto servo = cfddem::make_servo("adaptive", {target, 0.05, 0.5});
+  std::vector<double> stress;
+  double x = 0;
+  for (int i = 0; i < updates; ++i) {
+    const double f = m.force(x);
+    stress.push_back(f / area);
+    x += servo->velocity({f, x, area}, interval) * interval;
+  }
+  return stress;
+}
+
+}  // namespace
+
+TEST(AdaptiveServo, ReachesAndHoldsTheTargetOnSoftAndStiffSpecimens) {
+  for (double exponent : {1.0, 1.5})
+    for (double stiffness : {1e4, 1e6, 1e8}) {
+      const auto stress = drive({stiffness, exponent, 1e-4}, 2e4, 4000);
+      for (std::size_t i = stress.size() - 100; i < stress.size(); ++i)
+        ASSERT_NEAR(stress[i], 2e4, 200) << "k = " << stiffness << ", p = " << exponent << ", update " << i
+                                         << ", stress before: " << stress[i - 1];
+    }
+}
+
+TEST(AdaptiveServo, ApproachesAtTheSpeedLimitBeforeContact) {
+  auto servo = cfddem::make_servo("adaptive", {1e4, 0.05, 0.5});
+  EXPECT_DOUBLE_EQ(servo->velocity({0.0, 0.0, 1e-3}, 1e-4), 0.05);
+}
+
+TEST(AdaptiveServo, BacksOffWhenOverloaded) {
+  auto servo = cfddem::make_servo("adaptive", {1e4, 0.05, 0.5});
+  EXPECT_LT(servo->velocity({100.0, 0.0, 1e-3}, 1e-4), 0.0);  // 1e5 Pa against 1e4 wanted
+}
+
+TEST(ServoRegistry, UnknownNameListsTheValidOnes) {
+  try {
+    cfddem::make_servo("pid_typo", {1e4, 0.05, 0.5});
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("adaptive"), std::string::npos) << e.what();
+  }
+}
