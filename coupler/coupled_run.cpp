@@ -20,7 +20,7 @@
 #include "child_process.hpp"
 #include "results.hpp"
 #include "run_folder.hpp"
-#include "wall_servo.hpp"
+#include "wall_control.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -164,6 +164,8 @@ void CoupledRun::run_stage(int index, json& stage_summaries) {
 
   std::optional<WallServo> servo;
   if (stage.servo) servo.emplace(*stage.servo);
+  std::optional<AxialLoading> loading;
+  if (stage.loading) loading.emplace(*stage.loading, wall_box(dem_.last.values));
   const auto total = static_cast<std::int64_t>(std::llround(stage.duration / case_.dem.timestep));
   const auto output_every = std::max<std::int64_t>(1, std::llround(stage.output_interval / case_.dem.timestep));
   std::int64_t done = 0, next_output = 0, next_progress = total / 10;
@@ -171,13 +173,20 @@ void CoupledRun::run_stage(int index, json& stage_summaries) {
     const std::int64_t steps = std::min<std::int64_t>(case_.coupling_interval, total - done);
     call(dem_, {protocol::command::kAdvance, -1, steps});
     const auto dem_values = dem_.last.values;  // the walls as this interval left them
+    const WallBox box = wall_box(dem_values);
     if (stage.fluid) call(cfd_, {protocol::command::kAdvance, -1, steps});
-    if (servo) call(dem_, {protocol::command::kSetWallMotion, -1, 0, "", servo->update(dem_values, case_.exchange_time())});
+    if (servo || loading) {
+      nlohmann::json walls = servo ? servo->update(dem_values, case_.exchange_time()) : json::object();
+      if (loading) walls.update(loading->update(box));
+      call(dem_, {protocol::command::kSetWallMotion, -1, 0, "", walls});
+    }
     done += steps;
     if (done >= next_output || done == total) {
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
       auto values = row(wall);
-      if (servo) servo->record(dem_values, values);
+      record_specimen(box, values["particles.volume"], values);
+      if (servo) servo->record(box, values);
+      if (loading) loading->record(box, values);
       check_blow_up(values, stage);
       results_.append(values);
       next_output += output_every;
@@ -188,6 +197,7 @@ void CoupledRun::run_stage(int index, json& stage_summaries) {
     }
   }
   if (servo) call(dem_, {protocol::command::kSetWallMotion, -1, 0, "", servo->halt()});
+  if (loading) call(dem_, {protocol::command::kSetWallMotion, -1, 0, "", loading->halt()});
   if (stage.fluid) results_.write_profiles(cfd_.last.profiles);
   json summary = results_.stage_summary();
   summary["wall_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - stage_start).count();

@@ -366,6 +366,19 @@ ServoSpec read_servo(Reader r) {
   return s;
 }
 
+LoadingSpec read_loading(Reader r, const std::optional<ServoSpec>& servo) {
+  LoadingSpec l{};
+  const auto axis = r.choice("axis", "z", {"x", "y", "z"});
+  l.axis = axis[0] - 'x';
+  l.strain_rate = r.required<double>("strain_rate", "a strain rate [1/s], compression positive");
+  if (servo)
+    for (Face f : servo->walls)
+      if (face_axis(f) == l.axis)
+        r.fail("axis", "an axis whose walls are not servo walls", fmt::format("{} (servo wall {})", axis, face_name(f)));
+  r.done();
+  return l;
+}
+
 StageSpec read_stage(Reader r, const std::optional<FluidSpec>& fluid, double exchange_time) {
   StageSpec s{};
   s.name = r.required<std::string>("name", "a stage name");
@@ -382,6 +395,7 @@ StageSpec read_stage(Reader r, const std::optional<FluidSpec>& fluid, double exc
     r.fail("boundaries", "no fluid boundaries (the case has no fluid section)", "some");
   }
   if (r.has("servo")) s.servo = read_servo(r.child("servo"));
+  if (r.has("loading")) s.loading = read_loading(r.child("loading"), s.servo);
   r.done();
   return s;
 }

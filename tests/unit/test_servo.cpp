@@ -8,9 +8,14 @@ namespace {
 
 // A wall against a model specimen whose force grows with the wall's inward travel as
 // k x^p (p = 1: linear springs, p = 1.5: Hertzian contacts), once past first contact.
+// `swell` [m per update] is the specimen expanding towards the wall, as a dilating
+// specimen does in shear.
 struct ModelSpecimen {
-  double stiffness, exponent, gap;
-  double force(double x) const { return x > gap ? stiffness * std::pow(x - gap, exponent) : 0.0; }
+  double stiffness, exponent, gap, swell = 0;
+  double force(double x, int update) const {
+    const double travel = x + swell * update - gap;
+    return travel > 0 ? stiffness * std::pow(travel, exponent) : 0.0;
+  }
 };
 
 // Runs the servo for `updates` intervals; returns the stresses it produced.
@@ -20,7 +25,7 @@ std::vector<double> drive(const ModelSpecimen& m, double target, int updates) {
   std::vector<double> stress;
   double x = 0;
   for (int i = 0; i < updates; ++i) {
-    const double f = m.force(x);
+    const double f = m.force(x, i);
     stress.push_back(f / area);
     x += servo->velocity({f, x, area}, interval) * interval;
   }
@@ -37,6 +42,15 @@ TEST(AdaptiveServo, ReachesAndHoldsTheTargetOnSoftAndStiffSpecimens) {
         ASSERT_NEAR(stress[i], 2e4, 200) << "k = " << stiffness << ", p = " << exponent << ", update " << i
                                          << ", stress before: " << stress[i - 1];
     }
+}
+
+TEST(AdaptiveServo, HoldsTheTargetWhileTheSpecimenSwells) {
+  for (double stiffness : {1e5, 1e7}) {
+    // Swelling by 1e-8 m per update: a proportional servo alone would lag by 1e-8 k / A.
+    const auto stress = drive({stiffness, 1.0, 1e-4, 1e-8}, 2e4, 6000);
+    for (std::size_t i = stress.size() - 2000; i < stress.size(); ++i)
+      ASSERT_NEAR(stress[i], 2e4, 100) << "k = " << stiffness << ", update " << i;
+  }
 }
 
 TEST(AdaptiveServo, ApproachesAtTheSpeedLimitBeforeContact) {

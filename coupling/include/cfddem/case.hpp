@@ -96,6 +96,13 @@ struct ServoSpec {
   double gain;               // fraction of the stress error closed per interval
 };
 
+// The two walls normal to `axis` close at a constant strain rate of the wall box's
+// length along it (true strain rate, compression positive).
+struct LoadingSpec {
+  int axis;                  // 0, 1, 2 for x, y, z
+  double strain_rate;        // [1/s]
+};
+
 struct StageSpec {
   std::string name;
   double duration;           // simulated time [s]
@@ -104,6 +111,7 @@ struct StageSpec {
   double output_interval;    // simulated time between time-series rows [s]
   Boundaries boundaries;     // the fluid's, with this stage's overrides applied
   std::optional<ServoSpec> servo;
+  std::optional<LoadingSpec> loading;
 };
 
 struct SupervisionSpec {

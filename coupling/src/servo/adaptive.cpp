@@ -6,12 +6,17 @@
 namespace cfddem {
 
 namespace {
-constexpr double kSmoothing = 0.3;       // weight of a new stiffness sample
-constexpr double kSmallestStep = 1e-12;  // [m] below this a secant is noise
+constexpr double kSmoothing = 0.3;        // weight of a new stiffness sample
+constexpr double kSmallestStep = 1e-12;   // [m] below this a secant is noise
+constexpr double kLearningError = 0.05;   // learn the stiffness only while the error is this large
+constexpr double kIntegralShare = 0.25;   // integral gain as a share of the proportional gain
 }  // namespace
 
 double AdaptiveServo::velocity(const WallReading& wall, double interval) {
-  if (has_last_) {
+  const double error = settings_.target_stress - wall.force / wall.area;
+  // Learn the stiffness from large corrections only: near the target, the specimen's
+  // own deformation (dilation in shear) moves the force as much as the wall does.
+  if (has_last_ && std::abs(last_error_) > kLearningError * settings_.target_stress) {
     const double dx = wall.position - last_.position;
     const double df = wall.force - last_.force;
     // From first contact on: a secant from zero force still bounds the stiffness.
@@ -19,14 +24,18 @@ double AdaptiveServo::velocity(const WallReading& wall, double interval) {
       stiffness_ = stiffness_ > 0 ? (1 - kSmoothing) * stiffness_ + kSmoothing * df / dx : df / dx;
   }
   last_ = wall;
+  last_error_ = error;
   has_last_ = true;
-  const double error = settings_.target_stress - wall.force / wall.area;
-  double speed;
-  if (wall.force <= 0 || stiffness_ <= 0)
-    speed = error > 0 ? settings_.max_speed : -settings_.max_speed;
-  else
-    speed = settings_.gain * error * wall.area / (stiffness_ * interval);
-  return std::clamp(speed, -settings_.max_speed, settings_.max_speed);
+  // Until the first contact has shown the stiffness, approach as fast as allowed.
+  if (stiffness_ <= 0) return error > 0 ? settings_.max_speed : -settings_.max_speed;
+  if (wall.force <= 0) integral_ = 0;  // nothing to hold against: forget the steady speed
+  // Proportional-integral on the stress, scaled by the stiffness: the integral carries
+  // the steady wall speed that a deforming specimen needs, without a lasting error.
+  const double scale = wall.area / (stiffness_ * interval);
+  const double wanted = settings_.gain * scale * (error + kIntegralShare * (integral_ + error));
+  const double speed = std::clamp(wanted, -settings_.max_speed, settings_.max_speed);
+  if (speed == wanted && wall.force > 0) integral_ += error;  // no wind-up while the speed is limited
+  return speed;
 }
 
 }  // namespace cfddem

@@ -5,10 +5,11 @@
 
 namespace cfddem {
 
-// Proportional control with the gain set from the specimen's measured stiffness
-// against the wall (secant dF/dx of successive updates), so the same settings are
-// stable for soft and stiff specimens: each update closes `gain` of the stress error.
-// Before the wall touches the specimen it approaches at the largest speed.
+// Proportional-integral control with the gain set from the specimen's measured
+// stiffness against the wall (secant dF/dx of successive updates), so the same settings
+// are stable for soft and stiff specimens: each update closes `gain` of the stress
+// error, and the integral holds the target while the specimen deforms under the wall.
+// Until the wall has first touched the specimen it approaches at the largest speed.
 class AdaptiveServo final : public ServoController {
  public:
   explicit AdaptiveServo(const ServoSettings& s) : settings_(s) {}
@@ -19,6 +20,8 @@ class AdaptiveServo final : public ServoController {
   double stiffness_ = 0;   // [N/m], 0 until measured
   bool has_last_ = false;
   WallReading last_{};
+  double last_error_ = 0;  // [Pa]
+  double integral_ = 0;    // sum of past stress errors [Pa]
 };
 
 }  // namespace cfddem

@@ -1,0 +1,67 @@
+#include "wall_control.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace cfddem {
+
+WallServo::WallServo(const ServoSpec& spec) : spec_(spec) {
+  for (std::size_t i = 0; i < spec_.walls.size(); ++i)
+    controllers_.push_back(make_servo(spec_.controller, {spec_.target_stress, spec_.max_wall_speed, spec_.gain}));
+}
+
+nlohmann::json WallServo::update(const Observables& dem_values, double interval) {
+  nlohmann::json walls = nlohmann::json::object();
+  for (std::size_t i = 0; i < spec_.walls.size(); ++i) {
+    const Face f = spec_.walls[i];
+    const double inward = controllers_[i]->velocity(wall_reading(f, dem_values), interval);
+    Vec3 velocity{0, 0, 0};
+    velocity[face_axis(f)] = inward_sign(f) * inward;
+    walls[face_name(f)] = velocity;
+  }
+  return walls;
+}
+
+nlohmann::json WallServo::halt() const {
+  nlohmann::json walls = nlohmann::json::object();
+  for (Face f : spec_.walls) walls[face_name(f)] = Vec3{0, 0, 0};
+  return walls;
+}
+
+void WallServo::record(const WallBox& box, Observables& row) const {
+  for (Face f : spec_.walls) {
+    const double stress = box.stress[static_cast<int>(f)];
+    row[fmt::format("servo.{}.stress", face_name(f))] = stress;
+    row[fmt::format("servo.{}.stress_error", face_name(f))] = (stress - spec_.target_stress) / spec_.target_stress;
+  }
+}
+
+AxialLoading::AxialLoading(const LoadingSpec& spec, const WallBox& start)
+    : spec_(spec), start_length_(start.size[spec.axis]), start_volume_(start.volume()) {}
+
+nlohmann::json AxialLoading::update(const WallBox& now) const {
+  const double speed = 0.5 * spec_.strain_rate * now.size[spec_.axis];
+  Vec3 up{0, 0, 0};
+  up[spec_.axis] = speed;
+  Vec3 down{0, 0, 0};
+  down[spec_.axis] = -speed;
+  return {{face_name(kFaces[2 * spec_.axis]), up}, {face_name(kFaces[2 * spec_.axis + 1]), down}};
+}
+
+nlohmann::json AxialLoading::halt() const {
+  return {{face_name(kFaces[2 * spec_.axis]), Vec3{0, 0, 0}}, {face_name(kFaces[2 * spec_.axis + 1]), Vec3{0, 0, 0}}};
+}
+
+void AxialLoading::record(const WallBox& now, Observables& row) const {
+  const int a = spec_.axis;
+  const double s1 = now.axis_stress(a);
+  const double s3 = 0.5 * (now.axis_stress((a + 1) % 3) + now.axis_stress((a + 2) % 3));
+  row["triaxial.axial_strain"] = 1 - now.size[a] / start_length_;
+  row["triaxial.volumetric_strain"] = 1 - now.volume() / start_volume_;
+  row["triaxial.deviatoric_stress"] = s1 - s3;
+  row["triaxial.mean_stress"] = (s1 + 2 * s3) / 3;
+  row["triaxial.friction_angle"] = s1 + s3 > 0 ? std::asin((s1 - s3) / (s1 + s3)) * 180 / M_PI : 0.0;
+}
+
+}  // namespace cfddem

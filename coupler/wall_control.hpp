@@ -1,0 +1,51 @@
+// How the coupler drives the walls in a stage: the servo (one controller per servo
+// wall, from the forces and positions dem_proc reports) and constant strain-rate
+// loading; both give wall velocities as set_wall_motion takes them.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cfddem/case.hpp"
+#include "cfddem/servo.hpp"
+#include "specimen.hpp"
+
+namespace cfddem {
+
+class WallServo {
+ public:
+  explicit WallServo(const ServoSpec& spec);
+  // Velocities of the servo walls for the next `interval` seconds, as set_wall_motion takes them.
+  nlohmann::json update(const Observables& dem_values, double interval);
+  // The servo walls at rest, for the end of the stage.
+  nlohmann::json halt() const;
+  // Each servo wall's stress and relative stress error, for the time series.
+  void record(const WallBox& box, Observables& row) const;
+
+ private:
+  ServoSpec spec_;
+  std::vector<std::unique_ptr<ServoController>> controllers_;  // one per spec_.walls entry
+};
+
+// Constant strain-rate loading: the two walls along the axis close symmetrically so
+// that the wall box's length along it shrinks at `strain_rate` (true strain rate).
+class AxialLoading {
+ public:
+  AxialLoading(const LoadingSpec& spec, const WallBox& start);
+  nlohmann::json update(const WallBox& now) const;
+  nlohmann::json halt() const;
+  // Axial and volumetric strain since the stage began (engineering, compression
+  // positive), deviatoric and mean stress, and the mobilised friction angle
+  // sin(phi) = (s1 - s3) / (s1 + s3), with s3 the mean of the lateral stresses.
+  void record(const WallBox& now, Observables& row) const;
+
+ private:
+  LoadingSpec spec_;
+  double start_length_, start_volume_;
+};
+
+}  // namespace cfddem
