@@ -171,22 +171,23 @@ void CoupledRun::run_stage(int index, json& stage_summaries) {
   std::int64_t done = 0, next_output = 0, next_progress = total / 10;
   while (done < total) {
     const std::int64_t steps = std::min<std::int64_t>(case_.coupling_interval, total - done);
+    const bool output_row = done + steps >= next_output || done + steps == total;
     call(dem_, {protocol::command::kAdvance, -1, steps});
-    const auto dem_values = dem_.last.values;  // the walls as this interval left them
-    const WallBox box = wall_box(dem_values);
+    std::optional<WallBox> box;  // the walls as this interval left them
+    if (servo || loading || output_row) box = wall_box(dem_.last.values);
     if (stage.fluid) call(cfd_, {protocol::command::kAdvance, -1, steps});
     if (servo || loading) {
-      nlohmann::json walls = servo ? servo->update(dem_values, case_.exchange_time()) : json::object();
-      if (loading) walls.update(loading->update(box));
+      nlohmann::json walls = servo ? servo->update(*box, case_.exchange_time()) : json::object();
+      if (loading) walls.update(loading->update(*box));
       call(dem_, {protocol::command::kSetWallMotion, -1, 0, "", walls});
     }
     done += steps;
-    if (done >= next_output || done == total) {
+    if (output_row) {
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
       auto values = row(wall);
-      record_specimen(box, values["particles.volume"], values);
-      if (servo) servo->record(box, values);
-      if (loading) loading->record(box, values);
+      record_specimen(*box, values["particles.volume"], values);
+      if (servo) servo->record(*box, values);
+      if (loading) loading->record(*box, values);
       check_blow_up(values, stage);
       results_.append(values);
       next_output += output_every;

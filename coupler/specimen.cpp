@@ -18,8 +18,6 @@ double position(Face f, const Observables& v) { return value(v, fmt::format("wal
 
 double extent(int axis, const Observables& v) { return position(kFaces[2 * axis + 1], v) - position(kFaces[2 * axis], v); }
 
-}  // namespace
-
 WallReading wall_reading(Face f, const Observables& dem) {
   const double force = value(dem, fmt::format("wall_force.{}.{}", face_name(f), "xyz"[face_axis(f)]));
   const int a = face_axis(f);
@@ -27,13 +25,12 @@ WallReading wall_reading(Face f, const Observables& dem) {
   return {-inward_sign(f) * force, inward_sign(f) * position(f, dem), extent((a + 1) % 3, dem) * extent((a + 2) % 3, dem)};
 }
 
+}  // namespace
+
 WallBox wall_box(const Observables& dem) {
   WallBox box{};
   for (int a = 0; a < 3; ++a) box.size[a] = extent(a, dem);
-  for (Face f : kFaces) {
-    const WallReading r = wall_reading(f, dem);
-    box.stress[static_cast<int>(f)] = r.force / r.area;
-  }
+  for (Face f : kFaces) box.walls[static_cast<int>(f)] = wall_reading(f, dem);
   return box;
 }
 

@@ -11,11 +11,11 @@ WallServo::WallServo(const ServoSpec& spec) : spec_(spec) {
     controllers_.push_back(make_servo(spec_.controller, {spec_.target_stress, spec_.max_wall_speed, spec_.gain}));
 }
 
-nlohmann::json WallServo::update(const Observables& dem_values, double interval) {
+nlohmann::json WallServo::update(const WallBox& box, double interval) {
   nlohmann::json walls = nlohmann::json::object();
   for (std::size_t i = 0; i < spec_.walls.size(); ++i) {
     const Face f = spec_.walls[i];
-    const double inward = controllers_[i]->velocity(wall_reading(f, dem_values), interval);
+    const double inward = controllers_[i]->velocity(box.walls[static_cast<int>(f)], interval);
     Vec3 velocity{0, 0, 0};
     velocity[face_axis(f)] = inward_sign(f) * inward;
     walls[face_name(f)] = velocity;
@@ -31,7 +31,7 @@ nlohmann::json WallServo::halt() const {
 
 void WallServo::record(const WallBox& box, Observables& row) const {
   for (Face f : spec_.walls) {
-    const double stress = box.stress[static_cast<int>(f)];
+    const double stress = box.stress(f);
     row[fmt::format("servo.{}.stress", face_name(f))] = stress;
     row[fmt::format("servo.{}.stress_error", face_name(f))] = (stress - spec_.target_stress) / spec_.target_stress;
   }

@@ -20,7 +20,7 @@ class WallServo {
  public:
   explicit WallServo(const ServoSpec& spec);
   // Velocities of the servo walls for the next `interval` seconds, as set_wall_motion takes them.
-  nlohmann::json update(const Observables& dem_values, double interval);
+  nlohmann::json update(const WallBox& box, double interval);
   // The servo walls at rest, for the end of the stage.
   nlohmann::json halt() const;
   // Each servo wall's stress and relative stress error, for the time series.
