@@ -66,6 +66,7 @@ class CoupledRun {
   void start_peer(Peer& peer, const std::string& name, const std::string& executable, const std::string& work);
   protocol::Reply call(Peer& peer, protocol::Request request);
   void alive();
+  void stop_if_signalled() const;
   void run_stage(int index, json& stage_summaries);
   std::map<std::string, double> row(double wall_seconds) const;
   void check_blow_up(const std::map<std::string, double>& values, const StageSpec& stage) const;
@@ -96,8 +97,13 @@ void CoupledRun::start_peer(Peer& peer, const std::string& name, const std::stri
 void CoupledRun::alive() {
   dem_.process->check_alive();
   if (cfd_.process) cfd_.process->check_alive();
+  stop_if_signalled();
+}
+
+void CoupledRun::stop_if_signalled() const {
   if (g_stop_signal)
-    throw std::runtime_error(fmt::format("stopped by signal {} ({})", g_stop_signal.load(), strsignal(g_stop_signal)));
+    throw std::runtime_error(fmt::format("stopped by signal {} ({}) at t = {:.6g} s", g_stop_signal.load(),
+                                         strsignal(g_stop_signal), segment_.header().dem_time));
 }
 
 protocol::Reply CoupledRun::call(Peer& peer, protocol::Request request) {
@@ -170,6 +176,7 @@ void CoupledRun::run_stage(int index, json& stage_summaries) {
   const auto output_every = std::max<std::int64_t>(1, std::llround(stage.output_interval / case_.dem.timestep));
   std::int64_t done = 0, next_output = 0, next_progress = total / 10;
   while (done < total) {
+    stop_if_signalled();
     const std::int64_t steps = std::min<std::int64_t>(case_.coupling_interval, total - done);
     const bool output_row = done + steps >= next_output || done + steps == total;
     call(dem_, {protocol::command::kAdvance, -1, steps});

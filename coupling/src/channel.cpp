@@ -1,5 +1,6 @@
 #include "cfddem/channel.hpp"
 
+#include <cerrno>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -19,6 +20,16 @@ nlohmann::json receive_json(zmq::socket_t& s) {
   if (!s.recv(msg, zmq::recv_flags::none)) throw std::runtime_error("interrupted receive");
   return nlohmann::json::parse(msg.to_string());
 }
+// One poll slice; a signal that interrupts it counts as no event, so `alive` can say why.
+int poll_once(zmq::pollitem_t& item) {
+  try {
+    return zmq::poll(&item, 1, kPollSlice);
+  } catch (const zmq::error_t& e) {
+    if (e.num() == EINTR) return 0;
+    throw;
+  }
+}
+
 }  // namespace
 
 Client::Client(zmq::context_t& ctx, std::string peer_name, const std::string& endpoint)
@@ -31,7 +42,7 @@ Client::Client(zmq::context_t& ctx, std::string peer_name, const std::string& en
 void Client::wait_for(short events, const char* what, const std::string& command,
                       std::chrono::steady_clock::time_point deadline, const std::function<void()>& alive) {
   zmq::pollitem_t item{static_cast<void*>(socket_), 0, events, 0};
-  while (zmq::poll(&item, 1, kPollSlice) == 0) {
+  while (poll_once(item) == 0) {
     alive();
     if (std::chrono::steady_clock::now() > deadline)
       throw PeerTimeout(fmt::format("{} did not {} '{}' in time", peer_name_, what, command));

@@ -1,5 +1,6 @@
-"""A killed child ends the run cleanly: the message names it and its signal, the
-summary says failed, and no process or shared-memory segment of the run is left."""
+"""A killed or hung child ends the run cleanly: the message names it and what happened,
+the summary says failed, and no process, shared-memory segment or socket of the run is
+left. SIGINT and SIGTERM to the coupler stop the run as cleanly, as "interrupted"."""
 import glob
 import os
 import signal
@@ -79,6 +80,32 @@ def kill_during_run(victim, executable, sig=signal.SIGKILL, expected=None, withi
     checks.true(f"{victim}: no socket left in the run folder", not glob.glob(os.path.join(out, "*.ipc")))
 
 
+def interrupt_run(sig):
+    """SIGINT or SIGTERM to the coupler stops the run at the next interval, cleanly."""
+    out = os.path.join(args.work, f"interrupt_{sig}")
+    cmd = [args.cfddem, "run", os.path.join(args.root, "cases/validation/settling.yaml"), "--out", out,
+           "--set", "stages[0].duration=60"]
+    coupler = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 30
+    while not any(command_name(p) == "cfd_native" for p in pids_with(out)) and time.time() < deadline:
+        time.sleep(0.5)
+    time.sleep(1.0)
+    family = descendants(coupler.pid)
+    coupler.send_signal(sig)
+    _, err = coupler.communicate(timeout=60)
+    name = signal.Signals(sig).name
+    checks.true(f"{name}: coupler exits with 1", coupler.returncode == 1, f"(got {coupler.returncode})")
+    checks.true(f"{name}: says it was stopped by the signal", f"stopped by signal {int(sig)}" in err,
+                f"(said: {err.strip()[-300:]})")
+    checks.true(f"{name}: summary says interrupted", harness.summary(out)["status"] == "interrupted")
+    time.sleep(0.5)
+    left = [p for p in family if alive(p)]
+    checks.true(f"{name}: no process of the run left", not left, f"({[command_name(p) for p in left]})")
+    checks.true(f"{name}: no shared-memory segment left", not glob.glob(f"/dev/shm/cfddem-*-{coupler.pid}"))
+
+
+interrupt_run(signal.SIGINT)
+interrupt_run(signal.SIGTERM)
 kill_during_run("dem_proc", "dem_proc")
 kill_during_run("cfd_native", "cfd_native")
 # A child that hangs (stopped, not dead) is caught by the reply timeout, 2 s here.
