@@ -71,6 +71,7 @@ class CoupledRun {
   std::map<std::string, double> row(double wall_seconds) const;
   void check_blow_up(const std::map<std::string, double>& values, const StageSpec& stage) const;
   void shutdown();
+  bool settled_under_servo(const UntilSpec& until, const WallServo& servo, const WallBox& box) const;
 
   const Case& case_;
   const RunFolder& folder_;
@@ -182,6 +183,7 @@ void CoupledRun::run_stage(int index, json& stage_summaries) {
     call(dem_, {protocol::command::kAdvance, -1, steps});
     std::optional<WallBox> box;  // the walls as this interval left them
     if (servo || loading || output_row) box = wall_box(dem_.last.values);
+    const bool settled = stage.until && settled_under_servo(*stage.until, *servo, *box);
     if (stage.fluid) call(cfd_, {protocol::command::kAdvance, -1, steps});
     if (servo || loading) {
       nlohmann::json walls = servo ? servo->update(*box, case_.exchange_time()) : json::object();
@@ -189,7 +191,7 @@ void CoupledRun::run_stage(int index, json& stage_summaries) {
       call(dem_, {protocol::command::kSetWallMotion, -1, 0, "", walls});
     }
     done += steps;
-    if (output_row) {
+    if (output_row || settled) {
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
       auto values = row(wall);
       record_specimen(*box, values["particles.volume"], values);
@@ -203,6 +205,11 @@ void CoupledRun::run_stage(int index, json& stage_summaries) {
       log_->info("  {} {:3.0f} %  t = {:.4g} s", stage.name, 100.0 * done / total, segment_.header().dem_time);
       next_progress += std::max<std::int64_t>(1, total / 10);
     }
+    if (settled) {
+      log_->info("  {} settled at t = {:.4g} s (stress within {:.2g}, kinetic energy ratio below {:.2g})", stage.name,
+                 segment_.header().dem_time, stage.until->stress_tolerance, stage.until->kinetic_energy_ratio);
+      break;
+    }
   }
   if (servo) call(dem_, {protocol::command::kSetWallMotion, -1, 0, "", servo->halt()});
   if (loading) call(dem_, {protocol::command::kSetWallMotion, -1, 0, "", loading->halt()});
@@ -211,8 +218,18 @@ void CoupledRun::run_stage(int index, json& stage_summaries) {
   summary["wall_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - stage_start).count();
   summary["dem_wall_time"] = dem_.busy_seconds;
   summary["fluid_wall_time"] = cfd_.busy_seconds;
-  summary["steps"] = total;
+  summary["steps"] = done;
+  summary["ended_by"] = done < total ? "until" : "duration";
   stage_summaries[stage.name] = summary;
+}
+
+// The stage's `until` rule, on the state the last interval left.
+bool CoupledRun::settled_under_servo(const UntilSpec& until, const WallServo& servo, const WallBox& box) const {
+  double stress = 0;
+  for (int a = 0; a < 3; ++a) stress += box.axis_stress(a) / 3;
+  const double kinetic = dem_.last.values.at("kinetic_energy"), solid = dem_.last.values.at("solid_volume");
+  return servo.largest_error(box) <= until.stress_tolerance && stress > 0 &&
+         kinetic / (stress * solid) <= until.kinetic_energy_ratio;
 }
 
 void CoupledRun::shutdown() {

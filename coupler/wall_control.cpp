@@ -1,5 +1,6 @@
 #include "wall_control.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -35,6 +36,12 @@ void WallServo::record(const WallBox& box, Observables& row) const {
     row[fmt::format("servo.{}.stress", face_name(f))] = stress;
     row[fmt::format("servo.{}.stress_error", face_name(f))] = (stress - spec_.target_stress) / spec_.target_stress;
   }
+}
+
+double WallServo::largest_error(const WallBox& box) const {
+  double largest = 0;
+  for (Face f : spec_.walls) largest = std::max(largest, std::abs(box.stress(f) - spec_.target_stress) / spec_.target_stress);
+  return largest;
 }
 
 AxialLoading::AxialLoading(const LoadingSpec& spec, const WallBox& start)

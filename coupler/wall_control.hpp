@@ -25,6 +25,8 @@ class WallServo {
   nlohmann::json halt() const;
   // Each servo wall's stress and relative stress error, for the time series.
   void record(const WallBox& box, Observables& row) const;
+  // The largest relative stress error over the servo walls.
+  double largest_error(const WallBox& box) const;
 
  private:
   ServoSpec spec_;

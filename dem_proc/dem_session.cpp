@@ -165,13 +165,15 @@ void DemSession::set_wall_motion(const nlohmann::json& walls) {
 std::map<std::string, double> DemSession::observables() {
   std::map<std::string, double> out;
   const auto* atom = lmp_->atom;
-  double kinetic = 0, max_speed = 0;
+  double kinetic = 0, max_speed = 0, solid = 0;
   for (int i = 0; i < atom->nlocal; ++i) {
     const double* v = atom->v[i];
     const double speed2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
     kinetic += 0.5 * atom->rmass[i] * speed2;
     max_speed = std::max(max_speed, std::sqrt(speed2));
+    solid += 4.0 / 3.0 * M_PI * std::pow(atom->radius[i], 3);
   }
+  out["solid_volume"] = solid;
   out["particles"] = atom->nlocal;
   out["kinetic_energy"] = kinetic;
   out["max_particle_speed"] = max_speed;

@@ -22,8 +22,9 @@ coupling:
 stages:
   - {name: pour, duration: 0.1}
   - name: consolidate
-    duration: 0.4
+    duration: 0.4           # the longest it may take
     servo: {controller: adaptive, target_stress: 20000, max_wall_speed: 0.05, gain: 0.5}
+    until: {stress_tolerance: 0.001, kinetic_energy_ratio: 1.0e-7}
   - name: shear
     duration: 0.2           # 10 % axial strain
     servo: {controller: adaptive, target_stress: 20000, max_wall_speed: 0.05, gain: 0.5,

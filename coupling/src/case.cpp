@@ -396,6 +396,13 @@ StageSpec read_stage(Reader r, const std::optional<FluidSpec>& fluid, double exc
   }
   if (r.has("servo")) s.servo = read_servo(r.child("servo"));
   if (r.has("loading")) s.loading = read_loading(r.child("loading"), s.servo);
+  if (r.has("until")) {
+    if (!s.servo) r.fail("until", "a stage with a servo (the rule watches the servo walls)", "a stage without");
+    Reader u = r.child("until");
+    s.until = UntilSpec{u.positive("stress_tolerance", 0.01, "a positive relative tolerance"),
+                        u.positive("kinetic_energy_ratio", 1e-5, "a positive ratio")};
+    u.done();
+  }
   r.done();
   return s;
 }

@@ -29,7 +29,12 @@ void_ratio = volume / s["particles.volume"][-1] - 1
 initial_void_ratio = 0.016 * 0.016 * 0.03 / s["particles.volume"][-1] - 1
 checks.true("walls closed in", void_ratio < initial_void_ratio - 0.05,
             f"(void ratio of the wall box {initial_void_ratio:.3f} -> {void_ratio:.3f})")
-checks.true("at rest at the end", s["dem.kinetic_energy"][-1] < 1e-9, f"({s['dem.kinetic_energy'][-1]:.2e} J)")
+ke_ratio = s["dem.kinetic_energy"][-1] / (target * s["dem.solid_volume"][-1])
+checks.true("at rest at the end: kinetic energy ratio below the stage's 1e-7", ke_ratio <= 1e-7, f"({ke_ratio:.2e})")
+stage = harness.summary(out)["stages"]["consolidate"]
+checks.true("consolidation ended by its rule, before its 0.4 s", stage["ended_by"] == "until" and stage["steps"] < 40000,
+            f"({stage['ended_by']} after {stage['steps']} steps)")
+checks.true("every wall within 0.1 % when it ended", max(abs(s[f"servo.{w}.stress_error"][-1]) for w in walls) <= 1e-3)
 checks.near("void ratio from the specimen measures", s["specimen.void_ratio"][-1], void_ratio, 1e-9)
 
 shear = harness.series(out, "shear")

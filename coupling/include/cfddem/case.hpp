@@ -103,6 +103,14 @@ struct LoadingSpec {
   double strain_rate;        // [1/s]
 };
 
+// A stage with a servo may end before its duration: once every servo wall is within
+// `stress_tolerance` of the target and the kinetic energy ratio, kinetic energy /
+// (mean wall stress x solid volume), is below `kinetic_energy_ratio`.
+struct UntilSpec {
+  double stress_tolerance;       // relative
+  double kinetic_energy_ratio;   // [-]
+};
+
 struct StageSpec {
   std::string name;
   double duration;           // simulated time [s]
@@ -112,6 +120,7 @@ struct StageSpec {
   Boundaries boundaries;     // the fluid's, with this stage's overrides applied
   std::optional<ServoSpec> servo;
   std::optional<LoadingSpec> loading;
+  std::optional<UntilSpec> until;
 };
 
 struct SupervisionSpec {
