@@ -4,9 +4,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <array>
 #include <fstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <mpi.h>
 
 #include <liggghts/atom.h>
@@ -77,6 +79,9 @@ void DemSession::set_up(const std::string& restart) {
   fix->set_callback(fluid_force_callback, this);
   integrating_ = true;
   wall_velocities_ = {};
+  screen_open_ = false;
+  removed_count_.assign(case_.dem.particles.size(), 0.0);
+  removed_mass_.assign(case_.dem.particles.size(), 0.0);
   needs_setup_ = true;
   advance(0);
   screen_filter_.verbose = false;
@@ -108,6 +113,7 @@ void DemSession::begin_stage(int index) {
     throw std::runtime_error(fmt::format("no stage {} in the case", index));
   const StageSpec& stage = case_.stages[index];
   fluid_forces_ = stage.fluid;
+  if (stage.screen != screen_open_) set_screen(stage.screen);
   if (stage.integrate != integrating_) {
     if (stage.integrate) {
       command(fmt::format("fix {} all nve/sphere", kIntegrationFix));
@@ -123,7 +129,52 @@ void DemSession::begin_stage(int index) {
 void DemSession::advance(std::int64_t steps) {
   command(fmt::format("run {} {}", steps, needs_setup_ ? "post no" : "pre no post no"));
   needs_setup_ = false;
+  if (screen_open_) remove_passed_particles();
   publish_state();
+}
+
+// Opens the screen face at the wall's current level, or closes it back into a wall.
+void DemSession::set_screen(bool open) {
+  const ScreenSpec& screen = *case_.dem.screen;
+  command(fmt::format("unfix {}", kWallFix));
+  if (screen_open_) {
+    command(fmt::format("unfix {}", kScreenFix));
+    command("region removal delete");
+  }
+  std::optional<double> level;
+  if (open) {
+    level = observables().at(fmt::format("wall_position.{}", face_name(screen.face)));
+    const int axis = face_axis(screen.face);
+    const double beyond = *level + (face_is_max(screen.face) ? 1 : -1) * screen.removal_distance;
+    std::array<std::string, 6> bounds{"INF", "INF", "INF", "INF", "INF", "INF"};
+    bounds[2 * axis + (face_is_max(screen.face) ? 0 : 1)] = fmt::format("{:.12g}", beyond);
+    command(fmt::format("region removal block {} units box", fmt::join(bounds, " ")));
+  }
+  for (const auto& cmd : wall_contact_commands(case_.dem, level)) command(cmd);
+  screen_open_ = open;
+  needs_setup_ = true;
+}
+
+// Particles that went through the screen and beyond the removal distance leave the
+// simulation (their slots become holes); they are counted and weighed per group.
+void DemSession::remove_passed_particles() {
+  const auto* atom = lmp_->atom;
+  const std::size_t groups = case_.dem.particles.size();
+  std::vector<double> count(groups, 0), mass(groups, 0);
+  auto tally = [&](double sign) {
+    for (int i = 0; i < atom->nlocal; ++i) {
+      count[atom->type[i] - 1] += sign;
+      mass[atom->type[i] - 1] += sign * atom->rmass[i];
+    }
+  };
+  tally(1);
+  command("delete_atoms region removal compress no");  // compress would renumber the tags, i.e. the slots
+  tally(-1);
+  for (std::size_t g = 0; g < groups; ++g) {
+    removed_count_[g] += count[g];
+    removed_mass_[g] += mass[g];
+  }
+  if (std::any_of(count.begin(), count.end(), [](double c) { return c > 0; })) needs_setup_ = true;
 }
 
 void DemSession::publish_state() {
@@ -166,7 +217,9 @@ std::map<std::string, double> DemSession::observables() {
   std::map<std::string, double> out;
   const auto* atom = lmp_->atom;
   double kinetic = 0, max_speed = 0, solid = 0;
+  std::vector<double> per_group(case_.dem.particles.size(), 0.0);
   for (int i = 0; i < atom->nlocal; ++i) {
+    per_group[atom->type[i] - 1] += 1;
     const double* v = atom->v[i];
     const double speed2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
     kinetic += 0.5 * atom->rmass[i] * speed2;
@@ -174,6 +227,11 @@ std::map<std::string, double> DemSession::observables() {
     solid += 4.0 / 3.0 * M_PI * std::pow(atom->radius[i], 3);
   }
   out["solid_volume"] = solid;
+  for (std::size_t g = 0; g < case_.dem.particles.size(); ++g) {
+    out[fmt::format("count.{}", case_.dem.particles[g].name)] = per_group[g];
+    out[fmt::format("removed.{}.count", case_.dem.particles[g].name)] = removed_count_[g];
+    out[fmt::format("removed.{}.mass", case_.dem.particles[g].name)] = removed_mass_[g];
+  }
   out["particles"] = atom->nlocal;
   out["kinetic_energy"] = kinetic;
   out["max_particle_speed"] = max_speed;

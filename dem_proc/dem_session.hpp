@@ -32,6 +32,8 @@ class DemSession {
   void advance(std::int64_t steps);
   void publish_state();
   void set_wall_motion(const nlohmann::json& walls);
+  void set_screen(bool open);
+  void remove_passed_particles();
   std::map<std::string, double> observables();
 
   const Case& case_;
@@ -41,7 +43,9 @@ class DemSession {
   bool fluid_forces_ = false;
   bool integrating_ = true;
   bool needs_setup_ = true;
-  WallVelocities wall_velocities_{};  // after a fix changed, LIGGGHTS must set up before running
+  WallVelocities wall_velocities_{};
+  bool screen_open_ = false;
+  std::vector<double> removed_count_, removed_mass_;  // per particle group, cumulative  // after a fix changed, LIGGGHTS must set up before running
   struct ScreenFilter {
     bool verbose = true;   // during set-up everything is shown
     std::string pending;   // the part of a line not yet ended

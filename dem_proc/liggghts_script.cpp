@@ -1,6 +1,7 @@
 #include "liggghts_script.hpp"
 
 #include <fstream>
+#include <optional>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -74,6 +75,33 @@ std::string contact_model(const DemSpec& dem) {
                                           : "model hertz tangential history";
 }
 
+}  // namespace
+
+std::string group_id(const std::string& particle_group) { return "g_" + particle_group; }
+
+std::vector<std::string> wall_contact_commands(const DemSpec& dem, std::optional<double> screen_level) {
+  std::vector<std::string> meshes;
+  for (Face f : kFaces)
+    if (!(screen_level && dem.screen->face == f)) meshes.push_back(face_name(f));
+  std::vector<std::string> cmds{fmt::format("fix {} all wall/gran {} mesh n_meshes {} meshes {}", kWallFix,
+                                            contact_model(dem), meshes.size(), fmt::join(meshes, " "))};
+  if (!screen_level) return cmds;
+  // Only one mesh wall fix is allowed: the screen, which acts on the held groups only,
+  // is a primitive plane at the face's current level.
+  std::vector<std::string> held;
+  for (const auto& g : dem.screen->holds) held.push_back(group_id(g));
+  std::string group = held.front();
+  if (held.size() > 1) {
+    group = "held_by_screen";
+    cmds.push_back(fmt::format("group {} union {}", group, fmt::join(held, " ")));
+  }
+  cmds.push_back(fmt::format("fix {} {} wall/gran {} primitive type 1 {}plane {:.12g}", kScreenFix, group,
+                             contact_model(dem), "xyz"[face_axis(dem.screen->face)], *screen_level));
+  return cmds;
+}
+
+namespace {
+
 std::vector<std::string> wall_commands(const DemSpec& dem, const std::filesystem::path& workdir) {
   std::vector<std::string> cmds, names;
   for (Face f : kFaces) {
@@ -82,8 +110,7 @@ std::vector<std::string> wall_commands(const DemSpec& dem, const std::filesystem
     cmds.push_back(fmt::format("fix {} all mesh/surface/stress file {} type 1", face_name(f), stl.string()));
     names.push_back(face_name(f));
   }
-  cmds.push_back(fmt::format("fix walls all wall/gran {} mesh n_meshes {} meshes {}", contact_model(dem),
-                             names.size(), fmt::join(names, " ")));
+  for (auto& c : wall_contact_commands(dem, std::nullopt)) cmds.push_back(c);
   for (auto& c : wall_velocity_commands(WallVelocities{})) cmds.push_back(c);
   for (const auto& name : names)
     cmds.push_back(fmt::format("fix move_{0} all move/mesh mesh {0} linear/variable v_{0}_vx v_{0}_vy v_{0}_vz", name));
@@ -100,6 +127,8 @@ std::vector<std::string> particle_commands(const DemSpec& dem) {
       cmds.push_back(fmt::format("create_atoms {} single {:.9g} {:.9g} {:.9g} units box", type, p[0], p[1], p[2]));
       cmds.push_back(fmt::format("set atom {} diameter {:.9g} density {:.9g}", ++tag, g.diameter, g.density));
     }
+    // Groups are static: inserted particles join one only through the insertion fix.
+    cmds.push_back(fmt::format("group {} type {}", group_id(g.name), type));
     if (g.count == 0) continue;
     const auto seed2 = next_prime(g.seed), seed3 = next_prime(seed2);
     const auto& r = g.region;
@@ -109,9 +138,9 @@ std::vector<std::string> particle_commands(const DemSpec& dem) {
                                "{3:.9g} radius constant {4:.9g}", g.name, g.seed, type, g.density, g.diameter / 2));
     cmds.push_back(fmt::format("fix distribution_{0} all particledistribution/discrete {1} 1 template_{0} 1.0",
                                g.name, seed2));
-    cmds.push_back(fmt::format("fix insert_{0} all insert/pack seed {1} distributiontemplate distribution_{0} "
+    cmds.push_back(fmt::format("fix insert_{0} {3} insert/pack seed {1} distributiontemplate distribution_{0} "
                                "vel constant 0 0 0 insert_every once overlapcheck yes all_in yes "
-                               "particles_in_region {2} region pour_{0}", g.name, seed3, g.count));
+                               "particles_in_region {2} region pour_{0}", g.name, seed3, g.count, group_id(g.name)));
   }
   return cmds;
 }
@@ -124,10 +153,16 @@ std::vector<std::string> setup_commands(const DemSpec& dem, const std::filesyste
   std::vector<std::string> cmds{"atom_modify map array sort 0 0"};
   if (restart.empty()) {
     for (const char* c : {"atom_style granular", "boundary f f f", "newton off", "units si"}) cmds.push_back(c);
-    cmds.push_back(fmt::format("region simulation_box block {} {} {} {} {} {} units box",
-                               dem.domain.min[0] - kBoxMargin * size[0], dem.domain.max[0] + kBoxMargin * size[0],
-                               dem.domain.min[1] - kBoxMargin * size[1], dem.domain.max[1] + kBoxMargin * size[1],
-                               dem.domain.min[2] - kBoxMargin * size[2], dem.domain.max[2] + kBoxMargin * size[2]));
+    // Beyond a screen the box reaches past the removal distance, so that a grain is
+    // removed before it could leave the box (LIGGGHTS stops on lost atoms).
+    std::array<double, 6> bounds;
+    for (Face f : kFaces) {
+      const int a = face_axis(f);
+      double margin = kBoxMargin * size[a];
+      if (dem.screen && dem.screen->face == f) margin = std::max(margin, 2 * dem.screen->removal_distance);
+      bounds[static_cast<int>(f)] = face_is_max(f) ? dem.domain.max[a] + margin : dem.domain.min[a] - margin;
+    }
+    cmds.push_back(fmt::format("region simulation_box block {:.12g} units box", fmt::join(bounds, " ")));
     cmds.push_back(fmt::format("create_box {} simulation_box", dem.particles.size()));
   } else {
     cmds.push_back(fmt::format("read_restart {}", restart));

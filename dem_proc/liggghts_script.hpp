@@ -3,6 +3,7 @@
 
 #include <array>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,15 @@ namespace cfddem::dem {
 // Fix IDs the session refers to after set-up.
 inline constexpr const char* kIntegrationFix = "integration";
 inline constexpr const char* kFluidForceFix = "fluid_force";
+inline constexpr const char* kWallFix = "walls";
+inline constexpr const char* kScreenFix = "screen";
+
+// The LIGGGHTS group of a case's particle group.
+std::string group_id(const std::string& particle_group);
+
+// Contact with the walls: all six meshes, or, with the screen open at `screen_level`,
+// the five others and the screen plane acting on the held groups only.
+std::vector<std::string> wall_contact_commands(const DemSpec& dem, std::optional<double> screen_level);
 
 // Commands that build the box, materials, walls (one STL plane per face, written into
 // `workdir`, named after the face) and the particles of the case; or, given a restart

@@ -287,14 +287,40 @@ ParticleGroup read_group(Reader r, const Box& domain) {
   return g;
 }
 
+Face read_face(Reader& r, const std::string& key) {
+  std::vector<std::string> names;
+  for (Face f : kFaces) names.push_back(face_name(f));
+  const auto name = r.choice(key, "z_min", names);
+  return kFaces[std::find(names.begin(), names.end(), name) - names.begin()];
+}
+
+ScreenSpec read_screen(Reader r, const std::vector<ParticleGroup>& groups) {
+  ScreenSpec s{};
+  s.face = read_face(r, "face");
+  for (const auto& name : r.required<std::vector<std::string>>("holds", "a list of particle group names")) {
+    if (std::none_of(groups.begin(), groups.end(), [&](const ParticleGroup& g) { return g.name == name; }))
+      r.fail("holds", "names of dem.particles groups", name);
+    s.holds.push_back(name);
+  }
+  s.removal_distance = r.positive("removal_distance", "a positive distance beyond the screen [m]");
+  r.done();
+  return s;
+}
+
 DemSpec read_dem(Reader r) {
   DemSpec d{};
   d.timestep = r.positive("timestep", "a positive number [s]");
   d.domain = r.box("domain");
   d.gravity = r.vec3("gravity", Vec3{0, 0, -9.81}, "three numbers [m/s2]");
   d.contact = read_contact(r.child("contact"));
-  for (auto& g : r.list("particles")) d.particles.push_back(read_group(g, d.domain));
+  for (auto& g : r.list("particles")) {
+    d.particles.push_back(read_group(g, d.domain));
+    for (std::size_t i = 0; i + 1 < d.particles.size(); ++i)
+      if (d.particles[i].name == d.particles.back().name)
+        g.fail("name", "a particle group name used once", d.particles.back().name);
+  }
   d.skin = r.positive("skin", 0.25 * d.smallest_diameter(), "a positive number [m]");
+  if (r.has("screen")) d.screen = read_screen(r.child("screen"), d.particles);
   r.done();
   return d;
 }
@@ -379,7 +405,7 @@ LoadingSpec read_loading(Reader r, const std::optional<ServoSpec>& servo) {
   return l;
 }
 
-StageSpec read_stage(Reader r, const std::optional<FluidSpec>& fluid, double exchange_time) {
+StageSpec read_stage(Reader r, const DemSpec& dem, const std::optional<FluidSpec>& fluid, double exchange_time) {
   StageSpec s{};
   s.name = r.required<std::string>("name", "a stage name");
   s.duration = r.positive("duration", "a positive number [s]");
@@ -396,6 +422,11 @@ StageSpec read_stage(Reader r, const std::optional<FluidSpec>& fluid, double exc
   }
   if (r.has("servo")) s.servo = read_servo(r.child("servo"));
   if (r.has("loading")) s.loading = read_loading(r.child("loading"), s.servo);
+  s.screen = r.optional<bool>("screen", false, "true or false");
+  if (s.screen && !dem.screen) r.fail("screen", "false (dem.screen is not defined)", "true");
+  if (s.screen && s.servo &&
+      std::find(s.servo->walls.begin(), s.servo->walls.end(), dem.screen->face) != s.servo->walls.end())
+    r.fail("screen", "a screen face that is not a servo wall", face_name(dem.screen->face));
   if (r.has("until")) {
     if (!s.servo) r.fail("until", "a stage with a servo (the rule watches the servo walls)", "a stage without");
     Reader u = r.child("until");
@@ -484,7 +515,7 @@ Case load_case(const std::filesystem::path& path, const std::vector<std::string>
   sup.done();
   std::set<std::string> names;
   for (auto& s : top.list("stages")) {
-    c.stages.push_back(read_stage(s, c.fluid, c.exchange_time()));
+    c.stages.push_back(read_stage(s, c.dem, c.fluid, c.exchange_time()));
     if (!names.insert(c.stages.back().name).second)
       s.fail("name", "a stage name used once", c.stages.back().name);
     if (c.stages.back().fluid)

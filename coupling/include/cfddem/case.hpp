@@ -45,6 +45,22 @@ struct ParticleGroup {
   std::uint64_t seed = 0;    // LIGGGHTS needs a prime above 10000
 };
 
+enum class Face { XMin, XMax, YMin, YMax, ZMin, ZMax };
+inline constexpr std::array<Face, 6> kFaces{Face::XMin, Face::XMax, Face::YMin,
+                                            Face::YMax, Face::ZMin, Face::ZMax};
+const char* face_name(Face f);
+inline int face_axis(Face f) { return static_cast<int>(f) / 2; }
+inline bool face_is_max(Face f) { return static_cast<int>(f) % 2 == 1; }
+
+// A face that can open into a screen: it holds the listed particle groups and lets
+// the others through; those that pass beyond it by `removal_distance` are removed and
+// counted (the eroded fines). Stages open it with `screen: true`.
+struct ScreenSpec {
+  Face face;
+  std::vector<std::string> holds;   // particle group names
+  double removal_distance;          // [m]
+};
+
 struct DemSpec {
   double timestep;           // [s]
   Box domain;
@@ -52,17 +68,11 @@ struct DemSpec {
   double skin;               // neighbour list skin [m]
   ContactSpec contact;
   std::vector<ParticleGroup> particles;
+  std::optional<ScreenSpec> screen;
   std::uint64_t capacity() const;  // shared-memory slots needed
   double smallest_diameter() const;
   double largest_diameter() const;
 };
-
-enum class Face { XMin, XMax, YMin, YMax, ZMin, ZMax };
-inline constexpr std::array<Face, 6> kFaces{Face::XMin, Face::XMax, Face::YMin,
-                                            Face::YMax, Face::ZMin, Face::ZMax};
-const char* face_name(Face f);
-inline int face_axis(Face f) { return static_cast<int>(f) / 2; }
-inline bool face_is_max(Face f) { return static_cast<int>(f) % 2 == 1; }
 
 // wall: no flow through; velocity: prescribed superficial velocity into the domain
 // [m/s]; pressure: prescribed pressure in excess of hydrostatic [Pa].
@@ -121,6 +131,7 @@ struct StageSpec {
   std::optional<ServoSpec> servo;
   std::optional<LoadingSpec> loading;
   std::optional<UntilSpec> until;
+  bool screen;               // the DEM's screen face is open
 };
 
 struct SupervisionSpec {
