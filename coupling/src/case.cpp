@@ -256,7 +256,20 @@ bool inside(const Box& b, const Vec3& p, double margin) {
   return true;
 }
 
-ParticleGroup read_group(Reader r, const Box& domain) {
+// Particles of a group poured as a fines content: a mass fraction of the fines in the
+// fines plus the group `of` (listed before it), n_f = FC / (1 - FC) m_of / m_grain.
+int fines_count(Reader r, const ParticleGroup& fines, const std::vector<ParticleGroup>& earlier) {
+  const auto of = r.required<std::string>("of", "the name of a particle group listed before this one");
+  const auto it = std::find_if(earlier.begin(), earlier.end(), [&](const ParticleGroup& g) { return g.name == of; });
+  if (it == earlier.end()) r.fail("of", "the name of a particle group listed before this one", of);
+  const double fc = r.required<double>("mass_fraction", "a fines mass fraction in (0, 1)");
+  if (!(fc > 0 && fc < 1)) r.fail("mass_fraction", "a fines mass fraction in (0, 1)", fmt::format("{}", fc));
+  r.done();
+  const double coarse_mass = (it->count + static_cast<double>(it->positions.size())) * it->density * std::pow(it->diameter, 3);
+  return static_cast<int>(std::lround(fc / (1 - fc) * coarse_mass / (fines.density * std::pow(fines.diameter, 3))));
+}
+
+ParticleGroup read_group(Reader r, const Box& domain, const std::vector<ParticleGroup>& earlier) {
   ParticleGroup g;
   g.name = r.required<std::string>("name", "a name");
   g.diameter = r.positive("diameter", "a positive number [m]");
@@ -273,7 +286,10 @@ ParticleGroup read_group(Reader r, const Box& domain) {
       g.positions.push_back(v);
     }
   } else {
-    g.count = r.required<int>("count", "a positive whole number");
+    if (r.has("fines_content") && r.has("count"))
+      r.fail("count", "either count or fines_content", "both");
+    g.count = r.has("fines_content") ? fines_count(r.child("fines_content"), g, earlier)
+                                     : r.required<int>("count", "a positive whole number");
     if (g.count <= 0 || g.count > 50'000'000)
       r.fail("count", "a whole number from 1 to 50,000,000", fmt::format("{}", g.count));
     g.region = r.box("region");
@@ -314,7 +330,7 @@ DemSpec read_dem(Reader r) {
   d.gravity = r.vec3("gravity", Vec3{0, 0, -9.81}, "three numbers [m/s2]");
   d.contact = read_contact(r.child("contact"));
   for (auto& g : r.list("particles")) {
-    d.particles.push_back(read_group(g, d.domain));
+    d.particles.push_back(read_group(g, d.domain, d.particles));
     for (std::size_t i = 0; i + 1 < d.particles.size(); ++i)
       if (d.particles[i].name == d.particles.back().name)
         g.fail("name", "a particle group name used once", d.particles.back().name);

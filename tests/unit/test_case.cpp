@@ -1,3 +1,4 @@
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -108,4 +109,27 @@ stages: [{name: s, duration: 0.1, fluid: true}]
 )");
   const auto e = error_of(p, {});
   EXPECT_NE(e.find("stages[0].fluid"), std::string::npos) << e;
+}
+
+TEST(Case, FinesContentSetsTheFinesCount) {
+  const auto base = write_temp("gap_graded.yaml", R"(
+dem:
+  timestep: 5.0e-7
+  domain: {min: [0, 0, 0], max: [0.09, 0.09, 0.135]}
+  contact: {youngs_modulus: 1.0e9, poisson_ratio: 0.3, restitution: 0.5}
+  particles:
+    - {name: coarse, diameter: 0.012, density: 2720, count: 100, region: {min: [0, 0, 0], max: [0.09, 0.09, 0.135]}}
+    - {name: fine, diameter: 0.002, density: 2720, region: {min: [0, 0, 0], max: [0.09, 0.09, 0.135]},
+       fines_content: {of: coarse, mass_fraction: 0.1}}
+stages: [{name: pour, duration: 0.1}]
+)");
+  // FC / (1 - FC) x 6^3 fines per coarse grain: 24, 54 and 93 at 10, 20 and 30 %.
+  EXPECT_EQ(load_case(base).dem.particles[1].count, 2400);
+  EXPECT_EQ(load_case(base, {"dem.particles[1].fines_content.mass_fraction=0.2"}).dem.particles[1].count, 5400);
+  EXPECT_EQ(load_case(base, {"dem.particles[1].fines_content.mass_fraction=0.3"}).dem.particles[1].count, 9257);
+  const auto c = load_case(base, {"dem.particles[1].fines_content.mass_fraction=0.3"});
+  const double coarse = 100 * std::pow(0.012, 3), fines = c.dem.particles[1].count * std::pow(0.002, 3);
+  EXPECT_NEAR(fines / (fines + coarse), 0.3, 1e-4);
+  EXPECT_NE(error_of(base, {"dem.particles[1].fines_content.of=gravel"}).find("fines_content.of"), std::string::npos);
+  EXPECT_NE(error_of(base, {"dem.particles[1].count=5"}).find("either count or fines_content"), std::string::npos);
 }

@@ -34,7 +34,9 @@ struct ContactSpec {
   double rolling_friction;   // epsd2 rolling resistance coefficient [-]
 };
 
-// Particles of one size. Either explicit positions or `count` poured into `region`.
+// Particles of one size. Either explicit positions or a number poured into `region`:
+// `count`, or `fines_content: {of: GROUP, mass_fraction: FC}`, the number that makes
+// these grains FC of the mass of themselves and GROUP.
 struct ParticleGroup {
   std::string name;
   double diameter;           // [m]
