@@ -71,7 +71,7 @@ class CoupledRun {
   std::map<std::string, double> row(double wall_seconds) const;
   void check_blow_up(const std::map<std::string, double>& values, const StageSpec& stage) const;
   void shutdown();
-  bool settled_under_servo(const UntilSpec& until, const WallServo& servo, const WallBox& box) const;
+  void append_row(const StageSpec& stage, const WallBox& box, const StageWalls& walls);
 
   const Case& case_;
   const RunFolder& folder_;
@@ -169,50 +169,35 @@ void CoupledRun::run_stage(int index, json& stage_summaries) {
   results_.begin_stage(stage.name);
   dem_.busy_seconds = cfd_.busy_seconds = 0;
 
-  std::optional<WallServo> servo;
-  if (stage.servo) servo.emplace(*stage.servo);
-  std::optional<AxialLoading> loading;
-  if (stage.loading) loading.emplace(*stage.loading, wall_box(dem_.last.values));
+  StageWalls walls(stage, wall_box(dem_.last.values));
   const auto total = static_cast<std::int64_t>(std::llround(stage.duration / case_.dem.timestep));
   const auto output_every = std::max<std::int64_t>(1, std::llround(stage.output_interval / case_.dem.timestep));
   std::int64_t done = 0, next_output = 0, next_progress = total / 10;
-  while (done < total) {
+  for (bool settled = false; done < total && !settled;) {
     stop_if_signalled();
     const std::int64_t steps = std::min<std::int64_t>(case_.coupling_interval, total - done);
     const bool output_row = done + steps >= next_output || done + steps == total;
     call(dem_, {protocol::command::kAdvance, -1, steps});
     std::optional<WallBox> box;  // the walls as this interval left them
-    if (servo || loading || output_row) box = wall_box(dem_.last.values);
-    const bool settled = stage.until && settled_under_servo(*stage.until, *servo, *box);
+    if (walls.active() || output_row) box = wall_box(dem_.last.values);
+    settled = walls.active() && walls.settled(*box, dem_.last.values.at("kinetic_energy"),
+                                              dem_.last.values.at("solid_volume"));
     if (stage.fluid) call(cfd_, {protocol::command::kAdvance, -1, steps});
-    if (servo || loading) {
-      nlohmann::json walls = servo ? servo->update(*box, case_.exchange_time()) : json::object();
-      if (loading) walls.update(loading->update(*box));
-      call(dem_, {protocol::command::kSetWallMotion, -1, 0, "", walls});
-    }
+    if (walls.active()) call(dem_, {protocol::command::kSetWallMotion, -1, 0, "", walls.update(*box, case_.exchange_time())});
     done += steps;
     if (output_row || settled) {
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
-      auto values = row(wall);
-      record_specimen(*box, values["particles.volume"], values);
-      if (servo) servo->record(*box, values);
-      if (loading) loading->record(*box, values);
-      check_blow_up(values, stage);
-      results_.append(values);
+      append_row(stage, *box, walls);
       next_output += output_every;
     }
     if (done >= next_progress) {
       log_->info("  {} {:3.0f} %  t = {:.4g} s", stage.name, 100.0 * done / total, segment_.header().dem_time);
       next_progress += std::max<std::int64_t>(1, total / 10);
     }
-    if (settled) {
+    if (settled)
       log_->info("  {} settled at t = {:.4g} s (stress within {:.2g}, kinetic energy ratio below {:.2g})", stage.name,
                  segment_.header().dem_time, stage.until->stress_tolerance, stage.until->kinetic_energy_ratio);
-      break;
-    }
   }
-  if (servo) call(dem_, {protocol::command::kSetWallMotion, -1, 0, "", servo->halt()});
-  if (loading) call(dem_, {protocol::command::kSetWallMotion, -1, 0, "", loading->halt()});
+  if (walls.active()) call(dem_, {protocol::command::kSetWallMotion, -1, 0, "", walls.halt()});
   if (stage.fluid) results_.write_profiles(cfd_.last.profiles);
   json summary = results_.stage_summary();
   summary["wall_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - stage_start).count();
@@ -223,13 +208,13 @@ void CoupledRun::run_stage(int index, json& stage_summaries) {
   stage_summaries[stage.name] = summary;
 }
 
-// The stage's `until` rule, on the state the last interval left.
-bool CoupledRun::settled_under_servo(const UntilSpec& until, const WallServo& servo, const WallBox& box) const {
-  double stress = 0;
-  for (int a = 0; a < 3; ++a) stress += box.axis_stress(a) / 3;
-  const double kinetic = dem_.last.values.at("kinetic_energy"), solid = dem_.last.values.at("solid_volume");
-  return servo.largest_error(box) <= until.stress_tolerance && stress > 0 &&
-         kinetic / (stress * solid) <= until.kinetic_energy_ratio;
+void CoupledRun::append_row(const StageSpec& stage, const WallBox& box, const StageWalls& walls) {
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  auto values = row(wall);
+  record_specimen(box, values["particles.volume"], values);
+  walls.record(box, values);
+  check_blow_up(values, stage);
+  results_.append(values);
 }
 
 void CoupledRun::shutdown() {

@@ -71,4 +71,33 @@ void AxialLoading::record(const WallBox& now, Observables& row) const {
   row["triaxial.friction_angle"] = s1 + s3 > 0 ? std::asin((s1 - s3) / (s1 + s3)) * 180 / M_PI : 0.0;
 }
 
+StageWalls::StageWalls(const StageSpec& stage, const WallBox& start) : until_(stage.until) {
+  if (stage.servo) servo_.emplace(*stage.servo);
+  if (stage.loading) loading_.emplace(*stage.loading, start);
+}
+
+nlohmann::json StageWalls::update(const WallBox& box, double interval) {
+  nlohmann::json walls = servo_ ? servo_->update(box, interval) : nlohmann::json::object();
+  if (loading_) walls.update(loading_->update(box));
+  return walls;
+}
+
+nlohmann::json StageWalls::halt() const {
+  nlohmann::json walls = servo_ ? servo_->halt() : nlohmann::json::object();
+  if (loading_) walls.update(loading_->halt());
+  return walls;
+}
+
+void StageWalls::record(const WallBox& box, Observables& row) const {
+  if (servo_) servo_->record(box, row);
+  if (loading_) loading_->record(box, row);
+}
+
+bool StageWalls::settled(const WallBox& box, double kinetic_energy, double solid_volume) const {
+  if (!until_ || !servo_) return false;
+  const double stress = (box.axis_stress(0) + box.axis_stress(1) + box.axis_stress(2)) / 3;
+  return servo_->largest_error(box) <= until_->stress_tolerance && stress > 0 &&
+         kinetic_energy / (stress * solid_volume) <= until_->kinetic_energy_ratio;
+}
+
 }  // namespace cfddem

@@ -5,6 +5,7 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,23 @@ class AxialLoading {
  private:
   LoadingSpec spec_;
   double start_length_, start_volume_;
+};
+
+// Everything that drives the walls in one stage: its servo and its loading, if any.
+class StageWalls {
+ public:
+  StageWalls(const StageSpec& stage, const WallBox& start);
+  bool active() const { return servo_ || loading_; }
+  nlohmann::json update(const WallBox& box, double interval);
+  nlohmann::json halt() const;
+  void record(const WallBox& box, Observables& row) const;
+  // The stage's `until` rule: servo walls within tolerance, kinetic energy ratio small.
+  bool settled(const WallBox& box, double kinetic_energy, double solid_volume) const;
+
+ private:
+  std::optional<UntilSpec> until_;
+  std::optional<WallServo> servo_;
+  std::optional<AxialLoading> loading_;
 };
 
 }  // namespace cfddem
