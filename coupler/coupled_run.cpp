@@ -23,7 +23,8 @@
 #include "wall_control.hpp"
 
 namespace fs = std::filesystem;
-using nlohmann::json;
+// Ordered, so that summary.json lists the stages in the order they ran.
+using json = nlohmann::ordered_json;
 
 namespace cfddem {
 

@@ -71,7 +71,7 @@ nlohmann::json Results::stage_summary() const {
   return {{"final", last}, {"mean_last_fifth", tail}, {"rows", rows_.size()}};
 }
 
-void write_json_atomically(const std::filesystem::path& path, const nlohmann::json& j) {
+void write_json_atomically(const std::filesystem::path& path, const nlohmann::ordered_json& j) {
   const auto tmp = path.string() + ".tmp";
   {
     std::ofstream out(tmp);

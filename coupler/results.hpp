@@ -32,6 +32,6 @@ class Results {
 };
 
 // Writes `j` to `path` atomically (temporary file, then rename).
-void write_json_atomically(const std::filesystem::path& path, const nlohmann::json& j);
+void write_json_atomically(const std::filesystem::path& path, const nlohmann::ordered_json& j);
 
 }  // namespace cfddem

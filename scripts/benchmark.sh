@@ -5,7 +5,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 echo "== one exchange against memcpy =="
 "$root/build/bin/bench_exchange"
 echo
-echo "== coupled fluidisation against LIGGGHTS alone, exchange every 10 DEM steps =="
+echo "== coupled packed bed against LIGGGHTS alone, exchange every 10 DEM steps =="
 /usr/bin/python3 "$root/scripts/bench_coupling_overhead.py"
 echo
 echo "== the same, exchange every 100 DEM steps (the paper's interval) =="

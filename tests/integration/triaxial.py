@@ -31,6 +31,8 @@ checks.true("walls closed in", void_ratio < initial_void_ratio - 0.05,
             f"(void ratio of the wall box {initial_void_ratio:.3f} -> {void_ratio:.3f})")
 ke_ratio = s["dem.kinetic_energy"][-1] / (target * s["dem.solid_volume"][-1])
 checks.true("at rest at the end: kinetic energy ratio below the stage's 1e-7", ke_ratio <= 1e-7, f"({ke_ratio:.2e})")
+checks.true("summary lists the stages in the order they ran",
+            list(harness.summary(out)["stages"]) == ["pour", "consolidate", "shear"], f"({list(harness.summary(out)['stages'])})")
 stage = harness.summary(out)["stages"]["consolidate"]
 checks.true("consolidation ended by its rule, before its 0.4 s", stage["ended_by"] == "until" and stage["steps"] < 40000,
             f"({stage['ended_by']} after {stage['steps']} steps)")
