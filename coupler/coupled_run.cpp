@@ -173,10 +173,12 @@ void CoupledRun::run_stage(int index, json& stage_summaries) {
   StageWalls walls(stage, wall_box(dem_.last.values));
   const auto total = static_cast<std::int64_t>(std::llround(stage.duration / case_.dem.timestep));
   const auto output_every = std::max<std::int64_t>(1, std::llround(stage.output_interval / case_.dem.timestep));
+  // With nothing to exchange or control, the DEM runs from one output row to the next.
+  const std::int64_t chunk = stage.fluid || walls.active() ? case_.coupling_interval : output_every;
   std::int64_t done = 0, next_output = 0, next_progress = total / 10;
   for (bool settled = false; done < total && !settled;) {
     stop_if_signalled();
-    const std::int64_t steps = std::min<std::int64_t>(case_.coupling_interval, total - done);
+    const std::int64_t steps = std::min<std::int64_t>(chunk, total - done);
     const bool output_row = done + steps >= next_output || done + steps == total;
     call(dem_, {protocol::command::kAdvance, -1, steps});
     std::optional<WallBox> box;  // the walls as this interval left them
