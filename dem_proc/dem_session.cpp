@@ -143,7 +143,8 @@ void DemSession::set_screen(bool open) {
   }
   std::optional<double> level;
   if (open) {
-    level = observables().at(fmt::format("wall_position.{}", face_name(screen.face)));
+    level = wall_position(screen.face);
+    if (!level) throw std::runtime_error(fmt::format("the {} wall has no mesh on this process", face_name(screen.face)));
     const int axis = face_axis(screen.face);
     const double beyond = *level + (face_is_max(screen.face) ? 1 : -1) * screen.removal_distance;
     std::array<std::string, 6> bounds{"INF", "INF", "INF", "INF", "INF", "INF"};
@@ -202,8 +203,8 @@ void DemSession::publish_state() {
 
 void DemSession::set_wall_motion(const nlohmann::json& walls) {
   for (const auto& [name, velocity] : walls.items()) {
-    const auto face = std::find_if(kFaces.begin(), kFaces.end(), [&](Face f) { return name == face_name(f); });
-    if (face == kFaces.end())
+    const auto face = face_from_name(name);
+    if (!face)
       throw std::runtime_error(fmt::format("no wall named '{}' (walls: x_min x_max y_min y_max z_min z_max)", name));
     const Vec3 vel = velocity.get<Vec3>();
     if (!std::all_of(vel.begin(), vel.end(), [](double v) { return std::isfinite(v); }))
@@ -211,6 +212,15 @@ void DemSession::set_wall_motion(const nlohmann::json& walls) {
     wall_velocities_[static_cast<int>(*face)] = vel;
   }
   for (const auto& cmd : wall_velocity_commands(wall_velocities_)) command(cmd);
+}
+
+// The level of a wall's plane along its axis (any node of its mesh).
+std::optional<double> DemSession::wall_position(Face f) const {
+  auto* mesh = static_cast<LAMMPS_NS::FixMesh*>(lmp_->modify->fix[lmp_->modify->find_fix(face_name(f))])->mesh();
+  if (mesh->sizeLocal() == 0) return std::nullopt;
+  double node[3];
+  mesh->node_slow(0, 0, node);
+  return node[face_axis(f)];
 }
 
 std::map<std::string, double> DemSession::observables() {
@@ -237,12 +247,7 @@ std::map<std::string, double> DemSession::observables() {
   out["max_particle_speed"] = max_speed;
   out["time"] = segment_.header().dem_time;
   for (Face f : kFaces) {
-    auto* mesh = static_cast<LAMMPS_NS::FixMesh*>(lmp_->modify->fix[lmp_->modify->find_fix(face_name(f))])->mesh();
-    if (mesh->sizeLocal() > 0) {
-      double node[3];
-      mesh->node_slow(0, 0, node);
-      out[fmt::format("wall_position.{}", face_name(f))] = node[face_axis(f)];
-    }
+    if (const auto position = wall_position(f)) out[fmt::format("wall_position.{}", face_name(f))] = *position;
     for (int a = 0; a < 3; ++a) {
       auto* value = static_cast<double*>(lammps_extract_fix(lmp_, const_cast<char*>(face_name(f)), 0, 1, a, 0));
       if (!value) continue;

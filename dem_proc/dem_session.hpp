@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "cfddem/case.hpp"
@@ -35,6 +36,7 @@ class DemSession {
   void set_screen(bool open);
   void remove_passed_particles();
   std::map<std::string, double> observables();
+  std::optional<double> wall_position(Face f) const;
 
   const Case& case_;
   Segment& segment_;

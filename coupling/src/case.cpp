@@ -18,6 +18,18 @@ const char* face_name(Face f) {
   return names[static_cast<int>(f)];
 }
 
+std::vector<std::string> face_names() {
+  std::vector<std::string> names;
+  for (Face f : kFaces) names.push_back(face_name(f));
+  return names;
+}
+
+std::optional<Face> face_from_name(const std::string& name) {
+  for (Face f : kFaces)
+    if (name == face_name(f)) return f;
+  return std::nullopt;
+}
+
 std::uint64_t DemSpec::capacity() const {
   std::uint64_t n = 0;
   for (const auto& g : particles) n += g.positions.size() + static_cast<std::uint64_t>(g.count);
@@ -303,12 +315,7 @@ ParticleGroup read_group(Reader r, const Box& domain, const std::vector<Particle
   return g;
 }
 
-Face read_face(Reader& r, const std::string& key) {
-  std::vector<std::string> names;
-  for (Face f : kFaces) names.push_back(face_name(f));
-  const auto name = r.choice(key, "z_min", names);
-  return kFaces[std::find(names.begin(), names.end(), name) - names.begin()];
-}
+Face read_face(Reader& r, const std::string& key) { return *face_from_name(r.choice(key, "z_min", face_names())); }
 
 ScreenSpec read_screen(Reader r, const std::vector<ParticleGroup>& groups) {
   ScreenSpec s{};
@@ -393,12 +400,11 @@ void check_fluid_boundaries(const Boundaries& b, const std::string& file, const 
 ServoSpec read_servo(Reader r) {
   ServoSpec s{};
   s.controller = r.choice("controller", "adaptive", servo_names());
-  std::vector<std::string> all;
-  for (Face f : kFaces) all.push_back(face_name(f));
+  const auto all = face_names();
   for (const auto& name : r.optional<std::vector<std::string>>("walls", all, "a list of wall names")) {
-    const auto it = std::find(all.begin(), all.end(), name);
-    if (it == all.end()) r.fail("walls", fmt::format("wall names from {}", fmt::join(all, ", ")), name);
-    s.walls.push_back(kFaces[it - all.begin()]);
+    const auto face = face_from_name(name);
+    if (!face) r.fail("walls", fmt::format("wall names from {}", fmt::join(all, ", ")), name);
+    s.walls.push_back(*face);
   }
   s.target_stress = r.positive("target_stress", "a positive stress [Pa]");
   s.max_wall_speed = r.positive("max_wall_speed", "a positive speed [m/s]");

@@ -51,6 +51,8 @@ enum class Face { XMin, XMax, YMin, YMax, ZMin, ZMax };
 inline constexpr std::array<Face, 6> kFaces{Face::XMin, Face::XMax, Face::YMin,
                                             Face::YMax, Face::ZMin, Face::ZMax};
 const char* face_name(Face f);
+std::vector<std::string> face_names();
+std::optional<Face> face_from_name(const std::string& name);
 inline int face_axis(Face f) { return static_cast<int>(f) / 2; }
 inline bool face_is_max(Face f) { return static_cast<int>(f) % 2 == 1; }
 
