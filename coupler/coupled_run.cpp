@@ -68,7 +68,9 @@ class CoupledRun {
   protocol::Reply call(Peer& peer, protocol::Request request);
   void alive();
   void stop_if_signalled() const;
-  void run_stage(int index, json& stage_summaries);
+  void run_stage(const StageSpec& stage, int index, const std::string& label, json& stage_summaries);
+  void checkpoint(const std::string& label);
+  std::map<std::string, double> pressures_for(const StageSpec& stage, const WallBox& start) const;
   std::map<std::string, double> row(double wall_seconds) const;
   void check_blow_up(const std::map<std::string, double>& values, const StageSpec& stage) const;
   void shutdown();
@@ -82,6 +84,7 @@ class CoupledRun {
   Results results_;
   zmq::context_t context_;
   Peer dem_, cfd_;
+  ErosionRecord erosion_{case_.dem};
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };
 
@@ -160,17 +163,39 @@ void CoupledRun::check_blow_up(const std::map<std::string, double>& values, cons
                                            segment_.header().dem_time));
 }
 
-void CoupledRun::run_stage(int index, json& stage_summaries) {
-  const StageSpec& stage = case_.stages[index];
+// A seepage stage's inlet pressure above hydrostatic, i rho_f |g| L, from the
+// specimen's length L between its walls as the stage begins.
+std::map<std::string, double> CoupledRun::pressures_for(const StageSpec& stage, const WallBox& start) const {
+  if (!stage.seepage) return {};
+  const auto& g = case_.dem.gravity;
+  const double length = start.size[face_axis(stage.seepage->inlet)];
+  const double pressure = stage.seepage->hydraulic_gradient * case_.fluid->density *
+                          std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]) * length;
+  log_->info("  seepage: i = {:g} over L = {:.4g} m: {} at {:.5g} Pa above hydrostatic, {} at 0",
+             stage.seepage->hydraulic_gradient, length, face_name(stage.seepage->inlet), pressure,
+             face_name(stage.seepage->outlet));
+  const auto& domain = case_.fluid->domain;
+  const int a = face_axis(stage.seepage->inlet);
+  const double fluid_section = (domain.max[(a + 1) % 3] - domain.min[(a + 1) % 3]) *
+                               (domain.max[(a + 2) % 3] - domain.min[(a + 2) % 3]);
+  if (std::abs(start.cross_section(a) / fluid_section - 1) > 0.01)
+    log_->warn("  seepage: the specimen's cross-section ({:.4g} m2) differs from the fluid domain's ({:.4g} m2): "
+               "the fluid does not see the DEM walls, so part of the flow bypasses the specimen",
+               start.cross_section(a), fluid_section);
+  return {{face_name(stage.seepage->inlet), pressure}};
+}
+
+void CoupledRun::run_stage(const StageSpec& stage, int index, const std::string& label, json& stage_summaries) {
   const auto stage_start = std::chrono::steady_clock::now();
-  log_->info("stage {} ({} s{})", stage.name, stage.duration, stage.fluid ? ", with fluid" : "");
+  log_->info("stage {} ({} s{})", label, stage.duration, stage.fluid ? ", with fluid" : "");
   call(dem_, {protocol::command::kBeginStage, index});
-  if (stage.fluid) call(cfd_, {protocol::command::kBeginStage, index});
+  const WallBox start = wall_box(dem_.last.values);
+  if (stage.fluid) call(cfd_, {protocol::command::kBeginStage, index, 0, "", json::object(), pressures_for(stage, start)});
   else cfd_.last = {};
-  results_.begin_stage(stage.name);
+  results_.begin_stage(label);
   dem_.busy_seconds = cfd_.busy_seconds = 0;
 
-  StageWalls walls(stage, wall_box(dem_.last.values));
+  StageWalls walls(stage, start);
   const auto total = static_cast<std::int64_t>(std::llround(stage.duration / case_.dem.timestep));
   const auto output_every = std::max<std::int64_t>(1, std::llround(stage.output_interval / case_.dem.timestep));
   // With nothing to exchange or control, the DEM runs from one output row to the next.
@@ -189,15 +214,16 @@ void CoupledRun::run_stage(int index, json& stage_summaries) {
     if (walls.active()) call(dem_, {protocol::command::kSetWallMotion, -1, 0, "", walls.update(*box, case_.exchange_time())});
     done += steps;
     if (output_row || settled) {
+      call(dem_, {protocol::command::kReadContacts});
       append_row(stage, *box, walls);
       next_output += output_every;
     }
     if (done >= next_progress) {
-      log_->info("  {} {:3.0f} %  t = {:.4g} s", stage.name, 100.0 * done / total, segment_.header().dem_time);
+      log_->info("  {} {:3.0f} %  t = {:.4g} s", label, 100.0 * done / total, segment_.header().dem_time);
       next_progress += std::max<std::int64_t>(1, total / 10);
     }
     if (settled)
-      log_->info("  {} settled at t = {:.4g} s (stress within {:.2g}, kinetic energy ratio below {:.2g})", stage.name,
+      log_->info("  {} settled at t = {:.4g} s (stress within {:.2g}, kinetic energy ratio below {:.2g})", label,
                  segment_.header().dem_time, stage.until->stress_tolerance, stage.until->kinetic_energy_ratio);
   }
   if (walls.active()) call(dem_, {protocol::command::kSetWallMotion, -1, 0, "", walls.halt()});
@@ -208,13 +234,22 @@ void CoupledRun::run_stage(int index, json& stage_summaries) {
   summary["fluid_wall_time"] = cfd_.busy_seconds;
   summary["steps"] = done;
   summary["ended_by"] = done < total ? "until" : "duration";
-  stage_summaries[stage.name] = summary;
+  if (stage.loading) summary["triaxial"] = triaxial_summary(results_);
+  stage_summaries[label] = summary;
+}
+
+// Each stage ends with a checkpoint of the DEM: branches start from one, and a run
+// can be taken up again from it.
+void CoupledRun::checkpoint(const std::string& label) {
+  call(dem_, {protocol::command::kWriteRestart, -1, 0, folder_.checkpoint(label).string()});
 }
 
 void CoupledRun::append_row(const StageSpec& stage, const WallBox& box, const StageWalls& walls) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   auto values = row(wall);
-  record_specimen(box, values["particles.volume"], values);
+  record_specimen(box, segment_.slots(), segment_.capacity(), case_.dem, values);
+  erosion_.record(values);
+  if (stage.seepage) record_seepage(*stage.seepage, box, values);
   walls.record(box, values);
   check_blow_up(values, stage);
   results_.append(values);
@@ -237,7 +272,22 @@ json CoupledRun::execute() {
   if (any_fluid_stage(case_)) start_peer(cfd_, "cfd_" + case_.fluid->solver, "cfd_" + case_.fluid->solver, "cfd");
   call(dem_, {protocol::command::kReadState});
   json stages = json::object();
-  for (int i = 0; i < static_cast<int>(case_.stages.size()); ++i) run_stage(i, stages);
+  const auto branch = static_cast<int>(case_.branch_point()), count = static_cast<int>(case_.stages.size());
+  for (int i = 0; i < branch; ++i) {
+    run_stage(case_.stages[i], i, case_.stages[i].name, stages);
+    checkpoint(case_.stages[i].name);
+  }
+  for (double pressure : branch < count ? case_.confining_pressures : std::vector<double>{}) {
+    // Every branch starts from the same state: the last shared stage's checkpoint.
+    if (branch > 0) call(dem_, {protocol::command::kReadRestart, -1, 0, folder_.checkpoint(case_.stages[branch - 1].name).string()});
+    for (int i = branch; i < count; ++i) {
+      StageSpec stage = case_.stages[i];
+      stage.servo->target_stress = pressure;
+      const std::string label = branch_label(stage.name, pressure);
+      run_stage(stage, i, label, stages);
+      checkpoint(label);
+    }
+  }
   shutdown();
   return stages;
 }

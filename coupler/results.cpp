@@ -1,5 +1,6 @@
 #include "results.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -69,6 +70,15 @@ nlohmann::json Results::stage_summary() const {
     tail[columns_[c]] = sum / static_cast<double>(rows_.size() - from);
   }
   return {{"final", last}, {"mean_last_fifth", tail}, {"rows", rows_.size()}};
+}
+
+std::vector<double> Results::column(const std::string& name) const {
+  const auto it = std::find(columns_.begin(), columns_.end(), name);
+  std::vector<double> out;
+  if (it == columns_.end()) return out;
+  const auto c = static_cast<std::size_t>(it - columns_.begin());
+  for (const auto& r : rows_) out.push_back(r[c]);
+  return out;
 }
 
 void write_json_atomically(const std::filesystem::path& path, const nlohmann::ordered_json& j) {

@@ -22,6 +22,8 @@ class Results {
   void write_profiles(const std::map<std::string, std::vector<double>>& profiles);
   // Last row and means over the last fifth of the stage's rows, for the summary.
   nlohmann::json stage_summary() const;
+  // The current stage's values of one column so far (empty when there is no such column).
+  std::vector<double> column(const std::string& name) const;
 
  private:
   H5::H5File file_;

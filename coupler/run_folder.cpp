@@ -16,8 +16,10 @@ constexpr std::size_t kUnixSocketPathLimit = 100;
 RunFolder::RunFolder(fs::path r) : root(fs::absolute(std::move(r))) {
   // Results of an earlier run in the same folder are replaced, never mixed with new ones.
   for (const auto& stale : {results(), summary(), resolved_case()}) fs::remove(stale);
-  fs::remove_all(logs());
-  fs::create_directories(logs());
+  for (const auto& stale : {logs(), checkpoints()}) {
+    fs::remove_all(stale);
+    fs::create_directories(stale);
+  }
   for (const char* process : kChildWorkdirs) {
     fs::remove_all(workdir(process));
     fs::create_directories(workdir(process));

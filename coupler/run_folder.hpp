@@ -16,6 +16,9 @@ struct RunFolder {
   std::filesystem::path resolved_case() const { return root / "case.yaml"; }
   std::filesystem::path results() const { return root / "results.h5"; }
   std::filesystem::path summary() const { return root / "summary.json"; }
+  std::filesystem::path checkpoints() const { return root / "checkpoints"; }
+  // The DEM checkpoint written at the end of a stage (or of a branch's stage).
+  std::filesystem::path checkpoint(const std::string& stage) const { return checkpoints() / (stage + ".restart"); }
   // Endpoint of a child's channel: a socket in the run folder, or under /tmp when the
   // folder's path is too long for a Unix socket.
   std::string endpoint(const std::string& process) const;

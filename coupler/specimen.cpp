@@ -1,8 +1,11 @@
 #include "specimen.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include <fmt/format.h>
+
+#include "cfddem/geometry.hpp"
 
 namespace cfddem {
 
@@ -10,7 +13,7 @@ namespace {
 
 double value(const Observables& v, const std::string& key) {
   const auto it = v.find(key);
-  if (it == v.end()) throw std::runtime_error(fmt::format("dem_proc did not report {}", key));
+  if (it == v.end()) throw std::runtime_error(fmt::format("a peer did not report {}", key));
   return it->second;
 }
 
@@ -25,18 +28,86 @@ WallReading wall_reading(Face f, const Observables& dem) {
   return {-inward_sign(f) * force, inward_sign(f) * position(f, dem), extent((a + 1) % 3, dem) * extent((a + 2) % 3, dem)};
 }
 
+Box shrunk(const Box& b, double inset) {
+  Box s = b;
+  for (int a = 0; a < 3; ++a) s.min[a] += inset, s.max[a] -= inset;
+  return s;
+}
+
+double box_volume(const Box& b) {
+  const auto s = b.size();
+  return s[0] * s[1] * s[2];
+}
+
+bool held_by_screen(const DemSpec& dem, const std::string& group) {
+  return std::find(dem.screen->holds.begin(), dem.screen->holds.end(), group) != dem.screen->holds.end();
+}
+
 }  // namespace
 
 WallBox wall_box(const Observables& dem) {
   WallBox box{};
-  for (int a = 0; a < 3; ++a) box.size[a] = extent(a, dem);
+  for (int a = 0; a < 3; ++a) {
+    box.bounds.min[a] = position(kFaces[2 * a], dem);
+    box.bounds.max[a] = position(kFaces[2 * a + 1], dem);
+    box.size[a] = box.bounds.max[a] - box.bounds.min[a];
+  }
   for (Face f : kFaces) box.walls[static_cast<int>(f)] = wall_reading(f, dem);
   return box;
 }
 
-void record_specimen(const WallBox& box, double solid_volume, Observables& row) {
-  if (solid_volume > 0) row["specimen.void_ratio"] = box.volume() / solid_volume - 1;
+void record_specimen(const WallBox& box, const protocol::SlotArrays& s, std::uint64_t capacity, const DemSpec& dem,
+                     Observables& row) {
+  const Box inner = shrunk(box.bounds, dem.measurement_inset);
+  double solid = 0, solid_inner = 0, fines_mass = 0;
+  for (std::uint64_t k = 0; k < capacity; ++k) {
+    if (!s.alive[k]) continue;
+    const Vec3 c{s.position[3 * k], s.position[3 * k + 1], s.position[3 * k + 2]};
+    const double r = s.radius[k], volume = 4.0 / 3.0 * M_PI * r * r * r;
+    const double inside = sphere_fraction_inside(c, r, box.bounds);
+    solid += volume * inside;
+    solid_inner += volume * sphere_fraction_inside(c, r, inner);
+    const auto& group = dem.particles.at(static_cast<std::size_t>(s.type[k] - 1));
+    if (dem.screen && !held_by_screen(dem, group.name)) fines_mass += group.density * volume * inside;
+  }
+  if (solid > 0) row["specimen.void_ratio"] = box.volume() / solid - 1;
+  if (solid_inner > 0) row["specimen.void_ratio_measured"] = box_volume(inner) / solid_inner - 1;
+  if (dem.screen) row["erosion.fines_in_specimen_mass"] = fines_mass;
   for (int a = 0; a < 3; ++a) row[fmt::format("specimen.stress.{}", "xyz"[a])] = box.axis_stress(a);
+}
+
+ErosionRecord::ErosionRecord(const DemSpec& dem) {
+  if (!dem.screen) return;
+  for (const auto& g : dem.particles)
+    if (!held_by_screen(dem, g.name)) fines_.push_back(g.name);
+}
+
+void ErosionRecord::record(Observables& row) {
+  if (fines_.empty()) return;
+  double count = 0, mass = 0, remaining = 0;
+  for (const auto& g : fines_) {
+    count += value(row, fmt::format("dem.removed.{}.count", g));
+    mass += value(row, fmt::format("dem.removed.{}.mass", g));
+    remaining += value(row, fmt::format("dem.mass.{}", g));
+  }
+  const double ratio = mass + remaining > 0 ? mass / (mass + remaining) : 0.0;
+  const double time = value(row, "time");
+  row["erosion.eroded_count"] = count;
+  row["erosion.eroded_mass"] = mass;
+  row["erosion.initial_fines_mass"] = mass + remaining;
+  row["erosion.ratio"] = ratio;
+  if (previous_ && time > previous_->first)
+    row["erosion.rate"] = (ratio - previous_->second) / (time - previous_->first);
+  previous_ = {time, ratio};
+}
+
+void record_seepage(const SeepageSpec& seepage, const WallBox& box, Observables& row) {
+  const double flow = value(row, fmt::format("fluid.inflow.{}", face_name(seepage.inlet)));
+  const double area = box.cross_section(face_axis(seepage.inlet));
+  row["seepage.hydraulic_gradient"] = seepage.hydraulic_gradient;
+  row["seepage.flow_rate"] = flow;
+  row["seepage.superficial_velocity"] = flow / area;
+  row["seepage.permeability_cm_per_s"] = 100 * flow / (area * seepage.hydraulic_gradient);
 }
 
 }  // namespace cfddem

@@ -1,11 +1,13 @@
-// The specimen as its six walls see it: size, wall stresses, and the triaxial measures.
+// The specimen as its six walls see it: size, wall stresses, void ratio, erosion.
 #pragma once
 
 #include <array>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "cfddem/case.hpp"
+#include "cfddem/protocol.hpp"
 #include "cfddem/servo.hpp"
 
 namespace cfddem {
@@ -16,9 +18,11 @@ using Observables = std::map<std::string, double>;
 inline double inward_sign(Face f) { return face_is_max(f) ? -1.0 : 1.0; }
 
 struct WallBox {
+  Box bounds;                         // the walls' planes [m]
   Vec3 size;                          // between opposite walls [m]
   std::array<WallReading, 6> walls;   // indexed by Face
   double volume() const { return size[0] * size[1] * size[2]; }
+  double cross_section(int axis) const { return size[(axis + 1) % 3] * size[(axis + 2) % 3]; }
   double stress(Face f) const { return walls[static_cast<int>(f)].force / walls[static_cast<int>(f)].area; }
   double axis_stress(int axis) const { return 0.5 * (stress(kFaces[2 * axis]) + stress(kFaces[2 * axis + 1])); }
 };
@@ -27,7 +31,27 @@ struct WallBox {
 // compressive force, the inward travel and the area between the four walls around it.
 WallBox wall_box(const Observables& dem);
 
-// Specimen measures for the time series: wall-box void ratio and mean stress per axis.
-void record_specimen(const WallBox& box, double solid_volume, Observables& row);
+// What the particles in shared memory say about the specimen inside the walls:
+// specimen.void_ratio (whole wall box), specimen.void_ratio_measured (the box shrunk
+// by dem.measurement_inset), the mean stress per axis, and with a screen the fines
+// still inside the walls (erosion.fines_in_specimen_mass).
+void record_specimen(const WallBox& box, const protocol::SlotArrays& slots, std::uint64_t capacity,
+                     const DemSpec& dem, Observables& row);
+
+// Erosion of the groups a screen lets through, from dem_proc's tallies: eroded count
+// and mass, erosion ratio (eroded / initial fines mass) and its rate between rows.
+class ErosionRecord {
+ public:
+  explicit ErosionRecord(const DemSpec& dem);
+  void record(Observables& row);
+
+ private:
+  std::vector<std::string> fines_;
+  std::optional<std::pair<double, double>> previous_;  // time, erosion ratio
+};
+
+// Seepage measures: the imposed gradient, the flow rate through the inlet and the
+// permeability k = Q / (A i) [cm/s], A the specimen's cross-section.
+void record_seepage(const SeepageSpec& seepage, const WallBox& box, Observables& row);
 
 }  // namespace cfddem

@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "results.hpp"
+
 namespace cfddem {
 
 WallServo::WallServo(const ServoSpec& spec) : spec_(spec) {
@@ -98,6 +100,29 @@ bool StageWalls::settled(const WallBox& box, double kinetic_energy, double solid
   const double stress = (box.axis_stress(0) + box.axis_stress(1) + box.axis_stress(2)) / 3;
   return servo_->largest_error(box) <= until_->stress_tolerance && stress > 0 &&
          kinetic_energy / (stress * solid_volume) <= until_->kinetic_energy_ratio;
+}
+
+std::string branch_label(const std::string& stage, double confining_pressure) {
+  return fmt::format("{}_{:g}kPa", stage, confining_pressure / 1000);
+}
+
+nlohmann::json triaxial_summary(const Results& results) {
+  const auto strain = results.column("triaxial.axial_strain"), q = results.column("triaxial.deviatoric_stress"),
+             phi = results.column("triaxial.friction_angle"), volumetric = results.column("triaxial.volumetric_strain");
+  if (strain.empty()) return nlohmann::json::object();
+  const auto peak = static_cast<std::size_t>(std::max_element(q.begin(), q.end()) - q.begin());
+  const double residual_from = 0.9 * strain.back();
+  double phi_sum = 0, q_sum = 0, n = 0;
+  for (std::size_t i = 0; i < strain.size(); ++i)
+    if (strain[i] >= residual_from) phi_sum += phi[i], q_sum += q[i], n += 1;
+  return {{"peak_deviatoric_stress", q[peak]},
+          {"axial_strain_at_peak", strain[peak]},
+          {"peak_friction_angle", *std::max_element(phi.begin(), phi.end())},
+          {"residual_friction_angle", phi_sum / n},
+          {"residual_deviatoric_stress", q_sum / n},
+          {"final_axial_strain", strain.back()},
+          {"largest_contraction", *std::max_element(volumetric.begin(), volumetric.end())},
+          {"final_volumetric_strain", volumetric.back()}};
 }
 
 }  // namespace cfddem

@@ -17,6 +17,8 @@
 
 namespace cfddem {
 
+class Results;
+
 class WallServo {
  public:
   explicit WallServo(const ServoSpec& spec);
@@ -67,5 +69,15 @@ class StageWalls {
   std::optional<WallServo> servo_;
   std::optional<AxialLoading> loading_;
 };
+
+// The label of a per-pressure stage in one branch, e.g. shear_100kPa.
+std::string branch_label(const std::string& stage, double confining_pressure);
+
+// A shear stage's result from its time series: peak deviatoric stress and the axial
+// strain where it occurs, peak friction angle, residual friction angle and deviatoric
+// stress (means over the last tenth of the axial strain), and volumetric strains
+// (compression positive: the largest contraction, and the final value; dilation is
+// final - largest).
+nlohmann::json triaxial_summary(const Results& results);
 
 }  // namespace cfddem

@@ -7,6 +7,7 @@ add_library(cfddem_coupling STATIC
   src/drag_laws.cpp
   src/drag/di_felice.cpp
   src/stability.cpp
+  src/geometry.cpp
   src/servo_laws.cpp
   src/servo/adaptive.cpp
 )

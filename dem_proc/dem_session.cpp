@@ -20,6 +20,7 @@
 #include <liggghts/modify.h>
 #include <liggghts/update.h>
 
+#include "contacts.hpp"
 #include "liggghts_script.hpp"
 
 namespace cfddem::dem {
@@ -66,7 +67,7 @@ DemSession::DemSession(const Case& c, Segment& segment, const std::filesystem::p
 }
 
 // Builds the scene (from the case, or from a restart file), hooks the fluid force in
-// and runs zero steps, which inserts the particles: the fluid sees them from the start.
+// and runs zero steps, which publishes the particles: the fluid sees them from the start.
 void DemSession::set_up(const std::string& restart) {
   screen_filter_.verbose = true;
   std::ofstream script(workdir_ / (restart.empty() ? "setup.liggghts" : "restart.liggghts"));
@@ -85,6 +86,28 @@ void DemSession::set_up(const std::string& restart) {
   needs_setup_ = true;
   advance(0);
   screen_filter_.verbose = false;
+}
+
+// A LIGGGHTS restart file (particles, contact history, wall meshes where they are) and
+// beside it what LIGGGHTS does not keep: the removed grains' tallies.
+void DemSession::write_checkpoint(const std::string& path) {
+  command(fmt::format("write_restart {}", path));
+  const nlohmann::json tallies = {{"removed_count", removed_count_}, {"removed_mass", removed_mass_}};
+  std::ofstream(path + ".json") << tallies.dump() << "\n";
+}
+
+void DemSession::read_checkpoint(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(fmt::format("no restart file {}", path));
+  command("clear");
+  set_up(path);
+  std::ifstream tallies_file(path + ".json");
+  if (!tallies_file) return;
+  const auto tallies = nlohmann::json::parse(tallies_file);
+  removed_count_ = tallies.at("removed_count").get<std::vector<double>>();
+  removed_mass_ = tallies.at("removed_mass").get<std::vector<double>>();
+  if (removed_count_.size() != case_.dem.particles.size())
+    throw std::runtime_error(fmt::format("{}.json: tallies for {} particle groups, the case has {}", path,
+                                         removed_count_.size(), case_.dem.particles.size()));
 }
 
 DemSession::~DemSession() {
@@ -227,9 +250,10 @@ std::map<std::string, double> DemSession::observables() {
   std::map<std::string, double> out;
   const auto* atom = lmp_->atom;
   double kinetic = 0, max_speed = 0, solid = 0;
-  std::vector<double> per_group(case_.dem.particles.size(), 0.0);
+  std::vector<double> per_group(case_.dem.particles.size(), 0.0), group_mass(per_group);
   for (int i = 0; i < atom->nlocal; ++i) {
     per_group[atom->type[i] - 1] += 1;
+    group_mass[atom->type[i] - 1] += atom->rmass[i];
     const double* v = atom->v[i];
     const double speed2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
     kinetic += 0.5 * atom->rmass[i] * speed2;
@@ -239,6 +263,7 @@ std::map<std::string, double> DemSession::observables() {
   out["solid_volume"] = solid;
   for (std::size_t g = 0; g < case_.dem.particles.size(); ++g) {
     out[fmt::format("count.{}", case_.dem.particles[g].name)] = per_group[g];
+    out[fmt::format("mass.{}", case_.dem.particles[g].name)] = group_mass[g];
     out[fmt::format("removed.{}.count", case_.dem.particles[g].name)] = removed_count_[g];
     out[fmt::format("removed.{}.mass", case_.dem.particles[g].name)] = removed_mass_[g];
   }
@@ -269,17 +294,16 @@ protocol::Reply DemSession::handle(const protocol::Request& r) {
   } else if (r.command == cmd::kSetWallMotion) {
     set_wall_motion(r.walls);
   } else if (r.command == cmd::kWriteRestart) {
-    command(fmt::format("write_restart {}", r.path));
+    write_checkpoint(r.path);
   } else if (r.command == cmd::kReadRestart) {
-    if (!std::filesystem::is_regular_file(r.path))
-      throw std::runtime_error(fmt::format("no restart file {}", r.path));
-    command("clear");
-    set_up(r.path);
+    read_checkpoint(r.path);
+  } else if (r.command == cmd::kReadContacts) {
+    reply.values = contact_statistics(lmp_, case_.dem);
   } else if (r.command == cmd::kReadState || r.command == cmd::kShutdown) {
   } else {
     throw std::runtime_error(fmt::format("unknown command '{}'", r.command));
   }
-  reply.values = observables();
+  reply.values.merge(observables());
   return reply;
 }
 

@@ -35,6 +35,8 @@ class DemSession {
   void set_wall_motion(const nlohmann::json& walls);
   void set_screen(bool open);
   void remove_passed_particles();
+  void write_checkpoint(const std::string& path);
+  void read_checkpoint(const std::string& path);
   std::map<std::string, double> observables();
   std::optional<double> wall_position(Face f) const;
 
@@ -44,10 +46,10 @@ class DemSession {
   LAMMPS_NS::LAMMPS* lmp_ = nullptr;
   bool fluid_forces_ = false;
   bool integrating_ = true;
-  bool needs_setup_ = true;
+  bool needs_setup_ = true;  // after a fix changed, LIGGGHTS must set up before running
   WallVelocities wall_velocities_{};
   bool screen_open_ = false;
-  std::vector<double> removed_count_, removed_mass_;  // per particle group, cumulative  // after a fix changed, LIGGGHTS must set up before running
+  std::vector<double> removed_count_, removed_mass_;  // per particle group, cumulative
   struct ScreenFilter {
     bool verbose = true;   // during set-up everything is shown
     std::string pending;   // the part of a line not yet ended

@@ -6,22 +6,15 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "contacts.hpp"
+#include "packing.hpp"
+
 namespace cfddem::dem {
 
 namespace {
 
 // The simulation box reaches beyond the walls so that moving walls stay inside it.
 constexpr double kBoxMargin = 0.1;
-
-std::uint64_t next_prime(std::uint64_t n) {
-  auto prime = [](std::uint64_t k) {
-    for (std::uint64_t d = 2; d * d <= k; ++d)
-      if (k % d == 0) return false;
-    return k > 1;
-  };
-  do ++n; while (!prime(n));
-  return n;
-}
 
 // One rectangle as two triangles, in the plane of `face` of `b`.
 void write_face_stl(const std::filesystem::path& path, const Box& b, Face face) {
@@ -117,31 +110,11 @@ std::vector<std::string> wall_commands(const DemSpec& dem, const std::filesystem
   return cmds;
 }
 
-std::vector<std::string> particle_commands(const DemSpec& dem) {
+// Groups are static: membership follows the atom type each grain has from the start.
+std::vector<std::string> group_commands(const DemSpec& dem) {
   std::vector<std::string> cmds;
-  std::uint64_t tag = 0;
-  for (std::size_t gi = 0; gi < dem.particles.size(); ++gi) {
-    const auto& g = dem.particles[gi];
-    const int type = static_cast<int>(gi) + 1;
-    for (const auto& p : g.positions) {
-      cmds.push_back(fmt::format("create_atoms {} single {:.9g} {:.9g} {:.9g} units box", type, p[0], p[1], p[2]));
-      cmds.push_back(fmt::format("set atom {} diameter {:.9g} density {:.9g}", ++tag, g.diameter, g.density));
-    }
-    // Groups are static: inserted particles join one only through the insertion fix.
-    cmds.push_back(fmt::format("group {} type {}", group_id(g.name), type));
-    if (g.count == 0) continue;
-    const auto seed2 = next_prime(g.seed), seed3 = next_prime(seed2);
-    const auto& r = g.region;
-    cmds.push_back(fmt::format("region pour_{} block {} {} {} {} {} {} units box", g.name, r.min[0], r.max[0],
-                               r.min[1], r.max[1], r.min[2], r.max[2]));
-    cmds.push_back(fmt::format("fix template_{0} all particletemplate/sphere {1} atom_type {2} density constant "
-                               "{3:.9g} radius constant {4:.9g}", g.name, g.seed, type, g.density, g.diameter / 2));
-    cmds.push_back(fmt::format("fix distribution_{0} all particledistribution/discrete {1} 1 template_{0} 1.0",
-                               g.name, seed2));
-    cmds.push_back(fmt::format("fix insert_{0} {3} insert/pack seed {1} distributiontemplate distribution_{0} "
-                               "vel constant 0 0 0 insert_every once overlapcheck yes all_in yes "
-                               "particles_in_region {2} region pour_{0}", g.name, seed3, g.count, group_id(g.name)));
-  }
+  for (std::size_t gi = 0; gi < dem.particles.size(); ++gi)
+    cmds.push_back(fmt::format("group {} type {}", group_id(dem.particles[gi].name), gi + 1));
   return cmds;
 }
 
@@ -162,8 +135,9 @@ std::vector<std::string> setup_commands(const DemSpec& dem, const std::filesyste
       if (dem.screen && dem.screen->face == f) margin = std::max(margin, 2 * dem.screen->removal_distance);
       bounds[static_cast<int>(f)] = face_is_max(f) ? dem.domain.max[a] + margin : dem.domain.min[a] - margin;
     }
-    cmds.push_back(fmt::format("region simulation_box block {:.12g} units box", fmt::join(bounds, " ")));
-    cmds.push_back(fmt::format("create_box {} simulation_box", dem.particles.size()));
+    const auto data = workdir / "initial_packing.data";
+    write_data_file(data, initial_packing(dem), dem.particles.size(), bounds);
+    cmds.push_back(fmt::format("read_data {}", data.string()));
   } else {
     cmds.push_back(fmt::format("read_restart {}", restart));
     cmds.push_back("newton off");  // not kept in the restart; granular history needs it
@@ -182,9 +156,10 @@ std::vector<std::string> setup_commands(const DemSpec& dem, const std::filesyste
                                dem.gravity[0] / g, dem.gravity[1] / g, dem.gravity[2] / g));
   for (auto& c : wall_commands(dem, workdir)) cmds.push_back(c);
   if (restart.empty())
-    for (auto& c : particle_commands(dem)) cmds.push_back(c);
+    for (auto& c : group_commands(dem)) cmds.push_back(c);
   cmds.push_back(fmt::format("fix {} all nve/sphere", kIntegrationFix));
   cmds.push_back(fmt::format("fix {} all external pf/callback 1 1", kFluidForceFix));
+  cmds.push_back(kContactComputeCommand);
   return cmds;
 }
 

@@ -14,7 +14,7 @@ dem:
     - name: grains
       diameter: 0.002
       density: 2720
-      count: 700
+      count: 450
       region: {min: [0, 0, 0], max: [0.016, 0.016, 0.03]}
       seed: 15485863
 coupling:

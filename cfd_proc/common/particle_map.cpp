@@ -1,19 +1,11 @@
 #include "particle_map.hpp"
 
+#include "cfddem/geometry.hpp"
+
 #include <algorithm>
 #include <cmath>
 
 namespace cfddem::cfd {
-
-namespace {
-
-// Fraction of a unit sphere's volume below the plane at height t, t in [-1, 1].
-double below(double t) {
-  t = std::clamp(t, -1.0, 1.0);
-  return 0.25 * (t + 1) * (t + 1) * (2 - t);
-}
-
-}  // namespace
 
 void ParticleMap::build(const protocol::SlotArrays& s, std::uint64_t capacity, const StructuredGrid& g) {
   particles_.clear();
@@ -30,7 +22,7 @@ void ParticleMap::build(const protocol::SlotArrays& s, std::uint64_t capacity, c
       const int last = std::min(g.cells[a] - 1, static_cast<int>(std::floor((c + r - g.origin[a]) / g.spacing[a])));
       for (int i = first; i <= last; ++i) {
         const double lo = g.origin[a] + i * g.spacing[a];
-        const double share = below((lo + g.spacing[a] - c) / r) - below((lo - c) / r);
+        const double share = sphere_fraction_between(c, r, lo, lo + g.spacing[a]);
         if (share > 0) out.emplace_back(i, share);
       }
     }

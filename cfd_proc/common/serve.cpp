@@ -18,7 +18,14 @@ protocol::Reply handle(FluidSolver& solver, const Case& c, const protocol::Reque
   if (r.command == cmd::kBeginStage) {
     if (r.stage < 0 || r.stage >= static_cast<int>(c.stages.size()))
       throw std::runtime_error(fmt::format("no stage {} in the case", r.stage));
-    solver.begin_stage(c.stages[r.stage]);
+    StageSpec stage = c.stages[r.stage];
+    for (const auto& [name, value] : r.pressures) {
+      const auto face = face_from_name(name);
+      if (!face || stage.boundaries[static_cast<int>(*face)].kind != BoundaryKind::Pressure)
+        throw std::runtime_error(fmt::format("stage {}: '{}' is not a pressure face of the fluid", stage.name, name));
+      stage.boundaries[static_cast<int>(*face)].value = value;
+    }
+    solver.begin_stage(stage);
   } else if (r.command == cmd::kAdvance) {
     if (r.steps <= 0) throw std::runtime_error("advance needs a positive number of steps");
     solver.advance(static_cast<double>(r.steps) * c.dem.timestep);

@@ -236,13 +236,6 @@ class Reader {
   std::set<std::string> used_;
 };
 
-bool is_prime(std::uint64_t n) {
-  if (n < 2) return false;
-  for (std::uint64_t k = 2; k * k <= n; ++k)
-    if (n % k == 0) return false;
-  return true;
-}
-
 ContactSpec read_contact(Reader r) {
   ContactSpec c{};
   c.youngs_modulus = r.positive("youngs_modulus", "a positive number [Pa]");
@@ -281,6 +274,27 @@ int fines_count(Reader r, const ParticleGroup& fines, const std::vector<Particle
   return static_cast<int>(std::lround(fc / (1 - fc) * coarse_mass / (fines.density * std::pow(fines.diameter, 3))));
 }
 
+// Random close packing of equal spheres (solid fraction 0.64): no packing of one size
+// reaches a lower void ratio.
+constexpr double kLoosestReachableLimit = 1 / 0.64 - 1;
+
+// The grains that alone fill a specimen of the given size at the given void ratio.
+int skeleton_count(Reader r, const ParticleGroup& g, const Box& domain) {
+  const Vec3 size = r.vec3("specimen_size", "three positive lengths [m]");
+  const auto room = domain.size();
+  for (int a = 0; a < 3; ++a)
+    if (!(size[a] > 0 && size[a] <= room[a]))
+      r.fail("specimen_size", "three positive lengths no larger than the DEM domain",
+             fmt::format("[{}]", fmt::join(size, ", ")));
+  const double e = r.required<double>("void_ratio", "a void ratio [-]");
+  if (!(e >= kLoosestReachableLimit))
+    r.fail("void_ratio", fmt::format("a void ratio that a packing of equal spheres can reach (at least {:.3f}, "
+                                     "random close packing)", kLoosestReachableLimit), fmt::format("{}", e));
+  r.done();
+  const double grain = M_PI / 6 * std::pow(g.diameter, 3);
+  return static_cast<int>(std::lround(size[0] * size[1] * size[2] / (1 + e) / grain));
+}
+
 ParticleGroup read_group(Reader r, const Box& domain, const std::vector<ParticleGroup>& earlier) {
   ParticleGroup g;
   g.name = r.required<std::string>("name", "a name");
@@ -298,18 +312,20 @@ ParticleGroup read_group(Reader r, const Box& domain, const std::vector<Particle
       g.positions.push_back(v);
     }
   } else {
-    if (r.has("fines_content") && r.has("count"))
-      r.fail("count", "either count or fines_content", "both");
+    const int ways = r.has("fines_content") + r.has("count") + r.has("fills");
+    if (ways > 1) r.fail("count", "one of count, fills or fines_content", "more than one");
     g.count = r.has("fines_content") ? fines_count(r.child("fines_content"), g, earlier)
+              : r.has("fills")       ? skeleton_count(r.child("fills"), g, domain)
                                      : r.required<int>("count", "a positive whole number");
     if (g.count <= 0 || g.count > 50'000'000)
       r.fail("count", "a whole number from 1 to 50,000,000", fmt::format("{}", g.count));
     g.region = r.box("region");
     if (!inside(domain, g.region.min, 0) || !inside(domain, g.region.max, 0))
       r.fail("region", "a region inside the DEM domain", "one outside it");
-    g.seed = r.optional<std::uint64_t>("seed", 15485863, "a prime above 10000");
-    if (g.seed <= 10000 || !is_prime(g.seed))
-      r.fail("seed", "a prime above 10000 (LIGGGHTS aborts on others)", fmt::format("{}", g.seed));
+    const auto room = g.region.size();
+    if (*std::min_element(room.begin(), room.end()) < g.diameter)
+      r.fail("region", "a region at least one grain diameter wide on every side", "a narrower one");
+    g.seed = r.optional<std::uint64_t>("seed", 15485863, "a non-negative whole number (random seed)");
   }
   r.done();
   return g;
@@ -344,6 +360,11 @@ DemSpec read_dem(Reader r) {
   }
   d.skin = r.positive("skin", 0.25 * d.smallest_diameter(), "a positive number [m]");
   if (r.has("screen")) d.screen = read_screen(r.child("screen"), d.particles);
+  d.measurement_inset = r.optional<double>("measurement_inset", d.largest_diameter(), "a non-negative length [m]");
+  const auto size = d.domain.size();
+  if (!(d.measurement_inset >= 0 && 2 * d.measurement_inset < *std::min_element(size.begin(), size.end())))
+    r.fail("measurement_inset", "a non-negative length below half the DEM domain's smallest side",
+           fmt::format("{}", d.measurement_inset));
   r.done();
   return d;
 }
@@ -397,7 +418,8 @@ void check_fluid_boundaries(const Boundaries& b, const std::string& file, const 
                                 "pressure level of the incompressible fluid), got none", file, where));
 }
 
-ServoSpec read_servo(Reader r) {
+// `target_stress: confining` marks a stage that runs once per confining pressure.
+ServoSpec read_servo(Reader r, bool& per_confining_pressure, bool branching) {
   ServoSpec s{};
   s.controller = r.choice("controller", "adaptive", servo_names());
   const auto all = face_names();
@@ -406,7 +428,13 @@ ServoSpec read_servo(Reader r) {
     if (!face) r.fail("walls", fmt::format("wall names from {}", fmt::join(all, ", ")), name);
     s.walls.push_back(*face);
   }
-  s.target_stress = r.positive("target_stress", "a positive stress [Pa]");
+  const char* expected = branching ? "a positive stress [Pa] or 'confining'"
+                                   : "a positive stress [Pa] (or 'confining', with top-level confining_pressures)";
+  per_confining_pressure = r.has("target_stress") && r.raw("target_stress").IsScalar() &&
+                           r.raw("target_stress").Scalar() == "confining";
+  if (per_confining_pressure && !branching)
+    r.fail("target_stress", expected, "'confining' without confining_pressures");
+  s.target_stress = per_confining_pressure ? NAN : r.positive("target_stress", expected);
   s.max_wall_speed = r.positive("max_wall_speed", "a positive speed [m/s]");
   s.gain = r.optional<double>("gain", 0.5, "a number in (0, 1]");
   if (!(s.gain > 0 && s.gain <= 1)) r.fail("gain", "a number in (0, 1]", fmt::format("{}", s.gain));
@@ -427,7 +455,18 @@ LoadingSpec read_loading(Reader r, const std::optional<ServoSpec>& servo) {
   return l;
 }
 
-StageSpec read_stage(Reader r, const DemSpec& dem, const std::optional<FluidSpec>& fluid, double exchange_time) {
+SeepageSpec read_seepage(Reader r) {
+  SeepageSpec s{};
+  s.hydraulic_gradient = r.positive("hydraulic_gradient", "a positive hydraulic gradient [-]");
+  const bool down = r.choice("flow_direction", "down", {"down", "up"}) == "down";
+  s.inlet = down ? Face::ZMax : Face::ZMin;
+  s.outlet = down ? Face::ZMin : Face::ZMax;
+  r.done();
+  return s;
+}
+
+StageSpec read_stage(Reader r, const DemSpec& dem, const std::optional<FluidSpec>& fluid, double exchange_time,
+                     bool branching) {
   StageSpec s{};
   s.name = r.required<std::string>("name", "a stage name");
   s.duration = r.positive("duration", "a positive number [s]");
@@ -442,9 +481,17 @@ StageSpec read_stage(Reader r, const DemSpec& dem, const std::optional<FluidSpec
   } else if (r.has("boundaries")) {
     r.fail("boundaries", "no fluid boundaries (the case has no fluid section)", "some");
   }
-  if (r.has("servo")) s.servo = read_servo(r.child("servo"));
+  if (r.has("servo")) s.servo = read_servo(r.child("servo"), s.per_confining_pressure, branching);
   if (r.has("loading")) s.loading = read_loading(r.child("loading"), s.servo);
+  if (r.has("seepage")) {
+    if (!s.fluid) r.fail("seepage", "a stage with fluid", "a stage without");
+    s.seepage = read_seepage(r.child("seepage"));
+    for (Face f : {s.seepage->inlet, s.seepage->outlet}) s.boundaries[static_cast<int>(f)] = {BoundaryKind::Pressure, 0};
+  }
   s.screen = r.optional<bool>("screen", false, "true or false");
+  if (s.screen && s.seepage && dem.screen && dem.screen->face != s.seepage->outlet)
+    r.fail("screen", fmt::format("a screen on the seepage outlet {}", face_name(s.seepage->outlet)),
+           fmt::format("dem.screen.face {}", face_name(dem.screen->face)));
   if (s.screen && !dem.screen) r.fail("screen", "false (dem.screen is not defined)", "true");
   if (s.screen && s.servo &&
       std::find(s.servo->walls.begin(), s.servo->walls.end(), dem.screen->face) != s.servo->walls.end())
@@ -458,6 +505,36 @@ StageSpec read_stage(Reader r, const DemSpec& dem, const std::optional<FluidSpec
   }
   r.done();
   return s;
+}
+
+bool servo_on_all_walls(const StageSpec& s) { return s.servo && s.servo->walls.size() == kFaces.size(); }
+
+// The test programme's order: a specimen is consolidated (all six walls under a servo)
+// before it is sheared, it is not eroded after shearing, and the per-pressure stages
+// come last, together, without fluid (their branches restart the DEM only).
+void check_stage_order(const Case& c, const Reader& top) {
+  bool consolidated = false, sheared = false, branched = false;
+  for (std::size_t i = 0; i < c.stages.size(); ++i) {
+    const StageSpec& s = c.stages[i];
+    const std::string where = fmt::format("stages[{}] ({})", i, s.name);
+    if (s.loading && !consolidated)
+      top.fail(where, "an earlier stage that consolidates the specimen (a servo on all six walls) before it is "
+                      "sheared", "none");
+    if (s.seepage && sheared)
+      top.fail(where, "seepage before shearing (a sheared specimen is not eroded in this programme)", "seepage after it");
+    if (s.per_confining_pressure && i == 0)
+      top.fail(where, "a shared stage before the per-pressure stages (they branch from its checkpoint)", "none");
+    if (branched && !s.per_confining_pressure)
+      top.fail(where, "per-pressure stages (target_stress: confining) only at the end, together",
+               "a shared stage after them");
+    if (s.per_confining_pressure && s.fluid)
+      top.fail(where, "fluid: false (the branches restart the DEM only)", "a per-pressure stage with fluid");
+    consolidated = consolidated || servo_on_all_walls(s);
+    sheared = sheared || s.loading.has_value();
+    branched = branched || s.per_confining_pressure;
+  }
+  if (!c.confining_pressures.empty() && !branched)
+    top.fail("confining_pressures", "a stage with servo target_stress: confining to use them", "none");
 }
 
 // `a.b[2].c=value` or `a.b.2.c=value`: walks or creates the path, the value parsed as YAML.
@@ -508,6 +585,11 @@ void apply_override(YAML::Node root, const std::string& text, const std::string&
 
 }  // namespace
 
+std::size_t Case::branch_point() const {
+  const auto it = std::find_if(stages.begin(), stages.end(), [](const StageSpec& s) { return s.per_confining_pressure; });
+  return static_cast<std::size_t>(it - stages.begin());
+}
+
 Case load_case(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
   const std::string file = path.string();
   if (!std::filesystem::is_regular_file(path))
@@ -535,14 +617,22 @@ Case load_case(const std::filesystem::path& path, const std::vector<std::string>
   Reader sup = top.child_or_empty("supervision");
   c.supervision.reply_timeout = sup.positive("reply_timeout", 600.0, "a positive number [s]");
   sup.done();
+  if (top.has("confining_pressures")) {
+    c.confining_pressures = top.required<std::vector<double>>("confining_pressures", "a list of positive stresses [Pa]");
+    if (c.confining_pressures.empty() ||
+        std::any_of(c.confining_pressures.begin(), c.confining_pressures.end(), [](double p) { return !(p > 0); }))
+      top.fail("confining_pressures", "a non-empty list of positive stresses [Pa]",
+               fmt::format("[{}]", fmt::join(c.confining_pressures, ", ")));
+  }
   std::set<std::string> names;
   for (auto& s : top.list("stages")) {
-    c.stages.push_back(read_stage(s, c.dem, c.fluid, c.exchange_time()));
+    c.stages.push_back(read_stage(s, c.dem, c.fluid, c.exchange_time(), !c.confining_pressures.empty()));
     if (!names.insert(c.stages.back().name).second)
       s.fail("name", "a stage name used once", c.stages.back().name);
     if (c.stages.back().fluid)
       check_fluid_boundaries(c.stages.back().boundaries, file, s.path() + ".boundaries");
   }
+  check_stage_order(c, top);
   top.done();
 
   YAML::Emitter out;

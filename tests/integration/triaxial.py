@@ -37,7 +37,17 @@ stage = harness.summary(out)["stages"]["consolidate"]
 checks.true("consolidation ended by its rule, before its 0.4 s", stage["ended_by"] == "until" and stage["steps"] < 40000,
             f"({stage['ended_by']} after {stage['steps']} steps)")
 checks.true("every wall within 0.1 % when it ended", max(abs(s[f"servo.{w}.stress_error"][-1]) for w in walls) <= 1e-3)
-checks.near("void ratio from the specimen measures", s["specimen.void_ratio"][-1], void_ratio, 1e-9)
+# The specimen measure counts only the parts of grains inside the walls (the grains
+# press into them by their contact overlap), so it is a little above the plain ratio.
+checks.near("void ratio from the specimen measures", s["specimen.void_ratio"][-1], void_ratio, 0.01)
+checks.true("looser against the walls: the whole box's void ratio exceeds the inner region's",
+            s["specimen.void_ratio"][-1] > s["specimen.void_ratio_measured"][-1],
+            f"({s['specimen.void_ratio'][-1]:.3f} vs {s['specimen.void_ratio_measured'][-1]:.3f})")
+z = s["dem.contacts.coordination_number"][-1]
+checks.true("coordination number of a jammed packing of frictional spheres (4 to 6.5)", 4 < z < 6.5, f"({z:.2f})")
+strong = s["dem.contacts.grains-grains.strong"][-1]
+checks.true("strong contacts (above the mean normal force) are a minority, 25 to 45 %",
+            0.25 < strong / s["dem.contacts.count"][-1] < 0.45, f"({strong / s['dem.contacts.count'][-1]:.1%})")
 
 shear = harness.series(out, "shear")
 strain = shear["triaxial.axial_strain"]
@@ -49,13 +59,15 @@ for w in walls[:4]:
 q = shear["triaxial.deviatoric_stress"]
 phi = shear["triaxial.friction_angle"]
 peak = int(np.argmax(q))
-# This loose packing (void ratio 0.72) hardens: the largest q comes at the end.
+# This loose packing (void ratio 0.7) hardens: the largest q comes at the end.
 checks.true("deviatoric stress builds up", q[peak] > 0.5 * target and q[len(q) // 4] > 0.2 * target,
             f"(largest q {q[peak]:.0f} Pa at {strain[peak]:.2%})")
 checks.true("friction angle at the largest q of frictional spheres (15 to 40 degrees)", 15 < phi[peak] < 40,
             f"({phi[peak]:.1f} deg)")
 inertial = 0.5 * 0.002 / np.sqrt(shear["triaxial.mean_stress"][loaded].min() / 2720)
 checks.true("quasi-static: inertial number below 1e-3", inertial < 1e-3, f"({inertial:.2e})")
+summary = harness.summary(out)["stages"]["shear"]["triaxial"]
+checks.near("summary's peak deviatoric stress is the series' largest", summary["peak_deviatoric_stress"], q[peak], 1e-9)
 checks.reference("triaxial", {"void_ratio": void_ratio, "friction_angle_at_largest_q": phi[peak],
                               "volumetric_strain_end": shear["triaxial.volumetric_strain"][-1]}, 0.02)
 checks.finish()

@@ -92,10 +92,10 @@ TEST(Case, ErrorsNameTheFileTheKeyAndTheExpectation) {
   EXPECT_NE(e.find("fluid.cells"), std::string::npos) << e;
 }
 
-TEST(Case, RejectsSeedsLiggghtsWouldAbortOn) {
+TEST(Case, RejectsAPourRegionNarrowerThanItsGrains) {
   const auto e = error_of(fs::path(CFDDEM_SOURCE_DIR) / "cases/validation/packed_bed.yaml",
-                          {"dem.particles[0].seed=12345"});
-  EXPECT_NE(e.find("prime"), std::string::npos) << e;
+                          {"dem.particles[0].region.max[2]=0.0005"});
+  EXPECT_NE(e.find("dem.particles[0].region"), std::string::npos) << e;
 }
 
 TEST(Case, FluidStageNeedsAFluidSection) {
@@ -131,5 +131,5 @@ stages: [{name: pour, duration: 0.1}]
   const double coarse = 100 * std::pow(0.012, 3), fines = c.dem.particles[1].count * std::pow(0.002, 3);
   EXPECT_NEAR(fines / (fines + coarse), 0.3, 1e-4);
   EXPECT_NE(error_of(base, {"dem.particles[1].fines_content.of=gravel"}).find("fines_content.of"), std::string::npos);
-  EXPECT_NE(error_of(base, {"dem.particles[1].count=5"}).find("either count or fines_content"), std::string::npos);
+  EXPECT_NE(error_of(base, {"dem.particles[1].count=5"}).find("one of count, fills or fines_content"), std::string::npos);
 }

@@ -164,3 +164,16 @@ TEST_F(DemProc, LiggghtsErrorReachesTheCouplerWithItsOwnMessage) {
     process_.reset();
   }
 }
+
+TEST_F(DemProcOnFloor, RestartKeepsTheWallsWhereTheyWere) {
+  call({protocol::command::kSetWallMotion, -1, 0, "", {{"z_max", {0.0, 0.0, -0.2}}, {"x_min", {0.05, 0.0, 0.0}}}});
+  call({protocol::command::kAdvance, -1, 5000});
+  call({protocol::command::kSetWallMotion, -1, 0, "", {{"z_max", {0.0, 0.0, 0.0}}, {"x_min", {0.0, 0.0, 0.0}}}});
+  const auto before = call({protocol::command::kAdvance, -1, 100});
+  const std::string restart = (dir_ / "dem" / "walls.restart").string();
+  call({protocol::command::kWriteRestart, -1, 0, restart});
+  const auto after = call({protocol::command::kReadRestart, -1, 0, restart});
+  for (const char* f : {"x_min", "x_max", "z_min", "z_max"})
+    EXPECT_NEAR(after.values.at(fmt::format("wall_position.{}", f)), before.values.at(fmt::format("wall_position.{}", f)), 1e-12) << f;
+  EXPECT_NEAR(after.values.at("wall_position.z_max"), 0.15 - 0.2 * 5000 * kDt, 1e-9);
+}

@@ -35,8 +35,10 @@ struct ContactSpec {
 };
 
 // Particles of one size. Either explicit positions or a number poured into `region`:
-// `count`, or `fines_content: {of: GROUP, mass_fraction: FC}`, the number that makes
-// these grains FC of the mass of themselves and GROUP.
+// `count`; `fills: {specimen_size: [x, y, z], void_ratio: e}`, the number that alone
+// fill such a specimen at that void ratio (the coarse skeleton, the same whatever the
+// fines content); or `fines_content: {of: GROUP, mass_fraction: FC}`, the number that
+// makes these grains FC of the mass of themselves and GROUP.
 struct ParticleGroup {
   std::string name;
   double diameter;           // [m]
@@ -44,7 +46,7 @@ struct ParticleGroup {
   std::vector<Vec3> positions;
   int count = 0;
   Box region{};
-  std::uint64_t seed = 0;    // LIGGGHTS needs a prime above 10000
+  std::uint64_t seed = 0;    // of the random placement
 };
 
 enum class Face { XMin, XMax, YMin, YMax, ZMin, ZMax };
@@ -73,6 +75,9 @@ struct DemSpec {
   ContactSpec contact;
   std::vector<ParticleGroup> particles;
   std::optional<ScreenSpec> screen;
+  // Void ratio is also measured in the wall box shrunk by this on every side, away
+  // from the looser packing against the walls.
+  double measurement_inset;  // [m]
   std::uint64_t capacity() const;  // shared-memory slots needed
   double smallest_diameter() const;
   double largest_diameter() const;
@@ -125,6 +130,14 @@ struct UntilSpec {
   double kinetic_energy_ratio;   // [-]
 };
 
+// Seepage through the specimen along z: the fluid's z faces become inlet and outlet
+// (pressure faces); the inlet's pressure above hydrostatic is i rho_f |g| L, with L the
+// specimen's length between its z walls when the stage begins.
+struct SeepageSpec {
+  double hydraulic_gradient;  // [-]
+  Face inlet, outlet;
+};
+
 struct StageSpec {
   std::string name;
   double duration;           // simulated time [s]
@@ -135,7 +148,11 @@ struct StageSpec {
   std::optional<ServoSpec> servo;
   std::optional<LoadingSpec> loading;
   std::optional<UntilSpec> until;
+  std::optional<SeepageSpec> seepage;
   bool screen;               // the DEM's screen face is open
+  // Its servo's target is the confining pressure of each branch (case
+  // `confining_pressures`): the stage runs once per pressure.
+  bool per_confining_pressure;
 };
 
 struct SupervisionSpec {
@@ -150,9 +167,14 @@ struct Case {
   int coupling_interval;     // DEM steps per exchange
   SupervisionSpec supervision;
   std::vector<StageSpec> stages;
+  // After the last shared stage the specimen branches: the per-pressure stages run
+  // from its checkpoint once for each of these [Pa].
+  std::vector<double> confining_pressures;
   std::string resolved_yaml; // the complete case with every default filled in
 
   double exchange_time() const { return coupling_interval * dem.timestep; }
+  // Index of the first per-pressure stage (stages.size() when there is none).
+  std::size_t branch_point() const;
 };
 
 // Reads, overrides (`key.sub=value`, list items by index) and validates a case file.

@@ -67,7 +67,9 @@ inline SlotArrays map_slots(void* base, std::uint64_t capacity) {
 
 // Commands the coupler sends (ZeroMQ request/reply; only small messages, never arrays).
 namespace command {
-inline constexpr const char* kBeginStage = "begin_stage";   // stage: index into case stages
+inline constexpr const char* kBeginStage = "begin_stage";   // stage: index into case stages;
+                                                            // pressures: {face: Pa} for the fluid
+inline constexpr const char* kReadContacts = "read_contacts";  // returns contact statistics
 inline constexpr const char* kAdvance = "advance";          // steps: DEM steps of this interval
 inline constexpr const char* kReadState = "read_state";     // returns observables only
 inline constexpr const char* kSetWallMotion = "set_wall_motion";  // walls: {name: [vx,vy,vz]}
@@ -82,6 +84,8 @@ struct Request {
   std::int64_t steps = 0;
   std::string path;
   nlohmann::json walls = nlohmann::json::object();
+  // Pressure faces whose value the coupler sets for this stage (a seepage's inlet).
+  std::map<std::string, double> pressures;
 };
 
 struct Reply {
@@ -94,7 +98,7 @@ struct Reply {
 
 inline void to_json(nlohmann::json& j, const Request& r) {
   j = {{"command", r.command}, {"stage", r.stage}, {"steps", r.steps}, {"path", r.path},
-       {"walls", r.walls}};
+       {"walls", r.walls}, {"pressures", r.pressures}};
 }
 inline void from_json(const nlohmann::json& j, Request& r) {
   r.command = j.at("command").get<std::string>();
@@ -102,6 +106,7 @@ inline void from_json(const nlohmann::json& j, Request& r) {
   r.steps = j.value("steps", std::int64_t{0});
   r.path = j.value("path", std::string{});
   r.walls = j.value("walls", nlohmann::json::object());
+  r.pressures = j.value("pressures", std::map<std::string, double>{});
 }
 inline void to_json(nlohmann::json& j, const Reply& r) {
   j = {{"ok", r.ok}, {"error", r.error}, {"values", r.values}, {"profiles", r.profiles}};
