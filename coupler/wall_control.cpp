@@ -95,11 +95,14 @@ void StageWalls::record(const WallBox& box, Observables& row) const {
   if (loading_) loading_->record(box, row);
 }
 
-bool StageWalls::settled(const WallBox& box, double kinetic_energy, double solid_volume) const {
+bool StageWalls::settled(const WallBox& box, double kinetic_energy, double solid_volume) {
   if (!until_ || !servo_) return false;
   const double stress = (box.axis_stress(0) + box.axis_stress(1) + box.axis_stress(2)) / 3;
-  return servo_->largest_error(box) <= until_->stress_tolerance && stress > 0 &&
-         kinetic_energy / (stress * solid_volume) <= until_->kinetic_energy_ratio;
+  const bool calm = servo_->largest_error(box) <= until_->stress_tolerance && stress > 0 &&
+                    kinetic_energy / (stress * solid_volume) <= until_->kinetic_energy_ratio;
+  ++intervals_;
+  calm_intervals_ = calm ? calm_intervals_ + 1 : 0;
+  return calm_intervals_ >= std::max<long>(10, intervals_ / 10);
 }
 
 std::string branch_label(const std::string& stage, double confining_pressure) {

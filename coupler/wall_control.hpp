@@ -61,11 +61,14 @@ class StageWalls {
   nlohmann::json update(const WallBox& box, double interval);
   nlohmann::json halt() const;
   void record(const WallBox& box, Observables& row) const;
-  // The stage's `until` rule: servo walls within tolerance, kinetic energy ratio small.
-  bool settled(const WallBox& box, double kinetic_energy, double solid_volume) const;
+  // The stage's `until` rule, checked once per interval: servo walls within tolerance
+  // and kinetic energy ratio small, without a break over the last tenth of the stage so
+  // far (and at least 10 intervals), so that a passing moment does not end it.
+  bool settled(const WallBox& box, double kinetic_energy, double solid_volume);
 
  private:
   std::optional<UntilSpec> until_;
+  long intervals_ = 0, calm_intervals_ = 0;
   std::optional<WallServo> servo_;
   std::optional<AxialLoading> loading_;
 };

@@ -81,6 +81,7 @@ void DemSession::set_up(const std::string& restart) {
   integrating_ = true;
   wall_velocities_ = {};
   screen_open_ = false;
+  friction_ = case_.dem.contact.friction;
   removed_count_.assign(case_.dem.particles.size(), 0.0);
   removed_mass_.assign(case_.dem.particles.size(), 0.0);
   needs_setup_ = true;
@@ -137,6 +138,11 @@ void DemSession::begin_stage(int index) {
   const StageSpec& stage = case_.stages[index];
   fluid_forces_ = stage.fluid;
   if (stage.screen != screen_open_) set_screen(stage.screen);
+  if (stage.friction != friction_) {
+    command(friction_command(case_.dem, stage.friction));
+    friction_ = stage.friction;
+    needs_setup_ = true;
+  }
   if (stage.integrate != integrating_) {
     if (stage.integrate) {
       command(fmt::format("fix {} all nve/sphere", kIntegrationFix));

@@ -49,6 +49,7 @@ class DemSession {
   bool needs_setup_ = true;  // after a fix changed, LIGGGHTS must set up before running
   WallVelocities wall_velocities_{};
   bool screen_open_ = false;
+  double friction_ = 0;  // between grains now
   std::vector<double> removed_count_, removed_mass_;  // per particle group, cumulative
   struct ScreenFilter {
     bool verbose = true;   // during set-up everything is shown

@@ -14,18 +14,27 @@ namespace cfddem::dem {
 namespace {
 
 // The simulation box reaches beyond the walls so that moving walls stay inside it.
-constexpr double kBoxMargin = 0.1;
+constexpr double kBoxMargin = 0.5;
 
-// One rectangle as two triangles, in the plane of `face` of `b`.
+// Walls reach this far (relative to the domain's size) beyond the domain's edges in
+// their plane, inside the simulation box: when a side wall moves out, the walls next to
+// it still close the corner, and no slit opens for the grains to leak through.
+constexpr double kWallOverhang = 0.8 * kBoxMargin;
+
+// One rectangle as two triangles, in the plane of `face` of `b`, overhanging its edges.
 void write_face_stl(const std::filesystem::path& path, const Box& b, Face face) {
   const int axis = face_axis(face);
   const int u = (axis + 1) % 3, v = (axis + 2) % 3;
   const double level = face_is_max(face) ? b.max[axis] : b.min[axis];
+  const auto size = b.size();
+  auto edge = [&](int a, int at_max) {
+    return at_max ? b.max[a] + kWallOverhang * size[a] : b.min[a] - kWallOverhang * size[a];
+  };
   auto corner = [&](int cu, int cv) {
     Vec3 p{};
     p[axis] = level;
-    p[u] = cu ? b.max[u] : b.min[u];
-    p[v] = cv ? b.max[v] : b.min[v];
+    p[u] = edge(u, cu);
+    p[v] = edge(v, cv);
     return fmt::format("{:.9g} {:.9g} {:.9g}", p[0], p[1], p[2]);
   };
   Vec3 normal{};
@@ -46,6 +55,16 @@ std::string repeated(std::size_t n, double value) {
   return fmt::format("{}", fmt::join(v, " "));
 }
 
+}  // namespace
+
+std::string friction_command(const DemSpec& dem, double friction) {
+  const auto n = dem.particles.size();
+  return fmt::format("fix m_mu all property/global coefficientFriction peratomtypepair {} {}", n,
+                     repeated(n * n, friction));
+}
+
+namespace {
+
 std::vector<std::string> material_commands(const DemSpec& dem) {
   const auto n = dem.particles.size();
   const auto& c = dem.contact;
@@ -54,8 +73,7 @@ std::vector<std::string> material_commands(const DemSpec& dem) {
       fmt::format("fix m_nu all property/global poissonsRatio peratomtype {}", repeated(n, c.poisson_ratio)),
       fmt::format("fix m_e all property/global coefficientRestitution peratomtypepair {} {}", n,
                   repeated(n * n, c.restitution)),
-      fmt::format("fix m_mu all property/global coefficientFriction peratomtypepair {} {}", n,
-                  repeated(n * n, c.friction)),
+      friction_command(dem, c.friction),
   };
   if (c.rolling_friction > 0)
     cmds.push_back(fmt::format("fix m_mur all property/global coefficientRollingFriction peratomtypepair {} {}",
@@ -145,6 +163,8 @@ std::vector<std::string> setup_commands(const DemSpec& dem, const std::filesyste
   cmds.push_back("communicate single vel yes");
   cmds.push_back(fmt::format("neighbor {:.9g} bin", dem.skin));
   cmds.push_back("neigh_modify delay 0");
+  // LIGGGHTS refuses Young's moduli above 1e9 Pa in SI units unless told they are meant.
+  if (dem.contact.youngs_modulus > 1e9) cmds.push_back("hard_particles yes");
   for (auto& c : material_commands(dem)) cmds.push_back(c);
   cmds.push_back(fmt::format("pair_style gran {}", contact_model(dem)));
   cmds.push_back("pair_coeff * *");

@@ -30,6 +30,10 @@ std::vector<std::string> wall_contact_commands(const DemSpec& dem, std::optional
 std::vector<std::string> setup_commands(const DemSpec& dem, const std::filesystem::path& workdir,
                                         const std::string& restart = "");
 
+// (Re)defines the sliding friction of every pair of grain types and of grains with the
+// walls; LIGGGHTS reads it at its next set-up.
+std::string friction_command(const DemSpec& dem, double friction);
+
 using WallVelocities = std::array<Vec3, 6>;  // indexed by Face
 
 // Commands that set the velocities of all six walls from now on. Every wall moves by

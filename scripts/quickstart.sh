@@ -1,7 +1,14 @@
 #!/usr/bin/env bash
-# Sets up, builds and runs the default case; the run folder is runs/<case name>.
+# Sets up, builds and runs the default case, one quick gap-graded specimen through the
+# paper's whole programme (generate, prepare, seepage, then consolidation and shear at
+# 50, 100 and 200 kPa), and plots its results; the run folder is runs/<case file name>.
+# Another case: scripts/quickstart.sh cases/validation/settling.yaml
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 bash "$root/scripts/setup.sh"
-case_file=${1:-$root/cases/validation/settling.yaml}
-"$root/build/bin/cfddem" run "$case_file" --out "$root/runs/$(basename "$case_file" .yaml)"
+case_file=${1:-$root/cases/quick/specimen.yaml}
+out="$root/runs/$(basename "$case_file" .yaml)"
+"$root/build/bin/cfddem" run "$case_file" --out "$out"
+if [ -f "$out/results.h5" ] && grep -q '"triaxial"\|"erosion' "$out/summary.json"; then
+  /usr/bin/python3 "$root/scripts/analyse.py" "$out"
+fi

@@ -8,6 +8,7 @@ add_executable(unit_tests
   unit/test_channel.cpp
   unit/test_particle_map.cpp
   unit/test_servo.cpp
+  unit/test_geometry.cpp
 )
 target_link_libraries(unit_tests PRIVATE cfddem_coupling cfd_common GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE CFDDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -38,5 +39,8 @@ integration_test(packed_bed packed_bed.py)
 integration_test(fluidisation fluidisation.py)
 integration_test(triaxial triaxial.py)
 integration_test(screen screen.py)
+integration_test(programme programme.py)
 integration_test(bad_input bad_input.py)
 integration_test(killed_child killed_child.py)
+# Four runs of the quick specimen, two at a time.
+set_tests_properties(programme PROPERTIES TIMEOUT 900 PROCESSORS 2)

@@ -407,7 +407,7 @@ FluidSpec read_fluid(Reader r, const DemSpec& dem) {
   if (!(f.porosity_floor > 0 && f.porosity_floor < 1))
     r.fail("porosity_floor", "a number in (0, 1)", fmt::format("{}", f.porosity_floor));
   f.no_slip_walls = r.choice("walls", "no_slip", {"no_slip", "slip"}) == "no_slip";
-  read_boundaries(r.child("boundaries"), f.boundaries);
+  read_boundaries(r.child_or_empty("boundaries"), f.boundaries);
   r.done();
   return f;
 }
@@ -489,6 +489,8 @@ StageSpec read_stage(Reader r, const DemSpec& dem, const std::optional<FluidSpec
     for (Face f : {s.seepage->inlet, s.seepage->outlet}) s.boundaries[static_cast<int>(f)] = {BoundaryKind::Pressure, 0};
   }
   s.screen = r.optional<bool>("screen", false, "true or false");
+  s.friction = r.optional<double>("friction", dem.contact.friction, "a non-negative friction coefficient");
+  if (!(s.friction >= 0)) r.fail("friction", "a non-negative friction coefficient", fmt::format("{}", s.friction));
   if (s.screen && s.seepage && dem.screen && dem.screen->face != s.seepage->outlet)
     r.fail("screen", fmt::format("a screen on the seepage outlet {}", face_name(s.seepage->outlet)),
            fmt::format("dem.screen.face {}", face_name(dem.screen->face)));
@@ -516,7 +518,7 @@ void check_stage_order(const Case& c, const Reader& top) {
   bool consolidated = false, sheared = false, branched = false;
   for (std::size_t i = 0; i < c.stages.size(); ++i) {
     const StageSpec& s = c.stages[i];
-    const std::string where = fmt::format("stages[{}] ({})", i, s.name);
+    const std::string where = fmt::format("stage '{}'", s.name);
     if (s.loading && !consolidated)
       top.fail(where, "an earlier stage that consolidates the specimen (a servo on all six walls) before it is "
                       "sheared", "none");
@@ -619,19 +621,20 @@ Case load_case(const std::filesystem::path& path, const std::vector<std::string>
   sup.done();
   if (top.has("confining_pressures")) {
     c.confining_pressures = top.required<std::vector<double>>("confining_pressures", "a list of positive stresses [Pa]");
-    if (c.confining_pressures.empty() ||
-        std::any_of(c.confining_pressures.begin(), c.confining_pressures.end(), [](double p) { return !(p > 0); }))
-      top.fail("confining_pressures", "a non-empty list of positive stresses [Pa]",
+    if (std::any_of(c.confining_pressures.begin(), c.confining_pressures.end(), [](double p) { return !(p > 0); }))
+      top.fail("confining_pressures", "a list of positive stresses [Pa]",
                fmt::format("[{}]", fmt::join(c.confining_pressures, ", ")));
   }
   std::set<std::string> names;
   for (auto& s : top.list("stages")) {
-    c.stages.push_back(read_stage(s, c.dem, c.fluid, c.exchange_time(), !c.confining_pressures.empty()));
-    if (!names.insert(c.stages.back().name).second)
-      s.fail("name", "a stage name used once", c.stages.back().name);
-    if (c.stages.back().fluid)
-      check_fluid_boundaries(c.stages.back().boundaries, file, s.path() + ".boundaries");
+    // `skip: true` leaves a stage out (e.g. seepage, for the specimen before erosion).
+    const bool skip = s.optional<bool>("skip", false, "true or false");
+    const StageSpec stage = read_stage(s, c.dem, c.fluid, c.exchange_time(), !c.confining_pressures.empty());
+    if (!names.insert(stage.name).second) s.fail("name", "a stage name used once", stage.name);
+    if (stage.fluid && !skip) check_fluid_boundaries(stage.boundaries, file, s.path() + ".boundaries");
+    if (!skip) c.stages.push_back(stage);
   }
+  if (c.stages.empty()) top.fail("stages", "at least one stage without skip: true", "none");
   check_stage_order(c, top);
   top.done();
 

@@ -50,11 +50,16 @@ double speed_estimate(const Case& c, const DragLaw& law) {
   double u = 0;
   for (const auto& g : c.dem.particles)
     u = std::max(u, terminal_velocity(law, g.diameter, g.density, f.density, f.viscosity, norm(c.dem.gravity)));
-  for (const auto& s : c.stages)
+  for (const auto& s : c.stages) {
+    // A seepage's inlet pressure is set at run time, at most i rho g over the DEM domain's height.
+    if (s.seepage)
+      u = std::max(u, std::sqrt(2 * s.seepage->hydraulic_gradient * norm(c.dem.gravity) *
+                                c.dem.domain.size()[face_axis(s.seepage->inlet)]));
     for (const auto& b : s.boundaries) {
       if (b.kind == BoundaryKind::Velocity) u = std::max(u, std::abs(b.value) / f.porosity_floor);
       if (b.kind == BoundaryKind::Pressure) u = std::max(u, std::sqrt(2 * std::abs(b.value) / f.density));
     }
+  }
   return u;
 }
 
@@ -99,10 +104,31 @@ std::vector<Finding> fluid_findings(const Case& c) {
   };
 }
 
+// Shear is quasi-static while the inertial number I = strain rate x d / sqrt(p / rho)
+// stays below 1e-3; taken at the largest grain and the lowest confining stress.
+std::vector<Finding> shear_findings(const Case& c) {
+  std::vector<Finding> out;
+  double density = 0;
+  for (const auto& g : c.dem.particles) density = std::max(density, g.density);
+  for (const auto& s : c.stages) {
+    if (!s.loading || !s.servo) continue;
+    const double stress = s.per_confining_pressure
+                              ? *std::min_element(c.confining_pressures.begin(), c.confining_pressures.end())
+                              : s.servo->target_stress;
+    const double inertial = std::abs(s.loading->strain_rate) * c.dem.largest_diameter() / std::sqrt(stress / density);
+    out.push_back({fmt::format("stage {}: inertial number", s.name), inertial, 1e-3, inertial < 1e-3,
+                   fmt::format("strain rate {:g} /s, largest grain {:g} m, confining {:g} Pa; quasi-static below "
+                               "1e-3 (lower loading.strain_rate)", s.loading->strain_rate, c.dem.largest_diameter(),
+                               stress)});
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<Finding> stability_report(const Case& c) {
   std::vector<Finding> findings{rayleigh_finding(c)};
+  for (auto& f : shear_findings(c)) findings.push_back(f);
   if (c.fluid) {
     auto more = fluid_findings(c);
     findings.insert(findings.end(), more.begin(), more.end());

@@ -133,3 +133,41 @@ stages: [{name: pour, duration: 0.1}]
   EXPECT_NE(error_of(base, {"dem.particles[1].fines_content.of=gravel"}).find("fines_content.of"), std::string::npos);
   EXPECT_NE(error_of(base, {"dem.particles[1].count=5"}).find("one of count, fills or fines_content"), std::string::npos);
 }
+
+namespace {
+const fs::path kQuick = fs::path(CFDDEM_SOURCE_DIR) / "cases/quick/specimen.yaml";
+}
+
+TEST(Case, CoarseSkeletonCountIsTheSameForEveryFinesContent) {
+  const auto fc10 = load_case(kQuick, {"dem.particles[1].fines_content.mass_fraction=0.1"});
+  const auto fc30 = load_case(kQuick, {"dem.particles[1].fines_content.mass_fraction=0.3"});
+  // 36 x 36 x 48 mm at e = 0.75: V / (1 + e) / (pi d^3 / 6) = 39.3 grains of 12 mm.
+  EXPECT_EQ(fc10.dem.particles[0].count, 39);
+  EXPECT_EQ(fc30.dem.particles[0].count, 39);
+  EXPECT_EQ(fc10.dem.particles[1].count, std::lround(0.1 / 0.9 * 39 * 216));
+  EXPECT_EQ(fc30.dem.particles[1].count, std::lround(0.3 / 0.7 * 39 * 216));
+}
+
+TEST(Case, SeepageMakesTheFlowFacesPressureFaces) {
+  const auto c = load_case(kQuick, {"stages[2].seepage.flow_direction=up", "dem.screen.face=z_max"});
+  const auto& seepage = *c.stages[2].seepage;
+  EXPECT_EQ(seepage.inlet, cfddem::Face::ZMin);
+  EXPECT_EQ(seepage.outlet, cfddem::Face::ZMax);
+  for (auto f : {cfddem::Face::ZMin, cfddem::Face::ZMax})
+    EXPECT_EQ(c.stages[2].boundaries[static_cast<int>(f)].kind, cfddem::BoundaryKind::Pressure);
+  EXPECT_EQ(c.stages[2].boundaries[static_cast<int>(cfddem::Face::XMin)].kind, cfddem::BoundaryKind::Wall);
+}
+
+TEST(Case, PerPressureStagesComeLastAndSkippedStagesAreLeftOut) {
+  const auto c = load_case(kQuick, {"confining_pressures=[100000, 200000]"});
+  EXPECT_EQ(c.branch_point(), 3u);
+  EXPECT_TRUE(c.stages[4].per_confining_pressure);
+  EXPECT_TRUE(std::isnan(c.stages[3].servo->target_stress));
+  const auto intact = load_case(kQuick, {"stages[2].skip=true"});
+  ASSERT_EQ(intact.stages.size(), 4u);
+  EXPECT_EQ(intact.stages[2].name, "consolidate");
+  EXPECT_EQ(intact.branch_point(), 2u);
+  EXPECT_NE(error_of(kQuick, {"stages[0].skip=true", "stages[1].skip=true", "stages[2].skip=true"})
+                .find("a shared stage before the per-pressure stages"),
+            std::string::npos);
+}

@@ -124,7 +124,8 @@ struct LoadingSpec {
 
 // A stage with a servo may end before its duration: once every servo wall is within
 // `stress_tolerance` of the target and the kinetic energy ratio, kinetic energy /
-// (mean wall stress x solid volume), is below `kinetic_energy_ratio`.
+// (mean wall stress x solid volume), is below `kinetic_energy_ratio`, and both have held
+// over the last tenth of the stage so far.
 struct UntilSpec {
   double stress_tolerance;       // relative
   double kinetic_energy_ratio;   // [-]
@@ -150,6 +151,9 @@ struct StageSpec {
   std::optional<UntilSpec> until;
   std::optional<SeepageSpec> seepage;
   bool screen;               // the DEM's screen face is open
+  // Sliding friction between grains (and with the walls) in this stage, e.g. low while
+  // a specimen is packed to a dense state; the contact's friction otherwise.
+  double friction;
   // Its servo's target is the confining pressure of each branch (case
   // `confining_pressures`): the stage runs once per pressure.
   bool per_confining_pressure;

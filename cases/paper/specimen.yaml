@@ -1,0 +1,72 @@
+# One specimen of the reference paper's programme at the paper's scale (see
+# ../../../shared/seed: 90 x 90 x 135 mm specimen in a 90 x 90 x 225 mm fluid domain,
+# coarse 12 mm and fine 2 mm spheres of 2720 kg/m3, dt_DEM 5e-7 s, dt_CFD 5e-5 s, data
+# exchange every 100 DEM steps, 30 s of seepage, 20 s of shear). The paper took about
+# 140 h per specimen on 22 cores; this case is the full programme for a machine and a
+# week that can afford it. cases/quick is the same sequence at a size that runs in
+# minutes. Parameters the paper does not give, chosen here and kept in this file:
+# - E = 1e10 Pa: with the paper's 5e-7 s step that is 0.18 of the fine grains'
+#   Rayleigh step (cfddem check prints it); Poisson 0.25; restitution 0.3 (in water);
+#   friction 0.5; rolling resistance 0.1 (epsd2, the paper's elasto-plastic model).
+# - coarse count: the grains that alone fill the 90 x 90 x 135 mm specimen at a void
+#   ratio of 0.75, the same for every fines content (the paper fixes the coarse count).
+# - generation and preparation without friction, to a dense state; preparation by the
+#   top wall at 10 kPa (the fluid does not see the DEM walls: side walls that moved in
+#   would let water bypass the specimen).
+# - seepage downwards, through the bottom wall opened into a screen that holds the
+#   coarse grains; fines 6 mm past it are removed and counted.
+# - shear: 0.01 /s for 20 s, i.e. 20 % axial strain (inertial number 2e-5 at 100 kPa).
+name: paper_specimen
+dem:
+  timestep: 5.0e-7
+  domain: {min: [0, 0, 0], max: [0.09, 0.09, 0.4]}   # tall: room to place the grains loose
+  contact: {youngs_modulus: 1.0e10, poisson_ratio: 0.25, restitution: 0.3, friction: 0.5, rolling_friction: 0.1}
+  particles:
+    - name: coarse
+      diameter: 0.012
+      density: 2720
+      fills: {specimen_size: [0.09, 0.09, 0.135], void_ratio: 0.75}
+      region: {min: [0, 0, 0], max: [0.09, 0.09, 0.4]}
+      seed: 15485863
+    - name: fine
+      diameter: 0.002
+      density: 2720
+      fines_content: {of: coarse, mass_fraction: 0.3}
+      region: {min: [0, 0, 0], max: [0.09, 0.09, 0.4]}
+      seed: 32452843
+  screen: {face: z_min, holds: [coarse], removal_distance: 0.006}
+  measurement_inset: 0.012   # one coarse diameter
+fluid:
+  solver: native
+  domain: {min: [0, 0, -0.045], max: [0.09, 0.09, 0.18]}   # 225 mm along the flow
+  cells: [6, 6, 15]          # 15 mm cells: 1.25 coarse diameters
+  timestep: 5.0e-5
+  walls: slip
+coupling:
+  interval: 100
+confining_pressures: [100000, 200000, 400000]
+stages:
+  - {name: generate, duration: 0.5, fluid: false, friction: 0}
+  - name: prepare
+    duration: 1.0
+    fluid: false
+    friction: 0
+    servo: {controller: adaptive, walls: [z_max], target_stress: 10000, max_wall_speed: 0.4, gain: 0.5}
+    until: {stress_tolerance: 0.01, kinetic_energy_ratio: 1.0e-4}
+  - name: seepage
+    duration: 30
+    output_interval: 0.05
+    screen: true
+    seepage: {hydraulic_gradient: 3.2, flow_direction: down}
+  - name: consolidate
+    duration: 2.0
+    fluid: false
+    servo: {controller: adaptive, target_stress: confining, max_wall_speed: 0.05, gain: 0.5}
+    until: {stress_tolerance: 0.005, kinetic_energy_ratio: 1.0e-6}
+  - name: shear
+    duration: 20
+    output_interval: 0.05
+    fluid: false
+    servo: {controller: adaptive, target_stress: confining, max_wall_speed: 0.05, gain: 0.5,
+            walls: [x_min, x_max, y_min, y_max]}
+    loading: {axis: z, strain_rate: 0.01}

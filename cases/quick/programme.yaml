@@ -1,0 +1,16 @@
+# The quick programme: five specimens of cases/quick/specimen.yaml, each consolidated
+# and sheared at 50, 100 and 200 kPa. Two fines contents, two hydraulic gradients, and
+# for each fines content the specimen before erosion (seepage skipped). About 7
+# minutes on 2 cores:  scripts/programme.py cases/quick/programme.yaml --jobs 2
+case: specimen.yaml
+specimens:
+  - name: FC10_before
+    set: {"stages[2].skip": true}
+  - name: FC10_i0.8
+    set: {"stages[2].seepage.hydraulic_gradient": 0.8}
+  - name: FC10_i3.2
+    set: {"stages[2].seepage.hydraulic_gradient": 3.2}
+  - name: FC20_before
+    set: {"dem.particles[1].fines_content.mass_fraction": 0.2, "stages[2].skip": true}
+  - name: FC20_i3.2
+    set: {"dem.particles[1].fines_content.mass_fraction": 0.2, "stages[2].seepage.hydraulic_gradient": 3.2}

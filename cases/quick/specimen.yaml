@@ -1,0 +1,70 @@
+# One gap-graded specimen through the paper's whole programme, reduced to run in
+# about a minute: generate, prepare, seepage (erosion through the bottom screen),
+# then per confining pressure isotropic consolidation and drained triaxial shear.
+# The grains are the paper's (coarse 12 mm, fine 2 mm, 2720 kg/m3); the specimen is
+# 3 x 3 x 4 coarse diameters instead of 7.5 x 7.5 x 11, and every stage is shorter.
+# Parameters the paper does not give, chosen here:
+# - contacts: E = 2e8 Pa (for a DEM step of 4e-6 s at 0.2 of the fine grains'
+#   Rayleigh step; the paper's 5e-7 s step implies E of order 1e10; at 1e8 Pa the
+#   contacts' own compliance hid the dilation of shear), Poisson 0.3, restitution 0.3
+#   (grains in water), friction 0.5, rolling resistance 0.05 (epsd2).
+# - generation and preparation without friction, for a dense specimen; the grains'
+#   friction from seepage on.
+# - seepage downwards (the paper does not say), with the bottom wall as the screen.
+# - preparation by the top wall alone: the fluid does not see the DEM walls, so the
+#   side walls stay on the fluid domain's sides, or water would bypass the specimen.
+name: quick_specimen
+dem:
+  timestep: 4.0e-6
+  domain: {min: [0, 0, 0], max: [0.036, 0.036, 0.14]}   # tall: room to place the grains loose
+  contact: {youngs_modulus: 2.0e8, poisson_ratio: 0.3, restitution: 0.3, friction: 0.5, rolling_friction: 0.05}
+  particles:
+    - name: coarse
+      diameter: 0.012
+      density: 2720
+      # The same coarse count whatever the fines content: the number that fills the
+      # 36 x 36 x 48 mm specimen alone at a void ratio of 0.75.
+      fills: {specimen_size: [0.036, 0.036, 0.048], void_ratio: 0.75}
+      region: {min: [0, 0, 0], max: [0.036, 0.036, 0.14]}
+      seed: 15485863
+    - name: fine
+      diameter: 0.002
+      density: 2720
+      fines_content: {of: coarse, mass_fraction: 0.1}
+      region: {min: [0, 0, 0], max: [0.036, 0.036, 0.14]}
+      seed: 32452843
+  screen: {face: z_min, holds: [coarse], removal_distance: 0.006}
+  measurement_inset: 0.006   # half a coarse diameter: the specimen is only 3 wide
+fluid:
+  solver: native
+  # Longer than the specimen along the flow, as in the paper (225 mm around 135 mm).
+  domain: {min: [0, 0, -0.016], max: [0.036, 0.036, 0.064]}
+  cells: [6, 6, 13]
+  timestep: 4.0e-4
+  walls: slip
+coupling:
+  interval: 100
+confining_pressures: [50000, 100000, 200000]   # the paper: 100, 200, 400 kPa
+stages:
+  - {name: generate, duration: 0.25, fluid: false, friction: 0}
+  - name: prepare
+    duration: 0.4
+    fluid: false
+    friction: 0
+    servo: {controller: adaptive, walls: [z_max], target_stress: 10000, max_wall_speed: 0.4, gain: 0.5}
+    until: {stress_tolerance: 0.01, kinetic_energy_ratio: 1.0e-4}
+  - name: seepage
+    duration: 0.3
+    screen: true
+    seepage: {hydraulic_gradient: 3.2, flow_direction: down}
+  - name: consolidate
+    duration: 0.3
+    fluid: false
+    servo: {controller: adaptive, target_stress: confining, max_wall_speed: 0.1, gain: 0.5}
+    until: {stress_tolerance: 0.005, kinetic_energy_ratio: 1.0e-6}
+  - name: shear
+    duration: 0.5           # 15 % axial strain at 0.3 /s (inertial number 8.4e-4 at 50 kPa)
+    fluid: false
+    servo: {controller: adaptive, target_stress: confining, max_wall_speed: 0.1, gain: 0.5,
+            walls: [x_min, x_max, y_min, y_max]}
+    loading: {axis: z, strain_rate: 0.3}

@@ -1,0 +1,94 @@
+"""The paper's programme on the quick specimen (cases/quick/specimen.yaml), reduced to
+one or two confining pressures, four runs two at a time:
+  gentle: seepage at i = 0.8, sheared at 100 kPa
+  strong: seepage at i = 3.2, branched to 100 and 200 kPa from its seepage checkpoint
+  intact_a, intact_b: the specimen before erosion (seepage skipped), twice
+Known answers: the screen holds every coarse grain; the fines that left the specimen
+are the fines counted as eroded; more gradient erodes more; the two branches start
+from one state; the servo holds its stresses; the dense specimen's q peaks and
+softens before the end of shear; the same seed gives the same friction angle."""
+from concurrent.futures import ThreadPoolExecutor
+import os
+
+import numpy as np
+import harness
+
+args = harness.arguments()
+case = "cases/quick/specimen.yaml"
+shear = ["stages[4].duration=0.3", "stages[4].loading.strain_rate=0.4"]  # 12 % axial strain, I = 8e-4 at 100 kPa
+runs = {
+    "gentle": ["stages[2].seepage.hydraulic_gradient=0.8", "confining_pressures=[100000]"] + shear,
+    "strong": ["stages[2].seepage.hydraulic_gradient=3.2", "confining_pressures=[100000, 200000]"] + shear,
+    "intact_a": ["stages[2].skip=true", "confining_pressures=[100000]"] + shear,
+    "intact_b": ["stages[2].skip=true", "confining_pressures=[100000]"] + shear,
+}
+folders = {name: os.path.join(args.work, name) for name in runs}
+with ThreadPoolExecutor(max_workers=2) as pool:
+    results = dict(zip(runs, pool.map(lambda n: harness.run(args, case, folders[n], *runs[n], timeout=600), runs)))
+
+checks = harness.Checks()
+for name, (rc, err, _) in results.items():
+    checks.true(f"{name}: run completed", rc == 0, err[-1500:] if rc else "")
+if checks.failed:
+    checks.finish()
+
+grain_mass = 2720 * np.pi / 6 * 0.002 ** 3
+erosion = {}
+for name in ("gentle", "strong"):
+    prepared = harness.series(folders[name], "prepare")
+    s = harness.series(folders[name], "seepage")
+    coarse = prepared["dem.count.coarse"][-1]
+    checks.true(f"{name}: no coarse grain crosses the screen",
+                s["dem.removed.coarse.count"][-1] == 0 and s["dem.count.coarse"][-1] == coarse, f"({coarse:.0f} coarse)")
+    initial_fines = prepared["dem.count.fine"][-1] * grain_mass
+    eroded, left = s["erosion.eroded_mass"][-1], s["erosion.fines_in_specimen_mass"][-1]
+    # At the end the few fines still between the screen and the removal plane are in transit.
+    lost = initial_fines - left
+    checks.true(f"{name}: eroded mass = fines mass lost from the specimen (within 2 % of the fines)",
+                abs(eroded - lost) < 0.02 * initial_fines, f"({eroded * 1e3:.3f} vs {lost * 1e3:.3f} g)")
+    checks.near(f"{name}: eroded mass = eroded count x grain mass", eroded, s["erosion.eroded_count"][-1] * grain_mass, 1e-9)
+    checks.true(f"{name}: erosion only grows", np.all(np.diff(s["erosion.eroded_count"]) >= 0))
+    before, after = prepared["specimen.void_ratio_measured"][-1], s["specimen.void_ratio_measured"][-1]
+    checks.true(f"{name}: void ratio rises as fines leave the fixed walls", after > before, f"({before:.3f} -> {after:.3f})")
+    k = s["seepage.permeability_cm_per_s"]
+    checks.true(f"{name}: permeability positive and rising with erosion", k[-1] > 0 and k[-1] > k[len(k) // 10],
+                f"({k[len(k) // 10]:.3g} -> {k[-1]:.3g} cm/s)")
+    erosion[name] = s["erosion.ratio"][-1]
+checks.true("erosion ratio rises with the hydraulic gradient (0.8 -> 3.2)", erosion["strong"] > erosion["gentle"],
+            f"({erosion['gentle']:.3f} -> {erosion['strong']:.3f})")
+
+# Both branches of the strong specimen start from its seepage checkpoint.
+c100, c200 = (harness.series(folders["strong"], f"consolidate_{p}kPa") for p in (100, 200))
+checks.true("branches start from the same state",
+            c100["time"][0] == c200["time"][0] and c100["specimen.void_ratio"][0] == c200["specimen.void_ratio"][0],
+            f"(t {c100['time'][0]:.6g} / {c200['time'][0]:.6g} s)")
+checks.true("each stage and branch left a checkpoint", all(
+    os.path.isfile(os.path.join(folders["strong"], "checkpoints", f"{stage}.restart"))
+    for stage in ["generate", "prepare", "seepage", "consolidate_100kPa", "shear_100kPa", "consolidate_200kPa", "shear_200kPa"]))
+
+for name in ("gentle", "intact_a"):
+    c = harness.series(folders[name], "consolidate_100kPa")
+    tail = slice(len(c["time"]) - max(1, len(c["time"]) // 10), None)
+    worst = max(abs(c[f"servo.{w}.stress"][tail].mean() / 1e5 - 1) for w in ["x_min", "x_max", "y_min", "y_max", "z_min", "z_max"])
+    checks.true(f"{name}: consolidation servo within 1 % (last tenth, worst wall)", worst < 0.01, f"({worst:.2%})")
+    sh = harness.series(folders[name], "shear_100kPa")
+    loaded = sh["triaxial.axial_strain"] > 0.005
+    worst = max(np.abs(sh[f"servo.{w}.stress_error"][loaded]).max() for w in ["x_min", "x_max", "y_min", "y_max"])
+    checks.true(f"{name}: lateral walls within 1 % of 100 kPa after 0.5 % strain", worst < 0.01, f"({worst:.2%})")
+    t = harness.summary(folders[name])["stages"]["shear_100kPa"]["triaxial"]
+    checks.true(f"{name}: q peaks before the end of shear and softens after it (dense specimen)",
+                t["axial_strain_at_peak"] < 0.9 * t["final_axial_strain"] and
+                t["residual_deviatoric_stress"] < 0.95 * t["peak_deviatoric_stress"],
+                f"(peak {t['peak_deviatoric_stress'] / 1e3:.0f} kPa at {t['axial_strain_at_peak']:.1%}, "
+                f"residual {t['residual_deviatoric_stress'] / 1e3:.0f} kPa)")
+
+phi = [harness.summary(folders[n])["stages"]["shear_100kPa"]["triaxial"]["peak_friction_angle"] for n in ("intact_a", "intact_b")]
+checks.near("same seed, same peak friction angle", phi[1], phi[0], 1e-9)
+strong = harness.summary(folders["strong"])["stages"]
+checks.reference("programme", {
+    "erosion_ratio_gentle": erosion["gentle"], "erosion_ratio_strong": erosion["strong"],
+    "peak_friction_angle_intact_100kPa": phi[0],
+    "peak_friction_angle_strong_200kPa": strong["shear_200kPa"]["triaxial"]["peak_friction_angle"],
+    "void_ratio_after_seepage_strong": strong["seepage"]["final"]["specimen.void_ratio_measured"],
+}, 0.05)
+checks.finish()
