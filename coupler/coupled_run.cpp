@@ -196,6 +196,9 @@ void CoupledRun::run_stage(const StageSpec& stage, int index, const std::string&
   dem_.busy_seconds = cfd_.busy_seconds = 0;
 
   StageWalls walls(stage, start);
+  // The first row is the state the stage starts from.
+  call(dem_, {protocol::command::kReadContacts});
+  append_row(stage, start, walls);
   const auto total = static_cast<std::int64_t>(std::llround(stage.duration / case_.dem.timestep));
   const auto output_every = std::max<std::int64_t>(1, std::llround(stage.output_interval / case_.dem.timestep));
   // With nothing to exchange or control, the DEM runs from one output row to the next.

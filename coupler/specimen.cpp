@@ -96,8 +96,9 @@ void ErosionRecord::record(Observables& row) {
   row["erosion.eroded_mass"] = mass;
   row["erosion.initial_fines_mass"] = mass + remaining;
   row["erosion.ratio"] = ratio;
-  if (previous_ && time > previous_->first)
-    row["erosion.rate"] = (ratio - previous_->second) / (time - previous_->first);
+  // The first row, and the first after a branch went back in time, have no rate yet.
+  const bool later = previous_ && time > previous_->first;
+  row["erosion.rate"] = later ? (ratio - previous_->second) / (time - previous_->first) : 0.0;
   previous_ = {time, ratio};
 }
 

@@ -39,7 +39,7 @@ void record_specimen(const WallBox& box, const protocol::SlotArrays& slots, std:
                      const DemSpec& dem, Observables& row);
 
 // Erosion of the groups a screen lets through, from dem_proc's tallies: eroded count
-// and mass, erosion ratio (eroded / initial fines mass) and its rate between rows.
+// and mass, erosion ratio (eroded / initial fines mass) and its rate between rows [1/s].
 class ErosionRecord {
  public:
   explicit ErosionRecord(const DemSpec& dem);

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs the default case, one quick gap-graded specimen through the
 # paper's whole programme (generate, prepare, seepage, then consolidation and shear at
-# 50, 100 and 200 kPa), and plots its results; the run folder is runs/<case file name>.
+# 100, 200 and 400 kPa), and plots its results; the run folder is runs/<case file name>.
 # Another case: scripts/quickstart.sh cases/validation/settling.yaml
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)

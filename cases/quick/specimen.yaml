@@ -1,6 +1,6 @@
 # One gap-graded specimen through the paper's whole programme, reduced to run in
 # about a minute: generate, prepare, seepage (erosion through the bottom screen),
-# then per confining pressure isotropic consolidation and drained triaxial shear.
+# then at 100, 200 and 400 kPa isotropic consolidation and drained triaxial shear.
 # The grains are the paper's (coarse 12 mm, fine 2 mm, 2720 kg/m3); the specimen is
 # 3 x 3 x 4 coarse diameters instead of 7.5 x 7.5 x 11, and every stage is shorter.
 # Parameters the paper does not give, chosen here:
@@ -44,7 +44,7 @@ fluid:
   walls: slip
 coupling:
   interval: 100
-confining_pressures: [50000, 100000, 200000]   # the paper: 100, 200, 400 kPa
+confining_pressures: [100000, 200000, 400000]   # the paper's
 stages:
   - {name: generate, duration: 0.25, fluid: false, friction: 0}
   - name: prepare
@@ -63,8 +63,9 @@ stages:
     servo: {controller: adaptive, target_stress: confining, max_wall_speed: 0.1, gain: 0.5}
     until: {stress_tolerance: 0.005, kinetic_energy_ratio: 1.0e-6}
   - name: shear
-    duration: 0.5           # 15 % axial strain at 0.3 /s (inertial number 8.4e-4 at 50 kPa)
+    duration: 0.375         # 15 % axial strain at 0.4 /s (inertial number 7.9e-4 at 100 kPa)
     fluid: false
-    servo: {controller: adaptive, target_stress: confining, max_wall_speed: 0.1, gain: 0.5,
+    # Fast side walls: after the peak, slips in the specimen unload them within an interval.
+    servo: {controller: adaptive, target_stress: confining, max_wall_speed: 0.3, gain: 0.5,
             walls: [x_min, x_max, y_min, y_max]}
-    loading: {axis: z, strain_rate: 0.3}
+    loading: {axis: z, strain_rate: 0.4}

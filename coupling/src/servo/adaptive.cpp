@@ -9,7 +9,7 @@ namespace {
 constexpr double kSmoothing = 0.3;        // weight of a new stiffness sample
 constexpr double kSmallestStep = 1e-12;   // [m] below this a secant is noise
 constexpr double kLearningError = 0.05;   // learn the stiffness only while the error is this large
-constexpr double kIntegralShare = 0.25;   // integral gain as a share of the proportional gain
+constexpr double kIntegralShare = 1.0;    // integral gain as a share of the proportional gain
 }  // namespace
 
 double AdaptiveServo::velocity(const WallReading& wall, double interval) {
