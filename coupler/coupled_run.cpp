@@ -280,9 +280,10 @@ json CoupledRun::execute() {
     run_stage(case_.stages[i], i, case_.stages[i].name, stages);
     checkpoint(case_.stages[i].name);
   }
-  for (double pressure : branch < count ? case_.confining_pressures : std::vector<double>{}) {
-    // Every branch starts from the same state: the last shared stage's checkpoint.
-    if (branch > 0) call(dem_, {protocol::command::kReadRestart, -1, 0, folder_.checkpoint(case_.stages[branch - 1].name).string()});
+  // Every branch starts from the same state: the last shared stage's checkpoint (the
+  // case reader makes sure there is one, and per-pressure stages when there are pressures).
+  for (double pressure : case_.confining_pressures) {
+    call(dem_, {protocol::command::kReadRestart, -1, 0, folder_.checkpoint(case_.stages[branch - 1].name).string()});
     for (int i = branch; i < count; ++i) {
       StageSpec stage = case_.stages[i];
       stage.servo->target_stress = pressure;

@@ -194,17 +194,17 @@ def plot_contacts(specs, out):
     if not rows:
         return
     classes = sorted({c for s, when in rows for c in s["contacts"][when]})
-    fig, ax = plt.subplots(figsize=(max(6, 1.2 * len(rows)), 4))
+    fig, axes = plt.subplots(1, 2, figsize=(max(8, 1.6 * len(rows)), 4.5))
     x = np.arange(len(rows))
-    bottom = np.zeros(len(rows))
-    for c in classes:
-        for kind, hatch in (("strong", None), ("weak", "//")):
-            values = np.array([s["contacts"][when].get(c, {}).get(kind, 0) for s, when in rows])
-            ax.bar(x, values, bottom=bottom, hatch=hatch, label=f"{c} {kind}", edgecolor="k", linewidth=0.3)
-            bottom += values
-    ax.set_xticks(x, [f"{label(s)}\n{when}" for s, when in rows], fontsize=7)
-    ax.set(ylabel="contacts", title="strong (normal force above the mean) and weak contacts")
-    save(fig, out / "fig07_contacts.png", legend=ax, fontsize=7)
+    width = 0.8 / len(classes)
+    for ax, kind in zip(axes, ("strong", "weak")):
+        for k, c in enumerate(classes):
+            ax.bar(x + (k - (len(classes) - 1) / 2) * width, [s["contacts"][when].get(c, {}).get(kind, 0)
+                                                              for s, when in rows], width, label=c)
+        ax.set_xticks(x, [f"{label(s)}\n{when}" for s, when in rows], fontsize=6, rotation=60)
+        ax.set(ylabel="contacts", title=f"{kind} contacts (normal force {'above' if kind == 'strong' else 'below'} "
+                                        "the mean)")
+    save(fig, out / "fig07_contacts.png", legend=axes[0], fontsize=7)
 
 
 def plot_void_ratio(specs, out):
@@ -237,45 +237,53 @@ def plot_shear(specs, out):
         save(fig, out / name, legend=axes[0][-1])
 
 
+def line_fit(x, y):
+    slope, intercept = np.polyfit(x, y, 1)
+    spread = float(np.sum((y - y.mean()) ** 2))
+    r2 = 1 - float(np.sum((y - intercept - slope * x) ** 2)) / spread if spread > 0 else 1.0
+    return {"slope_deg": float(slope), "intercept_deg": float(intercept), "r2": r2}
+
+
 def friction_against_void_ratio(specs, out):
+    """Peak friction angle against the void ratio after erosion: from each confining
+    pressure's peak (c = 0) and from the Mohr-Coulomb envelope over the pressures, each
+    with a linear fit, and the paper's model phi = (1 - n) / (1 - n0) phi0 (n0, phi0 of
+    the same fines content before erosion)."""
     points = [s for s in specs if "peak_envelope" in s]
+    if not points:
+        return {}
+    pressures = sorted({p for s in points for p in s["shear"]}, key=lambda p: float(p.removesuffix("kPa")))
+    measures = {f"peak at {p}": {s["name"]: phi_of(s["shear"][p]["peak"]) for s in points if p in s["shear"]}
+                for p in pressures}
+    measures["peak envelope"] = {s["name"]: s["peak_envelope"]["phi"] for s in points}
+    void_ratio = {s["name"]: s["void_ratio_after_erosion"] for s in points}
     result = {}
-    if len(points) >= 2:
-        e = np.array([s["void_ratio_after_erosion"] for s in points])
-        phi = np.array([s["peak_envelope"]["phi"] for s in points])
-        slope, intercept = np.polyfit(e, phi, 1)
-        residual = phi - (intercept + slope * e)
-        spread = float(np.sum((phi - phi.mean()) ** 2))
-        result["linear_fit"] = {"slope_deg": float(slope), "intercept_deg": float(intercept),
-                                "r2": 1 - float(np.sum(residual ** 2)) / spread if spread > 0 else 1.0}
-    # The paper's model, with n0 and phi0 of the specimen before erosion of the same fines content.
-    model = []
-    for s in points:
-        ref = next((r for r in points if r["hydraulic_gradient"] is None and r["fines_content"] == s["fines_content"]),
-                   None)
-        if ref is None:
-            continue
-        n, n0 = (s["void_ratio_after_erosion"] / (1 + s["void_ratio_after_erosion"]),
-                 ref["void_ratio_after_erosion"] / (1 + ref["void_ratio_after_erosion"]))
-        model.append({"specimen": s["name"], "void_ratio": s["void_ratio_after_erosion"],
-                      "phi_model": (1 - n) / (1 - n0) * ref["peak_envelope"]["phi"],
-                      "phi_simulated": s["peak_envelope"]["phi"]})
-    result["model"] = model
-    if points:
-        fig, ax = plt.subplots(figsize=(5, 4))
-        ax.plot([s["void_ratio_after_erosion"] for s in points], [s["peak_envelope"]["phi"] for s in points], "o",
-                label="simulated (peak envelope)")
-        if "linear_fit" in result:
-            e = np.linspace(min(s["void_ratio_after_erosion"] for s in points),
-                            max(s["void_ratio_after_erosion"] for s in points), 10)
-            fit = result["linear_fit"]
-            ax.plot(e, fit["intercept_deg"] + fit["slope_deg"] * e, "-",
-                    label=f"linear fit (R2 {fit['r2']:.2f})")
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    for k, (measure, phi) in enumerate(measures.items()):
+        names = list(phi)
+        e, angle = np.array([void_ratio[n] for n in names]), np.array([phi[n] for n in names])
+        entry = {"phi": phi}
+        colour = f"C{k}"
+        ax.plot(e, angle, "o", color=colour, label=measure)
+        if len(names) >= 2 and np.ptp(e) > 0:
+            entry["linear_fit"] = fit = line_fit(e, angle)
+            line = np.linspace(e.min(), e.max(), 10)
+            ax.plot(line, fit["intercept_deg"] + fit["slope_deg"] * line, "-", color=colour,
+                    label=f"  fit {fit['slope_deg']:.0f} deg per unit e, R2 {fit['r2']:.2f}")
+        model = {}
+        for s in points:
+            ref = next((r for r in points if r["hydraulic_gradient"] is None and r["fines_content"] == s["fines_content"]
+                        and r["name"] in phi), None)
+            if ref is not None and s["name"] in phi and ref is not s:
+                n, n0 = (void_ratio[x["name"]] / (1 + void_ratio[x["name"]]) for x in (s, ref))
+                model[s["name"]] = (1 - n) / (1 - n0) * phi[ref["name"]]
         if model:
-            ax.plot([m["void_ratio"] for m in model], [m["phi_model"] for m in model], "x",
-                    label="phi = (1-n)/(1-n0) phi0")
-        ax.set(xlabel="void ratio after erosion (inner region) [-]", ylabel="peak friction angle [deg]")
-        save(fig, out / "fig13_friction_void.png", legend=ax)
+            entry["model"] = model
+            ax.plot([void_ratio[n] for n in model], list(model.values()), "x", color=colour, markersize=9)
+        result[measure] = entry
+    ax.plot([], [], "kx", label="x: (1-n)/(1-n0) phi0")
+    ax.set(xlabel="void ratio after erosion (inner region) [-]", ylabel="peak friction angle [deg]")
+    save(fig, out / "fig13_friction_void.png", legend=ax, fontsize=7)
     return result
 
 

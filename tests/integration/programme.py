@@ -16,9 +16,13 @@ import harness
 args = harness.arguments()
 case = "cases/quick/specimen.yaml"
 shear = ["stages[4].duration=0.3"]  # 12 % axial strain
+# 0.15 s of seepage: in this small specimen the fines that can pass the coarse grains'
+# constrictions are all gone by about 0.3 s at either gradient; before that the stronger
+# flow has taken more of them.
+seepage = ["stages[2].duration=0.15"]
 runs = {
-    "gentle": ["stages[2].seepage.hydraulic_gradient=0.8", "confining_pressures=[100000]"] + shear,
-    "strong": ["stages[2].seepage.hydraulic_gradient=3.2", "confining_pressures=[100000, 200000]"] + shear,
+    "gentle": ["stages[2].seepage.hydraulic_gradient=0.8", "confining_pressures=[100000]"] + seepage + shear,
+    "strong": ["stages[2].seepage.hydraulic_gradient=3.2", "confining_pressures=[100000, 200000]"] + seepage + shear,
     "intact_a": ["stages[2].skip=true", "confining_pressures=[100000]"] + shear,
     "intact_b": ["stages[2].skip=true", "confining_pressures=[100000]"] + shear,
 }
@@ -54,8 +58,8 @@ for name in ("gentle", "strong"):
     checks.true(f"{name}: permeability positive and rising with erosion", k[-1] > 0 and k[-1] > k[len(k) // 10],
                 f"({k[len(k) // 10]:.3g} -> {k[-1]:.3g} cm/s)")
     erosion[name] = s["erosion.ratio"][-1]
-checks.true("erosion ratio rises with the hydraulic gradient (0.8 -> 3.2)", erosion["strong"] > erosion["gentle"],
-            f"({erosion['gentle']:.3f} -> {erosion['strong']:.3f})")
+checks.true("erosion ratio rises with the hydraulic gradient (0.8 -> 3.2) by more than 2 %",
+            erosion["strong"] > 1.02 * erosion["gentle"], f"({erosion['gentle']:.3f} -> {erosion['strong']:.3f})")
 
 # Both branches of the strong specimen start from its seepage checkpoint.
 c100, c200 = (harness.series(folders["strong"], f"consolidate_{p}kPa") for p in (100, 200))
