@@ -70,6 +70,8 @@ class CoupledRun {
   void stop_if_signalled() const;
   void run_stage(const StageSpec& stage, int index, const std::string& label, json& stage_summaries);
   void checkpoint(const std::string& label);
+  void log_progress(const std::string& label, std::int64_t done, std::int64_t total,
+                    std::chrono::steady_clock::time_point stage_start) const;
   std::map<std::string, double> pressures_for(const StageSpec& stage, const WallBox& start) const;
   std::map<std::string, double> row(double wall_seconds) const;
   void check_blow_up(const std::map<std::string, double>& values, const StageSpec& stage) const;
@@ -222,7 +224,7 @@ void CoupledRun::run_stage(const StageSpec& stage, int index, const std::string&
       next_output += output_every;
     }
     if (done >= next_progress) {
-      log_->info("  {} {:3.0f} %  t = {:.4g} s", label, 100.0 * done / total, segment_.header().dem_time);
+      log_progress(label, done, total, stage_start);
       next_progress += std::max<std::int64_t>(1, total / 10);
     }
     if (settled)
@@ -239,6 +241,16 @@ void CoupledRun::run_stage(const StageSpec& stage, int index, const std::string&
   summary["ended_by"] = done < total ? "until" : "duration";
   if (stage.loading) summary["triaxial"] = triaxial_summary(results_);
   stage_summaries[label] = summary;
+}
+
+// One line per tenth of a stage: how far, how many grains, how long so far and to go
+// (the stage's own pace; a stage that ends by its `until` rule ends sooner).
+void CoupledRun::log_progress(const std::string& label, std::int64_t done, std::int64_t total,
+                              std::chrono::steady_clock::time_point stage_start) const {
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - stage_start).count();
+  const double left = done > 0 ? elapsed * static_cast<double>(total - done) / static_cast<double>(done) : 0.0;
+  log_->info("  {} {:3.0f} %  t = {:.4g} s  {} grains  {:.0f} s so far, about {:.0f} s to go", label,
+             100.0 * done / total, segment_.header().dem_time, segment_.header().live_count, elapsed, left);
 }
 
 // Each stage ends with a checkpoint of the DEM: branches start from one, and a run
