@@ -5,6 +5,7 @@
 #include <cmath>
 #include <csignal>
 #include <fstream>
+#include <functional>
 #include <optional>
 
 #include <spdlog/sinks/basic_file_sink.h>
@@ -56,12 +57,16 @@ struct Peer {
 
 class CoupledRun {
  public:
-  CoupledRun(const Case& c, const RunFolder& folder, std::shared_ptr<spdlog::logger> log)
+  // `stage_done` is called with the summaries of every stage so far after each stage.
+  CoupledRun(const Case& c, const RunFolder& folder, std::shared_ptr<spdlog::logger> log, bool resuming,
+             std::function<void(const json&)> stage_done)
       : case_(c), folder_(folder), log_(std::move(log)),
         segment_(Segment::create(folder.segment_name(), std::max<std::uint64_t>(1, c.dem.capacity()))),
-        guard_(folder.segment_name()), results_(folder.results()) {}
+        guard_(folder.segment_name()), results_(folder.results(), resuming), stage_done_(std::move(stage_done)) {}
 
-  json execute();
+  // Runs the plan from its first stage without a checkpoint among `done` (the stage
+  // summaries of an earlier, interrupted run of this folder; empty for a new run).
+  json execute(json done);
 
  private:
   void start_peer(Peer& peer, const std::string& name, const std::string& executable, const std::string& work);
@@ -87,6 +92,7 @@ class CoupledRun {
   zmq::context_t context_;
   Peer dem_, cfd_;
   ErosionRecord erosion_{case_.dem};
+  std::function<void(const json&)> stage_done_;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };
 
@@ -282,35 +288,58 @@ void CoupledRun::shutdown() {
   }
 }
 
-json CoupledRun::execute() {
+// The stages in the order they run: the shared ones, then the per-pressure ones once
+// per confining pressure, each branch starting from the last shared stage's checkpoint.
+struct PlannedStage {
+  int index;                       // into the case's stages
+  std::string label;               // its name in the results
+  std::optional<double> pressure;  // the branch's confining pressure
+  bool starts_branch = false;
+};
+
+std::vector<PlannedStage> plan(const Case& c) {
+  std::vector<PlannedStage> out;
+  const auto branch = static_cast<int>(c.branch_point()), count = static_cast<int>(c.stages.size());
+  for (int i = 0; i < branch; ++i) out.push_back({i, c.stages[i].name, std::nullopt});
+  for (double p : c.confining_pressures)
+    for (int i = branch; i < count; ++i) out.push_back({i, branch_label(c.stages[i].name, p), p, i == branch});
+  return out;
+}
+
+json CoupledRun::execute(json done) {
   start_peer(dem_, "dem_proc", "dem_proc", "dem");
   if (any_fluid_stage(case_)) start_peer(cfd_, "cfd_" + case_.fluid->solver, "cfd_" + case_.fluid->solver, "cfd");
   call(dem_, {protocol::command::kReadState});
-  json stages = json::object();
-  const auto branch = static_cast<int>(case_.branch_point()), count = static_cast<int>(case_.stages.size());
-  for (int i = 0; i < branch; ++i) {
-    run_stage(case_.stages[i], i, case_.stages[i].name, stages);
-    checkpoint(case_.stages[i].name);
-  }
-  // Every branch starts from the same state: the last shared stage's checkpoint (the
-  // case reader makes sure there is one, and per-pressure stages when there are pressures).
-  for (double pressure : case_.confining_pressures) {
-    call(dem_, {protocol::command::kReadRestart, -1, 0, folder_.checkpoint(case_.stages[branch - 1].name).string()});
-    for (int i = branch; i < count; ++i) {
-      StageSpec stage = case_.stages[i];
-      stage.servo->target_stress = pressure;
-      const std::string label = branch_label(stage.name, pressure);
-      run_stage(stage, i, label, stages);
-      checkpoint(label);
-    }
+  const auto stages = plan(case_);
+  // Resume after the last stage that both completed and left its checkpoint.
+  std::size_t first = 0;
+  while (first < stages.size() && done.contains(stages[first].label) &&
+         fs::is_regular_file(folder_.checkpoint(stages[first].label)))
+    ++first;
+  json summaries = json::object();
+  for (std::size_t i = 0; i < first; ++i) summaries[stages[i].label] = done[stages[i].label];
+  if (first > 0) log_->info("resuming after stage {}", stages[first - 1].label);
+  const std::string shared = case_.branch_point() > 0 ? case_.stages[case_.branch_point() - 1].name : "";
+  for (std::size_t i = first; i < stages.size(); ++i) {
+    const auto& planned = stages[i];
+    // Every branch starts from the same state (the case reader makes sure a shared
+    // stage comes first); a resumed run starts from the checkpoint it stopped after.
+    if (planned.starts_branch) call(dem_, {protocol::command::kReadRestart, -1, 0, folder_.checkpoint(shared).string()});
+    else if (i == first && first > 0)
+      call(dem_, {protocol::command::kReadRestart, -1, 0, folder_.checkpoint(stages[i - 1].label).string()});
+    StageSpec stage = case_.stages[planned.index];
+    if (planned.pressure) stage.servo->target_stress = *planned.pressure;
+    run_stage(stage, planned.index, planned.label, summaries);
+    checkpoint(planned.label);
+    stage_done_(summaries);
   }
   shutdown();
-  return stages;
+  return summaries;
 }
 
-std::shared_ptr<spdlog::logger> make_logger(const fs::path& file) {
+std::shared_ptr<spdlog::logger> make_logger(const fs::path& file, bool truncate) {
   auto console = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
-  auto to_file = std::make_shared<spdlog::sinks::basic_file_sink_mt>(file.string(), true);
+  auto to_file = std::make_shared<spdlog::sinks::basic_file_sink_mt>(file.string(), truncate);
   auto log = std::make_shared<spdlog::logger>("cfddem", spdlog::sinks_init_list{console, to_file});
   log->set_pattern("[%H:%M:%S] %^%l%$ %v");
   log->flush_on(spdlog::level::info);
@@ -349,6 +378,49 @@ int check_case(const fs::path& case_path, const std::vector<std::string>& overri
   }
 }
 
+namespace {
+
+// Runs (or resumes) the case in its folder; summary.json is rewritten after every
+// stage, so a run that dies keeps what it finished.
+int execute_run(const Case& c, RunFolder& folder, const json& done) {
+  const bool resuming = !done.empty();
+  auto log = make_logger(folder.logs() / "coupler.log", !resuming);
+  log->info("{} {} in {}", resuming ? "resume" : "run", c.name, folder.root.string());
+  const auto findings = stability_report(c);
+  print_findings(findings, *log);
+
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  adopt_orphans();
+  json summary = {{"case", c.name}, {"stability", findings_json(findings)}, {"status", "running"}};
+  const auto started = std::chrono::steady_clock::now();
+  auto write_summary = [&](const json& stages) {
+    summary["stages"] = stages;
+    summary["wall_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    write_json_atomically(folder.summary(), summary);
+  };
+  int status = 0;
+  try {
+    CoupledRun run(c, folder, log, resuming, write_summary);
+    const json stages = run.execute(done);
+    summary["status"] = "completed";
+    write_summary(stages);
+  } catch (const std::exception& e) {
+    log->error("{}", e.what());
+    summary["status"] = g_stop_signal ? "interrupted" : "failed";
+    summary["error"] = e.what();
+    status = 1;
+    write_summary(summary.value("stages", json::object()));
+  }
+  end_orphans(2.0);
+  folder.remove_endpoints();
+  log->info("{}: {} in {:.1f} s; results in {}", c.name, summary["status"].get<std::string>(),
+            summary["wall_time"].get<double>(), folder.root.string());
+  return status;
+}
+
+}  // namespace
+
 int run_case(const fs::path& case_path, const RunOptions& options) {
   std::optional<Case> c;
   std::optional<RunFolder> folder;
@@ -362,34 +434,31 @@ int run_case(const fs::path& case_path, const RunOptions& options) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
   }
-  auto log = make_logger(folder->logs() / "coupler.log");
-  log->info("run {} into {}", c->name, folder->root.string());
-  const auto findings = stability_report(*c);
-  print_findings(findings, *log);
+  return execute_run(*c, *folder, json::object());
+}
 
-  std::signal(SIGINT, on_stop_signal);
-  std::signal(SIGTERM, on_stop_signal);
-  adopt_orphans();
-  json summary = {{"case", c->name}, {"stability", findings_json(findings)}};
-  const auto started = std::chrono::steady_clock::now();
-  int status = 0;
+int resume_run(const fs::path& run_folder) {
+  std::optional<Case> c;
+  std::optional<RunFolder> folder;
+  json done;
   try {
-    CoupledRun run(*c, *folder, log);
-    summary["stages"] = run.execute();
-    summary["status"] = "completed";
+    const fs::path summary = run_folder / "summary.json";
+    if (!fs::is_regular_file(summary))
+      throw CaseError(fmt::format("{}: no summary.json here: not a run folder, or it stopped before its first stage "
+                                  "ended (run it again instead)", run_folder.string()));
+    done = json::parse(std::ifstream(summary));
+    if (done.value("status", "") == "completed")
+      throw CaseError(fmt::format("{}: the run completed; nothing to resume", run_folder.string()));
+    done = done.value("stages", json::object());
+    c = load_case(run_folder / "case.yaml");
+    find_executable("dem_proc");
+    if (any_fluid_stage(*c)) find_executable("cfd_" + c->fluid->solver);
+    folder.emplace(run_folder, RunFolder::Keep::Results);
   } catch (const std::exception& e) {
-    log->error("{}", e.what());
-    summary["status"] = g_stop_signal ? "interrupted" : "failed";
-    summary["error"] = e.what();
-    status = 1;
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
   }
-  end_orphans(2.0);
-  folder->remove_endpoints();
-  summary["wall_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  write_json_atomically(folder->summary(), summary);
-  log->info("{}: {} in {:.1f} s; results in {}", c->name, summary["status"].get<std::string>(),
-            summary["wall_time"].get<double>(), folder->root.string());
-  return status;
+  return execute_run(*c, *folder, done);
 }
 
 }  // namespace cfddem

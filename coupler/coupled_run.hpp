@@ -1,4 +1,4 @@
-// `cfddem run` and `cfddem check`.
+// `cfddem run`, `cfddem resume` and `cfddem check`.
 #pragma once
 
 #include <filesystem>
@@ -14,6 +14,9 @@ struct RunOptions {
 
 // Exit codes: 0 done, 1 the run failed or was interrupted, 2 bad input (nothing started).
 int run_case(const std::filesystem::path& case_path, const RunOptions& options);
+// `cfddem resume RUN_DIR`: continues an interrupted or failed run after the last stage
+// that completed and left its checkpoint, with the folder's resolved case.
+int resume_run(const std::filesystem::path& run_folder);
 int check_case(const std::filesystem::path& case_path, const std::vector<std::string>& overrides);
 
 }  // namespace cfddem

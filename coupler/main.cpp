@@ -15,6 +15,10 @@ int main(int argc, char** argv) {
   run->add_option("--set", options.overrides, "override a case key: key.sub=value (repeatable)")
       ->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 
+  std::string run_folder;
+  auto* resume = app.add_subcommand("resume", "continue an interrupted or failed run from its last stage checkpoint");
+  resume->add_option("run_folder", run_folder, "the run's folder")->required();
+
   auto* check = app.add_subcommand("check", "validate a case and print its stability figures");
   check->add_option("case", case_path, "case file (YAML)")->required();
   check->add_option("--set", options.overrides, "override a case key: key.sub=value (repeatable)")
@@ -22,5 +26,6 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   if (*run) return cfddem::run_case(case_path, options);
+  if (*resume) return cfddem::resume_run(run_folder);
   return cfddem::check_case(case_path, options.overrides);
 }

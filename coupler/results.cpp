@@ -6,13 +6,15 @@
 
 namespace cfddem {
 
-Results::Results(const std::filesystem::path& h5_path)
-    : file_(h5_path.string(), H5F_ACC_TRUNC) {
-  file_.createGroup("/stages");
+Results::Results(const std::filesystem::path& h5_path, bool append)
+    : file_(h5_path.string(), append && std::filesystem::exists(h5_path) ? H5F_ACC_RDWR : H5F_ACC_TRUNC) {
+  if (!file_.nameExists("/stages")) file_.createGroup("/stages");
 }
 
 void Results::begin_stage(const std::string& name) {
-  stage_ = file_.createGroup("/stages/" + name);
+  const std::string path = "/stages/" + name;
+  if (file_.nameExists(path)) file_.unlink(path);
+  stage_ = file_.createGroup(path);
   stage_.createGroup("series");
   columns_.clear();
   datasets_.clear();

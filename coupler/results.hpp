@@ -15,7 +15,9 @@ namespace cfddem {
 
 class Results {
  public:
-  explicit Results(const std::filesystem::path& h5_path);
+  // `append`: keep the stages already in an existing file (a resumed run).
+  Results(const std::filesystem::path& h5_path, bool append);
+  // A stage of that name already in the file (cut short by a crash) is replaced.
   void begin_stage(const std::string& name);
   // Appends one row; the first row of a stage fixes its columns, a missing value is NaN.
   void append(const std::map<std::string, double>& row);

@@ -1,8 +1,12 @@
 #include "run_folder.hpp"
 
+#include <cerrno>
+#include <cstdlib>
+#include <fstream>
 #include <functional>
 
 #include <fmt/format.h>
+#include <signal.h>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -13,17 +17,19 @@ namespace {
 constexpr std::size_t kUnixSocketPathLimit = 100;
 }
 
-RunFolder::RunFolder(fs::path r) : root(fs::absolute(std::move(r))) {
-  // Results of an earlier run in the same folder are replaced, never mixed with new ones.
-  for (const auto& stale : {results(), summary(), resolved_case()}) fs::remove(stale);
-  for (const auto& stale : {logs(), checkpoints()}) {
-    fs::remove_all(stale);
-    fs::create_directories(stale);
+RunFolder::RunFolder(fs::path r, Keep keep) : root(fs::absolute(std::move(r))) {
+  if (keep == Keep::Nothing) {
+    // Results of an earlier run in the same folder are replaced, never mixed with new ones.
+    for (const auto& stale : {results(), summary(), resolved_case()}) fs::remove(stale);
+    for (const auto& stale : {logs(), checkpoints()}) fs::remove_all(stale);
   }
+  for (const auto& dir : {logs(), checkpoints()}) fs::create_directories(dir);
   for (const char* process : kChildWorkdirs) {
     fs::remove_all(workdir(process));
     fs::create_directories(workdir(process));
   }
+  remove_endpoints();
+  remove_stale_segments();
 }
 
 void RunFolder::remove_endpoints() const {
@@ -37,8 +43,32 @@ std::string RunFolder::endpoint(const std::string& process) const {
   return "ipc://" + socket.string();
 }
 
-std::string RunFolder::segment_name() const {
-  return fmt::format("cfddem-{:x}-{}", std::hash<std::string>{}(root.string()), ::getpid());
+namespace {
+
+std::string segment_prefix(const fs::path& root) { return fmt::format("cfddem-{:x}-", std::hash<std::string>{}(root.string())); }
+
+// A killed process stays a zombie until its parent reaps it: that is not running.
+bool running(pid_t pid) {
+  if (::kill(pid, 0) != 0 && errno == ESRCH) return false;
+  std::ifstream stat(fmt::format("/proc/{}/stat", pid));
+  std::string skip, state;
+  stat >> skip >> skip >> state;  // pid, (name), state; names here have no spaces
+  return state != "Z";
+}
+
+}  // namespace
+
+std::string RunFolder::segment_name() const { return segment_prefix(root) + std::to_string(::getpid()); }
+
+void RunFolder::remove_stale_segments() const {
+  const std::string prefix = segment_prefix(root);
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator("/dev/shm", ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const pid_t owner = static_cast<pid_t>(std::strtol(name.c_str() + prefix.size(), nullptr, 10));
+    if (owner > 0 && !running(owner)) fs::remove(entry.path(), ec);
+  }
 }
 
 }  // namespace cfddem

@@ -9,7 +9,10 @@ namespace cfddem {
 inline constexpr const char* kChildWorkdirs[] = {"dem", "cfd"};
 
 struct RunFolder {
-  explicit RunFolder(std::filesystem::path root);
+  // A new run replaces what an earlier run left in the folder; a resumed one keeps its
+  // results, checkpoints and logs.
+  enum class Keep { Nothing, Results };
+  explicit RunFolder(std::filesystem::path root, Keep keep = Keep::Nothing);
   std::filesystem::path root;
   std::filesystem::path logs() const { return root / "logs"; }
   std::filesystem::path workdir(const std::string& process) const { return root / process; }
@@ -26,6 +29,8 @@ struct RunFolder {
   void remove_endpoints() const;
   // Shared-memory name unique to this folder and this coupler process.
   std::string segment_name() const;
+  // Removes segments of this folder left by couplers that no longer run (killed ones).
+  void remove_stale_segments() const;
 };
 
 }  // namespace cfddem

@@ -40,6 +40,7 @@ integration_test(fluidisation fluidisation.py)
 integration_test(triaxial triaxial.py)
 integration_test(screen screen.py)
 integration_test(programme programme.py)
+integration_test(resume resume.py)
 integration_test(bad_input bad_input.py)
 integration_test(killed_child killed_child.py)
 # Four runs of the quick specimen, two at a time.
