@@ -1,5 +1,7 @@
 #include "cfddem/channel.hpp"
 
+#include <sys/stat.h>
+
 #include <cerrno>
 #include <stdexcept>
 
@@ -36,6 +38,9 @@ Client::Client(zmq::context_t& ctx, std::string peer_name, const std::string& en
     : peer_name_(std::move(peer_name)), socket_(ctx, zmq::socket_type::req) {
   socket_.set(zmq::sockopt::linger, 0);
   socket_.bind(endpoint);
+  // Only this user's processes may connect to a run's IPC socket.
+  const std::string ipc = "ipc://";
+  if (endpoint.rfind(ipc, 0) == 0) ::chmod(endpoint.c_str() + ipc.size(), S_IRUSR | S_IWUSR);
 }
 
 // Waits for `events` on the socket in short slices, checking the peer between them.

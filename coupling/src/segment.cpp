@@ -17,7 +17,9 @@ Segment::Segment(std::string name, bip::mapped_region region)
 
 Segment Segment::create(const std::string& name, std::uint64_t capacity) {
   remove(name);
-  bip::shared_memory_object shm(bip::create_only, name.c_str(), bip::read_write);
+  bip::permissions owner_only;
+  owner_only.set_permissions(0600);  // other users may neither read nor write a run's arrays
+  bip::shared_memory_object shm(bip::create_only, name.c_str(), bip::read_write, owner_only);
   const std::size_t bytes = protocol::segment_bytes(capacity);
   shm.truncate(static_cast<bip::offset_t>(bytes));
   bip::mapped_region region(shm, bip::read_write);

@@ -2,6 +2,7 @@
 #include <thread>
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <zmq.hpp>
 
@@ -74,4 +75,13 @@ TEST(Channel, SilentPeerTimesOutAndSupervisionInterrupts) {
                             [&] { if (++polls == 3) throw std::runtime_error("dem_proc died"); }),
                std::runtime_error);
   EXPECT_EQ(polls, 3);
+}
+
+TEST(Channel, OnlyTheOwnerMayConnectToAnIpcEndpoint) {
+  zmq::context_t ctx;
+  const auto ep = endpoint("permissions");
+  cfddem::Client client(ctx, "peer", ep);
+  struct stat st {};
+  ASSERT_EQ(::stat(ep.c_str() + std::string("ipc://").size(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0600u);
 }

@@ -3,6 +3,7 @@
 #include <boost/interprocess/mapped_region.hpp>
 #include <boost/interprocess/shared_memory_object.hpp>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "cfddem/segment.hpp"
@@ -50,4 +51,13 @@ TEST(Segment, GuardRemovesTheSegment) {
     Segment::create(name, 4);
   }
   EXPECT_ANY_THROW(Segment::attach(name));
+}
+
+TEST(Segment, OnlyTheOwnerMayMapIt) {
+  const auto name = unique_name("permissions");
+  cfddem::SegmentGuard guard(name);
+  Segment created = Segment::create(name, 10);
+  struct stat st {};
+  ASSERT_EQ(::stat(("/dev/shm/" + name).c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0600u);
 }
