@@ -90,11 +90,19 @@ void DemSession::set_up(const std::string& restart) {
 }
 
 // A LIGGGHTS restart file (particles, contact history, wall meshes where they are) and
-// beside it what LIGGGHTS does not keep: the removed grains' tallies.
+// beside it what LIGGGHTS does not keep: the removed grains' tallies. Both are written
+// under temporary names and renamed, the restart last: a restart file that exists is whole.
 void DemSession::write_checkpoint(const std::string& path) {
-  command(fmt::format("write_restart {}", path));
+  command(fmt::format("write_restart {}.tmp", path));
   const nlohmann::json tallies = {{"removed_count", removed_count_}, {"removed_mass", removed_mass_}};
-  std::ofstream(path + ".json") << tallies.dump() << "\n";
+  {
+    std::ofstream out(path + ".json.tmp");
+    out << tallies.dump() << "\n";
+    out.flush();
+    if (!out) throw std::runtime_error(fmt::format("cannot write {}.json.tmp", path));
+  }
+  std::filesystem::rename(path + ".json.tmp", path + ".json");
+  std::filesystem::rename(path + ".tmp", path);
 }
 
 void DemSession::read_checkpoint(const std::string& path) {
