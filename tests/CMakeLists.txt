@@ -42,6 +42,7 @@ integration_test(screen screen.py)
 integration_test(programme programme.py)
 integration_test(resume resume.py)
 integration_test(bad_input bad_input.py)
+integration_test(hostile_input hostile_input.py)
 integration_test(killed_child killed_child.py)
 # Four runs of the quick specimen, two at a time.
 set_tests_properties(programme PROPERTIES TIMEOUT 900 PROCESSORS 2)

@@ -219,6 +219,9 @@ class Reader {
   void check_finite(const std::string& key, const std::vector<double>& v, const char* expected) const {
     for (double x : v) check_finite(key, x, expected);
   }
+  void check_finite(const std::string& key, const std::vector<std::vector<double>>& v, const char* expected) const {
+    for (const auto& x : v) check_finite(key, x, expected);
+  }
   template <class T>
   void check_finite(const std::string&, const T&, const char*) const {}
 
@@ -257,7 +260,7 @@ ContactSpec read_contact(Reader r) {
 
 bool inside(const Box& b, const Vec3& p, double margin) {
   for (int a = 0; a < 3; ++a)
-    if (p[a] < b.min[a] + margin || p[a] > b.max[a] - margin) return false;
+    if (!(p[a] >= b.min[a] + margin && p[a] <= b.max[a] - margin)) return false;  // NaN is outside
   return true;
 }
 
