@@ -19,6 +19,7 @@
 #include "cfddem/segment.hpp"
 #include "cfddem/stability.hpp"
 #include "child_process.hpp"
+#include "live_line.hpp"
 #include "results.hpp"
 #include "run_folder.hpp"
 #include "wall_control.hpp"
@@ -58,9 +59,9 @@ struct Peer {
 class CoupledRun {
  public:
   // `stage_done` is called with the summaries of every stage so far after each stage.
-  CoupledRun(const Case& c, const RunFolder& folder, std::shared_ptr<spdlog::logger> log, bool resuming,
-             std::function<void(const json&)> stage_done)
-      : case_(c), folder_(folder), log_(std::move(log)),
+  CoupledRun(const Case& c, const RunFolder& folder, std::shared_ptr<spdlog::logger> log,
+             std::shared_ptr<LiveLine> live, bool resuming, std::function<void(const json&)> stage_done)
+      : case_(c), folder_(folder), log_(std::move(log)), live_(std::move(live)),
         segment_(Segment::create(folder.segment_name(), std::max<std::uint64_t>(1, c.dem.capacity()))),
         guard_(folder.segment_name()), results_(folder.results(), resuming), stage_done_(std::move(stage_done)) {}
 
@@ -75,8 +76,8 @@ class CoupledRun {
   void stop_if_signalled() const;
   void run_stage(const StageSpec& stage, int index, const std::string& label, json& stage_summaries);
   void checkpoint(const std::string& label);
-  void log_progress(const std::string& label, std::int64_t done, std::int64_t total,
-                    std::chrono::steady_clock::time_point stage_start) const;
+  std::string progress(const std::string& label, std::int64_t done, std::int64_t total,
+                       std::chrono::steady_clock::time_point stage_start) const;
   std::map<std::string, double> pressures_for(const StageSpec& stage, const WallBox& start) const;
   std::map<std::string, double> row(double wall_seconds) const;
   void check_blow_up(const std::map<std::string, double>& values, const StageSpec& stage) const;
@@ -86,6 +87,7 @@ class CoupledRun {
   const Case& case_;
   const RunFolder& folder_;
   std::shared_ptr<spdlog::logger> log_;
+  std::shared_ptr<LiveLine> live_;
   Segment segment_;
   SegmentGuard guard_;
   Results results_;
@@ -212,6 +214,7 @@ void CoupledRun::run_stage(const StageSpec& stage, int index, const std::string&
   // With nothing to exchange or control, the DEM runs from one output row to the next.
   const std::int64_t chunk = stage.fluid || walls.active() ? case_.coupling_interval : output_every;
   std::int64_t done = 0, next_output = 0, next_progress = total / 10;
+  auto next_live = std::chrono::steady_clock::now();
   for (bool settled = false; done < total && !settled;) {
     stop_if_signalled();
     const std::int64_t steps = std::min<std::int64_t>(chunk, total - done);
@@ -230,8 +233,11 @@ void CoupledRun::run_stage(const StageSpec& stage, int index, const std::string&
       next_output += output_every;
     }
     if (done >= next_progress) {
-      log_progress(label, done, total, stage_start);
+      log_->info("  {}", progress(label, done, total, stage_start));
       next_progress += std::max<std::int64_t>(1, total / 10);
+    } else if (live_->enabled() && std::chrono::steady_clock::now() > next_live) {
+      live_->show(progress(label, done, total, stage_start));
+      next_live = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
     }
     if (settled)
       log_->info("  {} settled at t = {:.4g} s (stress within {:.2g}, kinetic energy ratio below {:.2g})", label,
@@ -249,14 +255,15 @@ void CoupledRun::run_stage(const StageSpec& stage, int index, const std::string&
   stage_summaries[label] = summary;
 }
 
-// One line per tenth of a stage: how far, how many grains, how long so far and to go
-// (the stage's own pace; a stage that ends by its `until` rule ends sooner).
-void CoupledRun::log_progress(const std::string& label, std::int64_t done, std::int64_t total,
-                              std::chrono::steady_clock::time_point stage_start) const {
+// How far a stage is, how many grains are left, how long it took so far and will take
+// (at its own pace; a stage that ends by its `until` rule ends sooner): logged every
+// tenth of the stage, and on a terminal shown live in between.
+std::string CoupledRun::progress(const std::string& label, std::int64_t done, std::int64_t total,
+                                 std::chrono::steady_clock::time_point stage_start) const {
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - stage_start).count();
   const double left = done > 0 ? elapsed * static_cast<double>(total - done) / static_cast<double>(done) : 0.0;
-  log_->info("  {} {:3.0f} %  t = {:.4g} s  {} grains  {:.0f} s so far, about {:.0f} s to go", label,
-             100.0 * done / total, segment_.header().dem_time, segment_.header().live_count, elapsed, left);
+  return fmt::format("{} {:3.0f} %  t = {:.4g} s  {} grains  {:.0f} s so far, about {:.0f} s to go", label,
+                     100.0 * done / total, segment_.header().dem_time, segment_.header().live_count, elapsed, left);
 }
 
 // Each stage ends with a checkpoint of the DEM: branches start from one, and a run
@@ -337,10 +344,12 @@ json CoupledRun::execute(json done) {
   return summaries;
 }
 
-std::shared_ptr<spdlog::logger> make_logger(const fs::path& file, bool truncate) {
+std::shared_ptr<spdlog::logger> make_logger(const fs::path& file, bool truncate, std::shared_ptr<LiveLine> live) {
   auto console = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
+  console->set_pattern("[%H:%M:%S] %^%l%$ %v");
+  auto above_live_line = std::make_shared<ConsoleAboveLiveLine>(console, std::move(live));
   auto to_file = std::make_shared<spdlog::sinks::basic_file_sink_mt>(file.string(), truncate);
-  auto log = std::make_shared<spdlog::logger>("cfddem", spdlog::sinks_init_list{console, to_file});
+  auto log = std::make_shared<spdlog::logger>("cfddem", spdlog::sinks_init_list{above_live_line, to_file});
   log->set_pattern("[%H:%M:%S] %^%l%$ %v");
   log->flush_on(spdlog::level::info);
   return log;
@@ -384,7 +393,8 @@ namespace {
 // stage, so a run that dies keeps what it finished.
 int execute_run(const Case& c, RunFolder& folder, const json& done) {
   const bool resuming = !done.empty();
-  auto log = make_logger(folder.logs() / "coupler.log", !resuming);
+  auto live = std::make_shared<LiveLine>();
+  auto log = make_logger(folder.logs() / "coupler.log", !resuming, live);
   log->info("{} {} in {}", resuming ? "resume" : "run", c.name, folder.root.string());
   const auto findings = stability_report(c);
   print_findings(findings, *log);
@@ -401,7 +411,7 @@ int execute_run(const Case& c, RunFolder& folder, const json& done) {
   };
   int status = 0;
   try {
-    CoupledRun run(c, folder, log, resuming, write_summary);
+    CoupledRun run(c, folder, log, live, resuming, write_summary);
     const json stages = run.execute(done);
     summary["status"] = "completed";
     write_summary(stages);
@@ -412,6 +422,7 @@ int execute_run(const Case& c, RunFolder& folder, const json& done) {
     status = 1;
     write_summary(summary.value("stages", json::object()));
   }
+  live->clear();
   end_orphans(2.0);
   folder.remove_endpoints();
   log->info("{}: {} in {:.1f} s; results in {}", c.name, summary["status"].get<std::string>(),

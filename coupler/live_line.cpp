@@ -1,0 +1,26 @@
+#include "live_line.hpp"
+
+#include <cstdio>
+
+#include <unistd.h>
+
+namespace cfddem {
+
+LiveLine::LiveLine() : enabled_(::isatty(STDERR_FILENO) == 1) {}
+
+void LiveLine::show(const std::string& text) {
+  if (!enabled_) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::fprintf(stderr, "\r%s\033[K", text.c_str());
+  std::fflush(stderr);
+  shown_ = true;
+}
+
+void LiveLine::clear() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!shown_) return;
+  std::fputs("\r\033[K", stderr);
+  shown_ = false;
+}
+
+}  // namespace cfddem
