@@ -34,11 +34,12 @@ struct ContactSpec {
   double rolling_friction;   // epsd2 rolling resistance coefficient [-]
 };
 
-// Particles of one size. Either explicit positions or a number poured into `region`:
-// `count`; `fills: {specimen_size: [x, y, z], void_ratio: e}`, the number that alone
-// fill such a specimen at that void ratio (the coarse skeleton, the same whatever the
-// fines content); or `fines_content: {of: GROUP, mass_fraction: FC}`, the number that
-// makes these grains FC of the mass of themselves and GROUP.
+// Particles of one size. Either explicit positions or a number placed at random,
+// without overlaps, in `region`: `count`; `fills: {specimen_size: [x, y, z],
+// void_ratio: e}`, the number that alone fill such a specimen at that void ratio (the
+// coarse skeleton, the same whatever the fines content); or `fines_content: {of: GROUP,
+// mass_fraction: FC}`, the number that makes these grains FC of the mass of themselves
+// and GROUP.
 struct ParticleGroup {
   std::string name;
   double diameter;           // [m]
