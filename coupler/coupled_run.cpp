@@ -48,6 +48,12 @@ bool any_fluid_stage(const Case& c) {
   return std::any_of(c.stages.begin(), c.stages.end(), [](const StageSpec& s) { return s.fluid; });
 }
 
+// The child executables the case needs are beside this one (throws naming a missing one).
+void find_children(const Case& c) {
+  find_executable("dem_proc");
+  if (any_fluid_stage(c)) find_executable("cfd_" + c.fluid->solver);
+}
+
 // One coupled process: its process, its channel and its last reply.
 struct Peer {
   std::unique_ptr<ChildProcess> process;
@@ -177,17 +183,13 @@ void CoupledRun::check_blow_up(const std::map<std::string, double>& values, cons
 // specimen's length L between its walls as the stage begins.
 std::map<std::string, double> CoupledRun::pressures_for(const StageSpec& stage, const WallBox& start) const {
   if (!stage.seepage) return {};
-  const auto& g = case_.dem.gravity;
   const double length = start.size[face_axis(stage.seepage->inlet)];
-  const double pressure = stage.seepage->hydraulic_gradient * case_.fluid->density *
-                          std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]) * length;
+  const double pressure = stage.seepage->hydraulic_gradient * case_.fluid->density * norm(case_.dem.gravity) * length;
   log_->info("  seepage: i = {:g} over L = {:.4g} m: {} at {:.5g} Pa above hydrostatic, {} at 0",
              stage.seepage->hydraulic_gradient, length, face_name(stage.seepage->inlet), pressure,
              face_name(stage.seepage->outlet));
-  const auto& domain = case_.fluid->domain;
   const int a = face_axis(stage.seepage->inlet);
-  const double fluid_section = (domain.max[(a + 1) % 3] - domain.min[(a + 1) % 3]) *
-                               (domain.max[(a + 2) % 3] - domain.min[(a + 2) % 3]);
+  const double fluid_section = case_.fluid->domain.volume() / case_.fluid->domain.size()[a];
   if (std::abs(start.cross_section(a) / fluid_section - 1) > 0.01)
     log_->warn("  seepage: the specimen's cross-section ({:.4g} m2) differs from the fluid domain's ({:.4g} m2): "
                "the fluid does not see the DEM walls, so part of the flow bypasses the specimen",
@@ -437,8 +439,7 @@ int run_case(const fs::path& case_path, const RunOptions& options) {
   std::optional<RunFolder> folder;
   try {
     c = load_case(case_path, options.overrides);
-    find_executable("dem_proc");
-    if (any_fluid_stage(*c)) find_executable("cfd_" + c->fluid->solver);
+    find_children(*c);
     folder.emplace(options.out.empty() ? fs::path("runs") / c->name : options.out);
     std::ofstream(folder->resolved_case()) << c->resolved_yaml;
   } catch (const std::exception& e) {
@@ -462,8 +463,7 @@ int resume_run(const fs::path& run_folder) {
       throw CaseError(fmt::format("{}: the run completed; nothing to resume", run_folder.string()));
     done = done.value("stages", json::object());
     c = load_case(run_folder / "case.yaml");
-    find_executable("dem_proc");
-    if (any_fluid_stage(*c)) find_executable("cfd_" + c->fluid->solver);
+    find_children(*c);
     folder.emplace(run_folder, RunFolder::Keep::Results);
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());

@@ -34,11 +34,6 @@ Box shrunk(const Box& b, double inset) {
   return s;
 }
 
-double box_volume(const Box& b) {
-  const auto s = b.size();
-  return s[0] * s[1] * s[2];
-}
-
 bool held_by_screen(const DemSpec& dem, const std::string& group) {
   return std::find(dem.screen->holds.begin(), dem.screen->holds.end(), group) != dem.screen->holds.end();
 }
@@ -59,6 +54,8 @@ WallBox wall_box(const Observables& dem) {
 void record_specimen(const WallBox& box, const protocol::SlotArrays& s, std::uint64_t capacity, const DemSpec& dem,
                      Observables& row) {
   const Box inner = shrunk(box.bounds, dem.measurement_inset);
+  std::vector<bool> passes_screen;  // per particle group
+  for (const auto& g : dem.particles) passes_screen.push_back(dem.screen && !held_by_screen(dem, g.name));
   double solid = 0, solid_inner = 0, fines_mass = 0;
   for (std::uint64_t k = 0; k < capacity; ++k) {
     if (!s.alive[k]) continue;
@@ -67,11 +64,11 @@ void record_specimen(const WallBox& box, const protocol::SlotArrays& s, std::uin
     const double inside = sphere_fraction_inside(c, r, box.bounds);
     solid += volume * inside;
     solid_inner += volume * sphere_fraction_inside(c, r, inner);
-    const auto& group = dem.particles.at(static_cast<std::size_t>(s.type[k] - 1));
-    if (dem.screen && !held_by_screen(dem, group.name)) fines_mass += group.density * volume * inside;
+    const auto group = static_cast<std::size_t>(s.type[k] - 1);
+    if (passes_screen.at(group)) fines_mass += dem.particles[group].density * volume * inside;
   }
   if (solid > 0) row["specimen.void_ratio"] = box.volume() / solid - 1;
-  if (solid_inner > 0) row["specimen.void_ratio_measured"] = box_volume(inner) / solid_inner - 1;
+  if (solid_inner > 0) row["specimen.void_ratio_measured"] = inner.volume() / solid_inner - 1;
   if (dem.screen) row["erosion.fines_in_specimen_mass"] = fines_mass;
   for (int a = 0; a < 3; ++a) row[fmt::format("specimen.stress.{}", "xyz"[a])] = box.axis_stress(a);
 }

@@ -169,8 +169,7 @@ std::vector<std::string> setup_commands(const DemSpec& dem, const std::filesyste
   cmds.push_back(fmt::format("pair_style gran {}", contact_model(dem)));
   cmds.push_back("pair_coeff * *");
   cmds.push_back(fmt::format("timestep {:.9g}", dem.timestep));
-  const double g = std::sqrt(dem.gravity[0] * dem.gravity[0] + dem.gravity[1] * dem.gravity[1] +
-                             dem.gravity[2] * dem.gravity[2]);
+  const double g = norm(dem.gravity);
   if (g > 0)
     cmds.push_back(fmt::format("fix gravity all gravity {:.9g} vector {:.9g} {:.9g} {:.9g}", g,
                                dem.gravity[0] / g, dem.gravity[1] / g, dem.gravity[2] / g));

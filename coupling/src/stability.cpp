@@ -30,8 +30,6 @@ double terminal_velocity(const DragLaw& law, double diameter, double particle_de
 
 namespace {
 
-double norm(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
-
 Finding rayleigh_finding(const Case& c) {
   double dt_r = INFINITY;
   for (const auto& g : c.dem.particles)

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -15,10 +16,12 @@
 namespace cfddem {
 
 using Vec3 = std::array<double, 3>;
+inline double norm(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
 struct Box {
   Vec3 min{}, max{};
   Vec3 size() const { return {max[0] - min[0], max[1] - min[1], max[2] - min[2]}; }
+  double volume() const { return (max[0] - min[0]) * (max[1] - min[1]) * (max[2] - min[2]); }
 };
 
 // A bad case file: the message names the file, the key and what was expected.
