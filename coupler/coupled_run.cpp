@@ -40,7 +40,10 @@ fs::path own_directory() { return fs::canonical("/proc/self/exe").parent_path();
 fs::path find_executable(const std::string& name) {
   const fs::path p = own_directory() / name;
   if (::access(p.c_str(), X_OK) != 0)
-    throw CaseError(fmt::format("the executable {} was not found (looked in {})", name, own_directory().string()));
+    throw CaseError(fmt::format("the executable {} was not found (looked in {}){}", name, own_directory().string(),
+                                name == "cfd_openfoam" ? ": it is built only where OpenFOAM's headers were found; "
+                                                         "the build's configure step printed why they were not"
+                                                       : ""));
   return p;
 }
 

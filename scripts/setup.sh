@@ -4,14 +4,34 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 mapfile -t packages < <(grep -v -e '^#' -e '^$' "$root/scripts/packages.txt")
 
+sudo_cmd=""; [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
+
+# Debian ships OpenFOAM's headers only in its source package, which the build fetches
+# (cfd_proc/openfoam/openfoam.cmake): add a deb-src entry of our own, from the system's
+# first entry, if there is none. The system's own files are left as they are.
+src_entry=/etc/apt/sources.list.d/cfddem-src.sources
+need_update=0
+if ! grep -rqs -e '^Types:.*deb-src' -e '^deb-src ' /etc/apt/sources.list /etc/apt/sources.list.d/; then
+  if [ -f /etc/apt/sources.list.d/debian.sources ]; then
+    awk 'BEGIN { RS = "" } NR == 1 { print }' /etc/apt/sources.list.d/debian.sources |
+      sed 's/^Types:.*/Types: deb-src/' | $sudo_cmd tee "$src_entry" >/dev/null
+  else
+    grep '^deb ' /etc/apt/sources.list | head -1 | sed 's/^deb /deb-src /' |
+      $sudo_cmd tee "${src_entry%.sources}.list" >/dev/null
+  fi
+  echo "setup: added a Debian source-package entry ($src_entry) for OpenFOAM's headers"
+  need_update=1
+fi
+
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
-if [ ${#missing[@]} -gt 0 ]; then
-  sudo_cmd=""; [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
-  echo "setup: installing ${missing[*]}"
+if [ ${#missing[@]} -gt 0 ] || [ $need_update -eq 1 ]; then
   $sudo_cmd apt-get update -q
+fi
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
   DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 

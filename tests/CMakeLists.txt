@@ -22,7 +22,7 @@ target_compile_definitions(dem_proc_tests PRIVATE CFDDEM_SOURCE_DIR="${CMAKE_SOU
 add_dependencies(dem_proc_tests dem_proc)
 gtest_discover_tests(dem_proc_tests PROPERTIES TIMEOUT 120)
 
-# Integration tests: real dem_proc, cfd_native and coupler processes, driven through
+# Integration tests: real dem_proc, cfd_native or cfd_openfoam and coupler processes, driven through
 # the cfddem command line and checked against physics in Python (Debian's python3).
 set(CFDDEM_PYTHON /usr/bin/python3)
 function(integration_test name script)
@@ -44,5 +44,14 @@ integration_test(resume resume.py)
 integration_test(bad_input bad_input.py)
 integration_test(hostile_input hostile_input.py)
 integration_test(killed_child killed_child.py)
+# The same scenes with the OpenFOAM solver, and the two solvers compared.
+integration_test(settling_implicit_openfoam settling.py --treatment implicit --solver openfoam)
+integration_test(settling_explicit_openfoam settling.py --treatment explicit --solver openfoam)
+integration_test(packed_bed_openfoam packed_bed.py --solver openfoam)
+integration_test(fluidisation_openfoam fluidisation.py --solver openfoam)
+integration_test(solver_swap solver_swap.py)
+set_tests_properties(packed_bed packed_bed_openfoam settling_implicit settling_implicit_openfoam
+                     PROPERTIES FIXTURES_SETUP solver_runs)
+set_tests_properties(solver_swap PROPERTIES FIXTURES_REQUIRED solver_runs)
 # Four runs of the quick specimen, two at a time.
 set_tests_properties(programme PROPERTIES TIMEOUT 900 PROCESSORS 2)

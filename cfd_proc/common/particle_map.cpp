@@ -7,6 +7,13 @@
 
 namespace cfddem::cfd {
 
+StructuredGrid grid_of(const FluidSpec& spec) {
+  const Vec3 size = spec.domain.size();
+  Vec3 h;
+  for (int a = 0; a < 3; ++a) h[a] = size[a] / spec.cells[a];
+  return {spec.domain.min, h, spec.cells};
+}
+
 void ParticleMap::build(const protocol::SlotArrays& s, std::uint64_t capacity, const StructuredGrid& g) {
   particles_.clear();
   offsets_.assign(1, 0);

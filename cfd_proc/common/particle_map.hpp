@@ -26,6 +26,9 @@ struct StructuredGrid {
   double cell_volume() const { return spacing[0] * spacing[1] * spacing[2]; }
 };
 
+// The case's fluid box divided into its uniform cells.
+StructuredGrid grid_of(const FluidSpec& spec);
+
 struct CellShare {
   int cell;
   double fraction;  // of the particle's volume

@@ -1,5 +1,7 @@
 #include "native_solver.hpp"
 
+#include "field_report.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -9,17 +11,12 @@
 namespace cfddem::cfd {
 
 NativeSolver::NativeSolver(const Case& c, Segment& segment)
-    : case_(c),
-      spec_(*c.fluid),
-      segment_(segment),
-      drag_(make_drag_law(c.fluid->drag)),
+    : spec_(*c.fluid),
+      grid_(grid_of(*c.fluid)),
       n_(c.fluid->cells),
+      h_(grid_.spacing),
       bc_(c.fluid->boundaries),
-      implicit_forces_(c.fluid->force_treatment == "implicit") {
-  const Vec3 size = spec_.domain.size();
-  for (int a = 0; a < 3; ++a) h_[a] = size[a] / n_[a];
-  grid_ = {spec_.domain.min, h_, n_};
-  cell_volume_ = grid_.cell_volume();
+      particles_(c, segment, grid_) {
   cells_ = grid_.count();
   for (int d = 0; d < 3; ++d) {
     Index3 s = n_;
@@ -28,11 +25,11 @@ NativeSolver::NativeSolver(const Case& c, Segment& segment)
     velocity_[d].assign(faces, 0.0);
     diag_[d].assign(faces, 1.0);
     source_[d].assign(faces, 0.0);
-    beta_velocity_[d].assign(cells_, 0.0);
   }
   pressure_.assign(cells_, 0.0);
-  beta_.assign(cells_, 0.0);
   porosity_.assign(cells_, 1.0);
+  drag_.coefficient.assign(cells_, 0.0);
+  drag_.coefficient_velocity.assign(cells_, Vec3{0, 0, 0});
 }
 
 int NativeSolver::face(int d, const Index3& c) const {
@@ -45,15 +42,9 @@ int NativeSolver::face(int d, const Index3& c) const {
 // now (no spurious dn/dt) and give them their forces before the first interval.
 void NativeSolver::begin_stage(const StageSpec& stage) {
   bc_ = stage.boundaries;
-  map_.build(segment_.slots(), segment_.capacity(), grid_);
-  porosity_ = porosity_from_particles();
-  write_forces();
-}
-
-std::vector<double> NativeSolver::porosity_from_particles() const {
-  std::vector<double> eps = map_.solid_volume(segment_.slots(), cells_);
-  for (double& e : eps) e = std::max(1.0 - e / cell_volume_, spec_.porosity_floor);
-  return eps;
+  particles_.map_particles();
+  porosity_ = particles_.porosity();
+  particles_.write_forces(cell_fields());
 }
 
 Vec3 NativeSolver::cell_velocity(int c) const {
@@ -80,59 +71,20 @@ Vec3 NativeSolver::cell_pressure_gradient(const Index3& c) const {
   return g;
 }
 
-NativeSolver::ParticleView NativeSolver::view(std::size_t i) const {
-  ParticleView v{{0, 0, 0}, {0, 0, 0}, 0};
-  double weight = 0;
-  for (auto* s = map_.begin(i); s != map_.end(i); ++s) {
-    const Vec3 u = cell_velocity(s->cell);
-    const Vec3 g = cell_pressure_gradient(cell_index(s->cell));
-    for (int a = 0; a < 3; ++a) {
-      v.fluid_velocity[a] += s->fraction * u[a];
-      v.pressure_gradient[a] += s->fraction * g[a];
-    }
-    v.porosity += s->fraction * porosity_[s->cell];
-    weight += s->fraction;
+CellFields NativeSolver::cell_fields() const {
+  CellFields f{std::vector<Vec3>(cells_), std::vector<Vec3>(cells_), porosity_};
+  for (int c = 0; c < cells_; ++c) {
+    f.velocity[c] = cell_velocity(c);
+    f.pressure_gradient[c] = cell_pressure_gradient(cell_index(c));
   }
-  if (weight > 0)
-    for (int a = 0; a < 3; ++a) {
-      v.fluid_velocity[a] /= weight;
-      v.pressure_gradient[a] /= weight;
-    }
-  v.porosity = weight > 0 ? v.porosity / weight : 1.0;
-  return v;
-}
-
-double NativeSolver::drag_coefficient(std::uint64_t slot, const ParticleView& pv) const {
-  const auto& s = segment_.slots();
-  const double* vp = &s.velocity[3 * slot];
-  const double slip =
-      std::hypot(pv.fluid_velocity[0] - vp[0], pv.fluid_velocity[1] - vp[1], pv.fluid_velocity[2] - vp[2]);
-  return drag_->coefficient({2 * s.radius[slot], pv.porosity, slip, spec_.density, spec_.viscosity});
-}
-
-// Drag coefficients of the particles, spread over their cells as beta and beta * U_p.
-void NativeSolver::gather_drag() {
-  const auto& s = segment_.slots();
-  std::fill(beta_.begin(), beta_.end(), 0.0);
-  for (auto& b : beta_velocity_) std::fill(b.begin(), b.end(), 0.0);
-  for (std::size_t i = 0; i < map_.particles().size(); ++i) {
-    const auto k = map_.particles()[i];
-    const ParticleView pv = view(i);
-    const double* vp = &s.velocity[3 * k];
-    const double K = drag_coefficient(k, pv);
-    for (auto* sh = map_.begin(i); sh != map_.end(i); ++sh) {
-      const double share = K * sh->fraction / cell_volume_;
-      beta_[sh->cell] += share;
-      for (int a = 0; a < 3; ++a) beta_velocity_[a][sh->cell] += share * vp[a];
-    }
-  }
+  return f;
 }
 
 void NativeSolver::advance(double duration) {
-  map_.build(segment_.slots(), segment_.capacity(), grid_);
+  particles_.map_particles();
   const std::vector<double> eps_start = porosity_;
-  const std::vector<double> eps_end = porosity_from_particles();
-  gather_drag();
+  const std::vector<double> eps_end = particles_.porosity();
+  particles_.drag_sources(cell_fields(), drag_);
   const int steps = std::max(1, static_cast<int>(std::ceil(duration / spec_.timestep - 1e-9)));
   const double dt = duration / steps;
   std::vector<double> eps_prev = eps_start, eps_next(cells_);
@@ -146,7 +98,7 @@ void NativeSolver::advance(double duration) {
   time_ += duration;
   last_step_ = dt;
   check_finite();
-  write_forces();
+  particles_.write_forces(cell_fields());
 }
 
 void NativeSolver::substep(double dt, const std::vector<double>& eps_old, const std::vector<double>& eps_new) {
@@ -198,8 +150,8 @@ void NativeSolver::predict(double dt, const std::vector<double>& eps) {
         const Boundary& b = boundary(d, on_max);
         const int c = cell(inner);
         if (b.kind == BoundaryKind::Pressure) {
-          diag_[d][idx] = eps[c] * rho / dt + beta_[c];
-          source_[d][idx] = eps[c] * rho * velocity_[d][idx] / dt + beta_velocity_[d][c];
+          diag_[d][idx] = eps[c] * rho / dt + drag_.coefficient[c];
+          source_[d][idx] = eps[c] * rho * velocity_[d][idx] / dt + drag_.coefficient_velocity[c][d];
         } else {
           const double inflow = b.kind == BoundaryKind::Velocity ? b.value / eps[c] : 0.0;
           velocity_[d][idx] = on_min ? inflow : -inflow;
@@ -216,9 +168,9 @@ void NativeSolver::predict(double dt, const std::vector<double>& eps) {
         convection += carrier * (carrier > 0 ? u - lo : hi - u) / h_[e];
         laplacian += (hi - 2 * u + lo) / (h_[e] * h_[e]);
       }
-      diag_[d][idx] = eps_f * rho / dt + 0.5 * (beta_[cl] + beta_[cr]);
+      diag_[d][idx] = eps_f * rho / dt + 0.5 * (drag_.coefficient[cl] + drag_.coefficient[cr]);
       source_[d][idx] = eps_f * (rho * (u / dt - convection) + mu * laplacian) +
-                        0.5 * (beta_velocity_[d][cl] + beta_velocity_[d][cr]);
+                        0.5 * (drag_.coefficient_velocity[cl][d] + drag_.coefficient_velocity[cr][d]);
     });
 }
 
@@ -305,27 +257,6 @@ void NativeSolver::check_finite() const {
                     time_));
 }
 
-// Fluid force on every particle: drag K (u_f - v) and the pressure-gradient force
-// -V grad(p), p = P + rho g.x (this is where buoyancy enters).
-void NativeSolver::write_forces() {
-  const auto& s = segment_.slots();
-  const Vec3& g = case_.dem.gravity;
-  for (std::size_t i = 0; i < map_.particles().size(); ++i) {
-    const auto k = map_.particles()[i];
-    const ParticleView pv = view(i);
-    const double* vp = &s.velocity[3 * k];
-    const double K = drag_coefficient(k, pv);
-    const double volume = 4.0 / 3.0 * M_PI * std::pow(s.radius[k], 3);
-    for (int a = 0; a < 3; ++a) {
-      const double pressure_force = -volume * (pv.pressure_gradient[a] + spec_.density * g[a]);
-      s.force_explicit[3 * k + a] = pressure_force + (implicit_forces_ ? 0.0 : K * (pv.fluid_velocity[a] - vp[a]));
-      s.fluid_velocity[3 * k + a] = pv.fluid_velocity[a];
-    }
-    s.drag_coefficient[k] = implicit_forces_ ? K : 0.0;
-  }
-  segment_.header().force_step = segment_.header().dem_step;
-}
-
 void NativeSolver::observe(protocol::Reply& reply) const {
   auto& v = reply.values;
   v["fluid_time"] = time_;
@@ -338,41 +269,23 @@ void NativeSolver::observe(protocol::Reply& reply) const {
   v["max_fluid_speed"] = max_speed;
   v["courant"] = courant;
   v["min_porosity"] = *std::min_element(porosity_.begin(), porosity_.end());
-  // Per face: mean pressure of the adjacent cell layer, and the flow into the domain.
+  // Flow into the domain through each face.
   for (Face fc : kFaces) {
     const int d = face_axis(fc);
     const bool max_side = face_is_max(fc);
     const int u = (d + 1) % 3, w = (d + 2) % 3;
-    double p_sum = 0, inflow = 0;
+    double inflow = 0;
     Index3 c;
     c[d] = max_side ? n_[d] - 1 : 0;
     for (c[u] = 0; c[u] < n_[u]; ++c[u])
       for (c[w] = 0; c[w] < n_[w]; ++c[w]) {
         Index3 f = c;
         if (max_side) f[d] += 1;
-        p_sum += pressure_[cell(c)];
         inflow += (max_side ? -1 : 1) * porosity_[cell(c)] * velocity_[d][face(d, f)] * h_[u] * h_[w];
       }
-    v[fmt::format("pressure.{}", face_name(fc))] = p_sum / (n_[u] * n_[w]);
     v[fmt::format("inflow.{}", face_name(fc))] = inflow;
   }
-  // Layer averages along z, the flow axis of every scene so far.
-  std::vector<double> p(n_[2], 0), eps(n_[2], 0), flux(n_[2], 0);
-  for (int c = 0; c < cells_; ++c) {
-    const int k = c / (n_[0] * n_[1]);
-    p[k] += pressure_[c];
-    eps[k] += porosity_[c];
-    flux[k] += porosity_[c] * cell_velocity(c)[2];
-  }
-  const double layer = n_[0] * n_[1];
-  for (int k = 0; k < n_[2]; ++k) {
-    p[k] /= layer;
-    eps[k] /= layer;
-    flux[k] /= layer;
-  }
-  reply.profiles["z.pressure"] = p;
-  reply.profiles["z.porosity"] = eps;
-  reply.profiles["z.superficial_velocity"] = flux;
+  report_cells(reply, grid_, pressure_, cell_fields());
 }
 
 }  // namespace cfddem::cfd

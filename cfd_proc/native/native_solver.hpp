@@ -9,16 +9,14 @@
 #pragma once
 
 #include <array>
-#include <memory>
 #include <vector>
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
-#include "cfddem/drag.hpp"
 #include "cfddem/segment.hpp"
 #include "fluid_solver.hpp"
-#include "particle_map.hpp"
+#include "particle_coupling.hpp"
 
 namespace cfddem::cfd {
 
@@ -31,11 +29,6 @@ class NativeSolver final : public FluidSolver {
 
  private:
   using Index3 = std::array<int, 3>;
-  struct ParticleView {
-    Vec3 fluid_velocity;
-    Vec3 pressure_gradient;
-    double porosity;
-  };
 
   int cell(const Index3& c) const { return grid_.index(c[0], c[1], c[2]); }
   Index3 cell_index(int c) const { return {c % n_[0], (c / n_[0]) % n_[1], c / (n_[0] * n_[1])}; }
@@ -52,8 +45,6 @@ class NativeSolver final : public FluidSolver {
   }
   const Boundary& boundary(int axis, bool max_side) const { return bc_[2 * axis + (max_side ? 1 : 0)]; }
 
-  std::vector<double> porosity_from_particles() const;
-  void gather_drag();
   void substep(double dt, const std::vector<double>& eps_old, const std::vector<double>& eps_new);
   void predict(double dt, const std::vector<double>& eps);
   void solve_pressure(double dt, const std::vector<double>& eps_old, const std::vector<double>& eps_new);
@@ -62,31 +53,23 @@ class NativeSolver final : public FluidSolver {
   double velocity_at_face(int d, const Index3& f, int e) const;
   Vec3 cell_velocity(int c) const;
   Vec3 cell_pressure_gradient(const Index3& c) const;
-  ParticleView view(std::size_t i) const;
-  double drag_coefficient(std::uint64_t slot, const ParticleView& pv) const;
-  void write_forces();
+  CellFields cell_fields() const;
   void check_finite() const;
 
-  const Case& case_;
   const FluidSpec& spec_;
-  Segment& segment_;
-  std::unique_ptr<DragLaw> drag_;
   StructuredGrid grid_;
   Index3 n_;
   Vec3 h_;
-  double cell_volume_;
   int cells_;
   Boundaries bc_;
-  bool implicit_forces_;
+  ParticleCoupling particles_;
 
   std::array<std::vector<double>, 3> velocity_;   // interstitial, at faces
   std::array<std::vector<double>, 3> diag_;       // a_f of the last predictor
   std::array<std::vector<double>, 3> source_;     // H_f of the last predictor
   std::vector<double> pressure_;                  // above hydrostatic, at cells
   std::vector<double> porosity_;                  // at cells
-  std::vector<double> beta_;                      // drag coefficient per volume [kg/m3/s]
-  std::array<std::vector<double>, 3> beta_velocity_;  // sum K v per volume
-  ParticleMap map_;
+  DragSources drag_;
   double time_ = 0;
   double last_step_ = 0;
 

@@ -393,7 +393,7 @@ void read_boundaries(Reader r, Boundaries& b) {
 
 FluidSpec read_fluid(Reader r, const DemSpec& dem) {
   FluidSpec f{};
-  f.solver = r.choice("solver", "native", {"native"});
+  f.solver = r.choice("solver", "native", {"native", "openfoam"});
   f.density = r.positive("density", 1000.0, "a positive number [kg/m3]");
   f.viscosity = r.positive("viscosity", 1.0e-3, "a positive number [Pa s]");
   f.domain = r.box("domain", dem.domain);

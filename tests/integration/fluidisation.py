@@ -24,5 +24,5 @@ checks.near("fluidised: dp A / buoyant weight", fluidised, 1.0, 0.03)
 checks.true("packed (10 mm/s): the bed carries part of its weight", packed < 0.5, f"({packed:.3f})")
 checks.true("fluidised bed has expanded", fluid_height > 1.2 * packed_height,
             f"(mean height {packed_height * 1e3:.1f} -> {fluid_height * 1e3:.1f} mm)")
-checks.reference("fluidisation", {"supported_fraction_80mm_s": fluidised, "mean_height_80mm_s": fluid_height}, 0.03)
+checks.reference(harness.reference_name(args, "fluidisation"), {"supported_fraction_80mm_s": fluidised, "mean_height_80mm_s": fluid_height}, 0.03)
 checks.finish()

@@ -15,6 +15,7 @@ def arguments(extra=None):
     p.add_argument("--cfddem", required=True)
     p.add_argument("--root", required=True)
     p.add_argument("--work", required=True)
+    p.add_argument("--solver", help="fluid solver to run the scene with, instead of the case's")
     for name, kwargs in (extra or {}).items():
         p.add_argument(name, **kwargs)
     return p.parse_args()
@@ -32,12 +33,19 @@ def run(args, case, out, *overrides, timeout=280):
 def run_scene(args, case, *overrides):
     """Runs a scene that must complete; returns (checks, run folder). A failed run is
     reported with the end of cfddem's message and ends the test."""
+    if args.solver:
+        overrides += (f"fluid.solver={args.solver}",)
     rc, err, out = run(args, case, args.work, *overrides)
     checks = Checks()
     checks.true("run completed", rc == 0, err[-2000:] if rc else "")
     if rc:
         checks.finish()
     return checks, out
+
+
+def reference_name(args, scene):
+    """Each fluid solver keeps its own reference summary of a scene."""
+    return f"{scene}_{args.solver}" if args.solver else scene
 
 
 def summary(folder):

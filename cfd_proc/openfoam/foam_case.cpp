@@ -1,0 +1,103 @@
+#include "foam_case.hpp"
+
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <vector>
+
+#include <fmt/format.h>
+
+extern char** environ;
+
+namespace cfddem::cfd {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+void write_dictionary(const fs::path& path, const std::string& object, const std::string& body) {
+  fs::create_directories(path.parent_path());
+  std::ofstream out(path);
+  out << "// Written by cfddem from the case file; rewritten on every run.\n"
+      << "FoamFile\n{\n    version 2.0;\n    format ascii;\n    class dictionary;\n"
+      << fmt::format("    object {};\n}}\n\n", object) << body;
+  if (!out) throw std::runtime_error(fmt::format("cannot write {}", path.string()));
+}
+
+std::string control_dict(const FluidSpec& f) {
+  // The coupler sets every step's length; nothing is written unless cfd_openfoam asks.
+  return fmt::format(
+      "application cfd_openfoam;\nstartFrom startTime;\nstartTime 0;\nstopAt endTime;\nendTime 1e30;\n"
+      "deltaT {:.10g};\nwriteControl timeStep;\nwriteInterval 2147483647;\npurgeWrite 0;\n"
+      "writeFormat ascii;\nwritePrecision 10;\nwriteCompression off;\ntimeFormat general;\n"
+      "timePrecision 12;\nrunTimeModifiable false;\n",
+      f.timestep);
+}
+
+// First-order upwind convection, as the native solver.
+const char* kSchemes =
+    "ddtSchemes { default Euler; }\n"
+    "gradSchemes { default Gauss linear; }\n"
+    "divSchemes { default none; div(phi,U) Gauss upwind; }\n"
+    "laplacianSchemes { default Gauss linear corrected; }\n"
+    "interpolationSchemes { default linear; }\n"
+    "snGradSchemes { default corrected; }\n";
+
+std::string solution_dict() {
+  return fmt::format(
+      "solvers\n{{\n"
+      "    p {{ solver PCG; preconditioner DIC; tolerance 1e-12; relTol 0; }}\n"
+      "    U {{ solver PBiCGStab; preconditioner DILU; tolerance 1e-12; relTol 0; }}\n}}\n\n"
+      "PISO\n{{\n    nCorrectors {};\n    nNonOrthogonalCorrectors 0;\n    pRefCell 0;\n    pRefValue 0;\n}}\n",
+      kPisoCorrectors);
+}
+
+std::string block_mesh_dict(const FluidSpec& f) {
+  const Vec3 &lo = f.domain.min, &hi = f.domain.max;
+  std::string vertices;
+  for (int k = 0; k < 2; ++k)
+    for (auto [i, j] : {std::pair{0, 0}, {1, 0}, {1, 1}, {0, 1}})
+      vertices += fmt::format("    ({:.12g} {:.12g} {:.12g})\n", i ? hi[0] : lo[0], j ? hi[1] : lo[1], k ? hi[2] : lo[2]);
+  // Vertex quadruples of the faces x_min, x_max, y_min, y_max, z_min, z_max.
+  const char* faces[] = {"0 4 7 3", "2 6 5 1", "1 5 4 0", "3 7 6 2", "0 3 2 1", "4 5 6 7"};
+  std::string boundary;
+  for (Face fc : kFaces)
+    boundary += fmt::format("    {} {{ type patch; faces (({})); }}\n", face_name(fc), faces[static_cast<int>(fc)]);
+  return fmt::format(
+      "convertToMeters 1;\n\nvertices\n(\n{})\n;\n\nblocks\n(\n    hex (0 1 2 3 4 5 6 7) ({} {} {}) simpleGrading (1 1 1)\n);\n\n"
+      "boundary\n(\n{});\n",
+      vertices, f.cells[0], f.cells[1], f.cells[2], boundary);
+}
+
+}  // namespace
+
+void write_openfoam_case(const Case& c, const std::string& folder) {
+  const FluidSpec& f = *c.fluid;
+  const fs::path root(folder);
+  write_dictionary(root / "system/controlDict", "controlDict", control_dict(f));
+  write_dictionary(root / "system/fvSchemes", "fvSchemes", kSchemes);
+  write_dictionary(root / "system/fvSolution", "fvSolution", solution_dict());
+  write_dictionary(root / "system/blockMeshDict", "blockMeshDict", block_mesh_dict(f));
+  write_dictionary(root / "constant/transportProperties", "transportProperties",
+                   fmt::format("rho [1 -3 0 0 0 0 0] {:.10g};\nnu [0 2 -1 0 0 0 0] {:.10g};\n", f.density,
+                               f.viscosity / f.density));
+}
+
+void run_block_mesh(const std::string& folder) {
+  std::vector<std::string> words{"blockMesh", "-case", folder};
+  std::vector<char*> argv;
+  for (auto& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  pid_t pid;
+  if (posix_spawnp(&pid, "blockMesh", nullptr, nullptr, argv.data(), environ) != 0)
+    throw std::runtime_error("cannot start OpenFOAM's blockMesh: is it on PATH (Debian package openfoam)?");
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error(fmt::format("blockMesh failed on {} (status {}); its output is in this log", folder, status));
+}
+
+}  // namespace cfddem::cfd

@@ -1,0 +1,322 @@
+#include "openfoam_solver.hpp"
+
+#define namespaceFoam  // fvCFD.H without its `using namespace Foam`
+#include "fvCFD.H"
+
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "field_report.hpp"
+#include "foam_case.hpp"
+
+namespace cfddem::cfd {
+
+namespace {
+
+// OpenFOAM's fatal errors arrive as Foam::error, whose what() carries no text.
+template <class Body>
+auto foam_call(Body&& body) -> decltype(body()) {
+  try {
+    return body();
+  } catch (const Foam::error& e) {
+    throw std::runtime_error(fmt::format("OpenFOAM: {}", std::string(e.message())));
+  }
+}
+
+Foam::vector to_foam(const Vec3& v) { return Foam::vector(v[0], v[1], v[2]); }
+Vec3 from_foam(const Foam::vector& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+struct OpenFoamSolver::FoamState {
+  std::unique_ptr<Foam::argList> args;
+  std::unique_ptr<Foam::Time> time;
+  std::unique_ptr<Foam::fvMesh> mesh;
+  std::unique_ptr<Foam::volVectorField> U;               // interstitial [m/s]
+  std::unique_ptr<Foam::volScalarField> p;               // P / rho [m2/s2]
+  std::unique_ptr<Foam::volScalarField> porosity;        // [-]
+  std::unique_ptr<Foam::surfaceScalarField> phi;         // n_f U_f . S [m3/s]
+  std::unique_ptr<Foam::volScalarField> drag;            // beta / rho [1/s]
+  std::unique_ptr<Foam::volVectorField> drag_velocity;   // sum K v_p / (rho V) [m/s2]
+  Foam::label reference_cell = 0;
+  Foam::scalar reference_value = 0;
+};
+
+namespace {
+
+std::unique_ptr<Foam::argList> foam_arguments(const std::string& folder) {
+  Foam::argList::noParallel();
+  Foam::argList::noFunctionObjects();
+  static std::vector<std::string> words{"cfd_openfoam", "-case", folder};
+  static std::vector<char*> pointers;
+  for (auto& w : words) pointers.push_back(w.data());
+  int argc = static_cast<int>(words.size());
+  char** argv = pointers.data();
+  return std::make_unique<Foam::argList>(argc, argv);
+}
+
+template <class Field, class Value>
+std::unique_ptr<Field> make_field(const Foam::fvMesh& mesh, const char* name, const Foam::dimensionSet& dims,
+                                  const Value& value, bool write) {
+  return std::make_unique<Field>(
+      Foam::IOobject(name, mesh.time().timeName(), mesh, Foam::IOobject::NO_READ,
+                     write ? Foam::IOobject::AUTO_WRITE : Foam::IOobject::NO_WRITE),
+      mesh, Foam::dimensioned<Value>(name, dims, value), "zeroGradient");
+}
+
+// OpenFOAM's ddtCorr, written for porosity: the old time's share of HbyA comes from cell
+// values; this puts the old flux itself back (times rAU_f), so an odd-even pressure
+// pattern, which the cell gradient cannot see, does not persist from step to step. It
+// compares the old flux with the old superficial velocity n U (smooth across a bed's
+// surface, where U jumps), and fades where the two differ much, as OpenFOAM's
+// ddtCouplingCoeff does: at full strength inside a bed it made the flow unstable.
+Foam::tmp<Foam::surfaceScalarField> old_flux_correction(const Foam::surfaceScalarField& phi,
+                                                        const Foam::volScalarField& eps, const Foam::volVectorField& U) {
+  const auto& phi_old = phi.oldTime();
+  const Foam::surfaceScalarField mismatch(phi_old - Foam::fvc::flux(eps.oldTime() * U.oldTime()));
+  const Foam::dimensionedScalar tiny("tiny", phi_old.dimensions(), 1e-300);
+  const Foam::surfaceScalarField coupling(1.0 - Foam::min(Foam::mag(mismatch) / (Foam::mag(phi_old) + tiny), 1.0));
+  return coupling * Foam::fvc::interpolate(eps) / phi.time().deltaT() * mismatch;
+}
+
+}  // namespace
+
+OpenFoamSolver::OpenFoamSolver(const Case& c, Segment& segment, const std::string& workdir)
+    : spec_(*c.fluid),
+      grid_(grid_of(*c.fluid)),
+      bc_(c.fluid->boundaries),
+      particles_(c, segment, grid_),
+      foam_(std::make_unique<FoamState>()) {
+  const std::string folder = workdir + "/openfoam";
+  write_openfoam_case(c, folder);
+  run_block_mesh(folder);
+  foam_->args = foam_arguments(folder);
+  Foam::FatalError.throwExceptions();
+  Foam::FatalIOError.throwExceptions();
+  Foam::SolverPerformance<Foam::scalar>::debug = 0;  // no line per linear solve in the log
+  Foam::SolverPerformance<Foam::vector>::debug = 0;
+  foam_call([&] {
+    auto& f = *foam_;
+    f.time = std::make_unique<Foam::Time>(Foam::Time::controlDictName, *f.args);
+    f.mesh = std::make_unique<Foam::fvMesh>(
+        Foam::IOobject(Foam::fvMesh::defaultRegion, f.time->timeName(), *f.time, Foam::IOobject::MUST_READ));
+    const auto& mesh = *f.mesh;
+    f.U = make_field<Foam::volVectorField>(mesh, "U", Foam::dimVelocity, Foam::vector::zero, true);
+    f.p = make_field<Foam::volScalarField>(mesh, "p", Foam::dimPressure / Foam::dimDensity, 0.0, true);
+    f.porosity = make_field<Foam::volScalarField>(mesh, "porosity", Foam::dimless, 1.0, true);
+    f.drag = make_field<Foam::volScalarField>(mesh, "drag", Foam::dimless / Foam::dimTime, 0.0, false);
+    f.drag_velocity = make_field<Foam::volVectorField>(mesh, "drag_velocity", Foam::dimAcceleration,
+                                                        Foam::vector::zero, false);
+    f.phi = std::make_unique<Foam::surfaceScalarField>(
+        Foam::IOobject("phi", f.time->timeName(), mesh, Foam::IOobject::NO_READ, Foam::IOobject::AUTO_WRITE),
+        Foam::fvc::interpolate(*f.porosity) * Foam::fvc::flux(*f.U));
+    f.mesh->setFluxRequired(f.p->name());
+    f.porosity->oldTime();  // keep their previous step: dn/dt, the old flux
+    f.phi->oldTime();
+    f.phi->oldTime();
+  });
+  // Grid cell of every OpenFOAM cell, from its centre: independent of blockMesh's order.
+  const auto& centres = foam_->mesh->C();
+  if (foam_->mesh->nCells() != grid_.count())
+    throw std::runtime_error(fmt::format("the OpenFOAM mesh has {} cells, the case asks for {}",
+                                         foam_->mesh->nCells(), grid_.count()));
+  foam_cell_.assign(grid_.count(), -1);
+  for (Foam::label cell = 0; cell < foam_->mesh->nCells(); ++cell) {
+    std::array<int, 3> ijk;
+    for (int a = 0; a < 3; ++a)
+      ijk[a] = static_cast<int>(std::floor((centres[cell][a] - grid_.origin[a]) / grid_.spacing[a]));
+    foam_cell_.at(grid_.index(ijk[0], ijk[1], ijk[2])) = cell;
+  }
+  drag_.coefficient.assign(grid_.count(), 0.0);
+  drag_.coefficient_velocity.assign(grid_.count(), Vec3{0, 0, 0});
+}
+
+OpenFoamSolver::~OpenFoamSolver() {
+  try {
+    write_fields();
+  } catch (const std::exception&) {
+    // Destructors must not throw; the last fields are then missing from the folder.
+  }
+}
+
+// Face kinds as OpenFOAM boundary conditions: walls are noSlip or slip with zero normal
+// pressure gradient; inlets fix U (the superficial value over the face's porosity, set
+// by update_inlets) and the pressure gradient; pressure faces fix p, and U has zero gradient.
+void OpenFoamSolver::apply_boundaries() {
+  auto& f = *foam_;
+  auto& U = f.U->boundaryFieldRef();
+  auto& p = f.p->boundaryFieldRef();
+  for (Face fc : kFaces) {
+    const Foam::label patch = f.mesh->boundaryMesh().findPatchID(face_name(fc));
+    const Boundary& b = bc_[static_cast<int>(fc)];
+    const auto& fv_patch = f.mesh->boundary()[patch];
+    const char* u_type = b.kind == BoundaryKind::Wall ? (spec_.no_slip_walls ? "noSlip" : "slip")
+                         : b.kind == BoundaryKind::Velocity ? "fixedValue"
+                                                            : "zeroGradient";
+    const char* p_type = b.kind == BoundaryKind::Pressure ? "fixedValue" : "zeroGradient";
+    U.set(patch, Foam::fvPatchVectorField::New(u_type, fv_patch, *f.U));
+    p.set(patch, Foam::fvPatchScalarField::New(p_type, fv_patch, *f.p));
+    if (b.kind == BoundaryKind::Pressure) p[patch] == b.value / spec_.density;
+  }
+  // New patch fields hold no values until evaluated.
+  f.U->correctBoundaryConditions();
+  f.p->correctBoundaryConditions();
+  update_inlets();
+  if (f.p->needReference())
+    Foam::setRefCell(*f.p, f.mesh->solutionDict().subDict("PISO"), f.reference_cell, f.reference_value);
+}
+
+void OpenFoamSolver::update_inlets() {
+  auto& f = *foam_;
+  for (Face fc : kFaces) {
+    const Boundary& b = bc_[static_cast<int>(fc)];
+    if (b.kind != BoundaryKind::Velocity) continue;
+    const Foam::label patch = f.mesh->boundaryMesh().findPatchID(face_name(fc));
+    const auto& eps = f.porosity->boundaryField()[patch];
+    f.U->boundaryFieldRef()[patch] == -f.mesh->boundary()[patch].nf() * (b.value / eps);
+  }
+}
+
+void OpenFoamSolver::set_porosity(const std::vector<double>& eps) {
+  auto& field = foam_->porosity->primitiveFieldRef();
+  for (int c = 0; c < grid_.count(); ++c) field[foam_cell_[c]] = eps[c];
+  foam_->porosity->correctBoundaryConditions();
+}
+
+// The particles may have moved while the fluid rested: take their porosity as it is
+// now (no spurious dn/dt) and give them their forces before the first interval.
+void OpenFoamSolver::begin_stage(const StageSpec& stage) {
+  bc_ = stage.boundaries;
+  foam_call([&] {
+    particles_.map_particles();
+    const auto eps = particles_.porosity();
+    set_porosity(eps);
+    foam_->porosity->oldTime().primitiveFieldRef() = foam_->porosity->primitiveField();
+    apply_boundaries();
+    *foam_->phi = Foam::fvc::flux(*foam_->porosity * *foam_->U);
+    write_fields();
+    particles_.write_forces(cell_fields());
+  });
+}
+
+void OpenFoamSolver::set_drag_sources() {
+  particles_.drag_sources(cell_fields(), drag_);
+  auto& K = foam_->drag->primitiveFieldRef();
+  auto& Kv = foam_->drag_velocity->primitiveFieldRef();
+  for (int c = 0; c < grid_.count(); ++c) {
+    K[foam_cell_[c]] = drag_.coefficient[c] / spec_.density;
+    Kv[foam_cell_[c]] = to_foam(drag_.coefficient_velocity[c]) / spec_.density;
+  }
+}
+
+void OpenFoamSolver::advance(double duration) {
+  foam_call([&] {
+    particles_.map_particles();
+    std::vector<double> eps_start(grid_.count());
+    const auto& now = foam_->porosity->primitiveField();
+    for (int c = 0; c < grid_.count(); ++c) eps_start[c] = now[foam_cell_[c]];
+    const std::vector<double> eps_end = particles_.porosity();
+    set_drag_sources();
+    const int steps = std::max(1, static_cast<int>(std::ceil(duration / spec_.timestep - 1e-9)));
+    const double dt = duration / steps;
+    std::vector<double> eps(grid_.count());
+    for (int s = 1; s <= steps; ++s) {
+      const double w = static_cast<double>(s) / steps;
+      for (int c = 0; c < grid_.count(); ++c) eps[c] = (1 - w) * eps_start[c] + w * eps_end[c];
+      foam_->time->setDeltaT(dt);
+      ++*foam_->time;
+      set_porosity(eps);
+      update_inlets();
+      piso_step();
+    }
+    last_step_ = dt;
+    check_finite();
+    particles_.write_forces(cell_fields());
+  });
+}
+
+void OpenFoamSolver::piso_step() {
+  namespace fvm = Foam::fvm;
+  namespace fvc = Foam::fvc;
+  auto& f = *foam_;
+  auto& U = *f.U;
+  auto& p = *f.p;
+  auto& eps = *f.porosity;
+  auto& phi = *f.phi;
+  const Foam::dimensionedScalar nu("nu", Foam::dimViscosity, spec_.viscosity / spec_.density);
+  const Foam::surfaceScalarField eps_f(fvc::interpolate(eps));
+  Foam::fvVectorMatrix UEqn(fvm::ddt(eps, U) + fvm::div(phi, U) - fvm::laplacian(nu * eps_f, U) +
+                            fvm::Sp(*f.drag, U) == *f.drag_velocity);
+  Foam::solve(UEqn == -eps * fvc::grad(p));
+  const Foam::surfaceScalarField old_flux(old_flux_correction(phi, eps, U));
+  for (int corrector = 0; corrector < kPisoCorrectors; ++corrector) {
+    const Foam::volScalarField rAU(1.0 / UEqn.A());
+    const Foam::surfaceScalarField rAU_f(fvc::interpolate(rAU));
+    const Foam::volVectorField HbyA(Foam::constrainHbyA(rAU * UEqn.H(), U, p));
+    Foam::surfaceScalarField phiHbyA("phiHbyA", eps_f * fvc::flux(HbyA) + rAU_f * old_flux);
+    if (p.needReference()) Foam::adjustPhi(phiHbyA, U, p);
+    Foam::fvScalarMatrix pEqn(fvm::laplacian(eps_f * eps_f * rAU_f, p) == fvc::div(phiHbyA) + fvc::ddt(eps));
+    pEqn.setReference(f.reference_cell, f.reference_value);
+    pEqn.solve();
+    phi = phiHbyA - pEqn.flux();
+    U = HbyA - rAU * eps * fvc::grad(p);
+    U.correctBoundaryConditions();
+  }
+}
+
+CellFields OpenFoamSolver::cell_fields() const {
+  const auto& f = *foam_;
+  // The pressure gradient as the fluid's momentum equation has it (piso_step).
+  const Foam::volVectorField grad_p(Foam::fvc::grad(*f.p));
+  CellFields out{std::vector<Vec3>(grid_.count()), std::vector<Vec3>(grid_.count()),
+                 std::vector<double>(grid_.count())};
+  for (int c = 0; c < grid_.count(); ++c) {
+    const int cell = foam_cell_[c];
+    out.velocity[c] = from_foam(f.U->primitiveField()[cell]);
+    out.pressure_gradient[c] = from_foam(grad_p[cell] * spec_.density);
+    out.porosity[c] = f.porosity->primitiveField()[cell];
+  }
+  return out;
+}
+
+std::vector<double> OpenFoamSolver::cell_pressure() const {
+  std::vector<double> out(grid_.count());
+  for (int c = 0; c < grid_.count(); ++c) out[c] = foam_->p->primitiveField()[foam_cell_[c]] * spec_.density;
+  return out;
+}
+
+// Writes U, p, porosity and phi into the case folder's directory for the current time.
+void OpenFoamSolver::write_fields() const { foam_call([&] { foam_->time->writeNow(); }); }
+
+void OpenFoamSolver::check_finite() const {
+  const auto& U = foam_->U->primitiveField();
+  const auto& p = foam_->p->primitiveField();
+  for (Foam::label c = 0; c < U.size(); ++c)
+    if (!std::isfinite(Foam::mag(U[c])) || !std::isfinite(p[c]))
+      throw std::runtime_error(
+          fmt::format("the fluid solution is no longer finite at t = {:.6g} s: check the Courant number and the "
+                      "coupling interval with `cfddem check`",
+                      foam_->time->value()));
+}
+
+void OpenFoamSolver::observe(protocol::Reply& reply) const {
+  const auto& f = *foam_;
+  auto& v = reply.values;
+  v["fluid_time"] = f.time->value();
+  double max_speed = 0, courant = 0;
+  for (const auto& u : f.U->primitiveField()) {
+    max_speed = std::max(max_speed, static_cast<double>(Foam::mag(u)));
+    for (int a = 0; a < 3; ++a) courant = std::max(courant, std::abs(u[a]) * last_step_ / grid_.spacing[a]);
+  }
+  v["max_fluid_speed"] = max_speed;
+  v["courant"] = courant;
+  v["min_porosity"] = Foam::min(f.porosity->primitiveField());
+  for (Face fc : kFaces) {
+    const Foam::label patch = f.mesh->boundaryMesh().findPatchID(face_name(fc));
+    v[fmt::format("inflow.{}", face_name(fc))] = -Foam::sum(f.phi->boundaryField()[patch]);
+  }
+  report_cells(reply, grid_, cell_pressure(), cell_fields());
+}
+
+}  // namespace cfddem::cfd

@@ -1,0 +1,54 @@
+// The OpenFOAM fluid solver: the same locally averaged equations as the native solver
+// (model A, interstitial velocity U, pressure P above hydrostatic),
+//   d(n)/dt + div(n U) = 0
+//   d(n U)/dt + div(phi U) - div(n nu grad U) = -n grad(P)/rho - beta (U - U_p)/rho
+// solved on an OpenFOAM mesh from blockMesh with a PISO loop of OpenFOAM's finite-volume
+// operators: porosity in the time derivative, the convecting flux and continuity, and
+// the particles' drag implicit in the momentum matrix. The particle side (porosity,
+// drag law, forces) is the shared ParticleCoupling, so the two solvers differ only in
+// the fluid.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cfddem/segment.hpp"
+#include "fluid_solver.hpp"
+#include "particle_coupling.hpp"
+
+namespace cfddem::cfd {
+
+class OpenFoamSolver final : public FluidSolver {
+ public:
+  // Writes and meshes the OpenFOAM case in `workdir`/openfoam.
+  OpenFoamSolver(const Case& c, Segment& segment, const std::string& workdir);
+  ~OpenFoamSolver() override;
+  void begin_stage(const StageSpec& stage) override;
+  void advance(double duration) override;
+  void observe(protocol::Reply& reply) const override;
+
+ private:
+  struct FoamState;  // OpenFOAM's objects, kept out of this header
+
+  void apply_boundaries();
+  void set_porosity(const std::vector<double>& eps);
+  void update_inlets();
+  void piso_step();
+  void set_drag_sources();
+  CellFields cell_fields() const;
+  std::vector<double> cell_pressure() const;
+  void write_fields() const;
+  void check_finite() const;
+
+  const FluidSpec& spec_;
+  StructuredGrid grid_;
+  Boundaries bc_;
+  ParticleCoupling particles_;
+  DragSources drag_;
+  std::unique_ptr<FoamState> foam_;
+  std::vector<int> foam_cell_;  // OpenFOAM's cell label of each grid cell
+  double last_step_ = 0;
+};
+
+}  // namespace cfddem::cfd
