@@ -114,7 +114,6 @@ OpenFoamSolver::OpenFoamSolver(const Case& c, Segment& segment, const std::strin
     f.mesh->setFluxRequired(f.p->name());
     f.porosity->oldTime();  // keep their previous step: dn/dt, the old flux
     f.phi->oldTime();
-    f.phi->oldTime();
   });
   // Grid cell of every OpenFOAM cell, from its centre: independent of blockMesh's order.
   const auto& centres = foam_->mesh->C();
