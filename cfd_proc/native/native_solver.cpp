@@ -28,8 +28,7 @@ NativeSolver::NativeSolver(const Case& c, Segment& segment)
   }
   pressure_.assign(cells_, 0.0);
   porosity_.assign(cells_, 1.0);
-  drag_.coefficient.assign(cells_, 0.0);
-  drag_.coefficient_velocity.assign(cells_, Vec3{0, 0, 0});
+  fluid_ = cell_fields();
 }
 
 int NativeSolver::face(int d, const Index3& c) const {
@@ -44,7 +43,8 @@ void NativeSolver::begin_stage(const StageSpec& stage) {
   bc_ = stage.boundaries;
   particles_.map_particles();
   porosity_ = particles_.porosity();
-  particles_.write_forces(cell_fields());
+  fluid_ = cell_fields();
+  particles_.write_forces(fluid_);
 }
 
 Vec3 NativeSolver::cell_velocity(int c) const {
@@ -84,7 +84,7 @@ void NativeSolver::advance(double duration) {
   particles_.map_particles();
   const std::vector<double> eps_start = porosity_;
   const std::vector<double> eps_end = particles_.porosity();
-  particles_.drag_sources(cell_fields(), drag_);
+  particles_.drag_sources(fluid_, drag_);
   const int steps = std::max(1, static_cast<int>(std::ceil(duration / spec_.timestep - 1e-9)));
   const double dt = duration / steps;
   std::vector<double> eps_prev = eps_start, eps_next(cells_);
@@ -98,7 +98,8 @@ void NativeSolver::advance(double duration) {
   time_ += duration;
   last_step_ = dt;
   check_finite();
-  particles_.write_forces(cell_fields());
+  fluid_ = cell_fields();
+  particles_.write_forces(fluid_);
 }
 
 void NativeSolver::substep(double dt, const std::vector<double>& eps_old, const std::vector<double>& eps_new) {
@@ -285,7 +286,7 @@ void NativeSolver::observe(protocol::Reply& reply) const {
       }
     v[fmt::format("inflow.{}", face_name(fc))] = inflow;
   }
-  report_cells(reply, grid_, pressure_, cell_fields());
+  report_cells(reply, grid_, pressure_, fluid_);
 }
 
 }  // namespace cfddem::cfd

@@ -70,6 +70,7 @@ class NativeSolver final : public FluidSolver {
   std::vector<double> pressure_;                  // above hydrostatic, at cells
   std::vector<double> porosity_;                  // at cells
   DragSources drag_;
+  CellFields fluid_;  // as the particles see it, since the last solve or stage start
   double time_ = 0;
   double last_step_ = 0;
 

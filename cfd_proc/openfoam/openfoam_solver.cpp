@@ -127,8 +127,7 @@ OpenFoamSolver::OpenFoamSolver(const Case& c, Segment& segment, const std::strin
       ijk[a] = static_cast<int>(std::floor((centres[cell][a] - grid_.origin[a]) / grid_.spacing[a]));
     foam_cell_.at(grid_.index(ijk[0], ijk[1], ijk[2])) = cell;
   }
-  drag_.coefficient.assign(grid_.count(), 0.0);
-  drag_.coefficient_velocity.assign(grid_.count(), Vec3{0, 0, 0});
+  fluid_ = foam_call([&] { return cell_fields(); });
 }
 
 OpenFoamSolver::~OpenFoamSolver() {
@@ -195,12 +194,13 @@ void OpenFoamSolver::begin_stage(const StageSpec& stage) {
     apply_boundaries();
     *foam_->phi = Foam::fvc::flux(*foam_->porosity * *foam_->U);
     write_fields();
-    particles_.write_forces(cell_fields());
+    fluid_ = cell_fields();
+    particles_.write_forces(fluid_);
   });
 }
 
 void OpenFoamSolver::set_drag_sources() {
-  particles_.drag_sources(cell_fields(), drag_);
+  particles_.drag_sources(fluid_, drag_);
   auto& K = foam_->drag->primitiveFieldRef();
   auto& Kv = foam_->drag_velocity->primitiveFieldRef();
   for (int c = 0; c < grid_.count(); ++c) {
@@ -231,7 +231,8 @@ void OpenFoamSolver::advance(double duration) {
     }
     last_step_ = dt;
     check_finite();
-    particles_.write_forces(cell_fields());
+    fluid_ = cell_fields();
+    particles_.write_forces(fluid_);
   });
 }
 
@@ -315,7 +316,7 @@ void OpenFoamSolver::observe(protocol::Reply& reply) const {
     const Foam::label patch = f.mesh->boundaryMesh().findPatchID(face_name(fc));
     v[fmt::format("inflow.{}", face_name(fc))] = -Foam::sum(f.phi->boundaryField()[patch]);
   }
-  report_cells(reply, grid_, cell_pressure(), cell_fields());
+  report_cells(reply, grid_, cell_pressure(), fluid_);
 }
 
 }  // namespace cfddem::cfd

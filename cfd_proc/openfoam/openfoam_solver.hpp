@@ -46,6 +46,7 @@ class OpenFoamSolver final : public FluidSolver {
   Boundaries bc_;
   ParticleCoupling particles_;
   DragSources drag_;
+  CellFields fluid_;  // as the particles see it, since the last solve or stage start
   std::unique_ptr<FoamState> foam_;
   std::vector<int> foam_cell_;  // OpenFOAM's cell label of each grid cell
   double last_step_ = 0;
