@@ -1,8 +1,12 @@
 # coupler: the `cfddem` executable users run.
-add_library(cfddem_driver STATIC child_process.cpp results.cpp coupled_run.cpp run_folder.cpp wall_control.cpp specimen.cpp live_line.cpp)
+add_library(cfddem_driver STATIC child_process.cpp results.cpp snapshots.cpp coupled_run.cpp run_folder.cpp wall_control.cpp specimen.cpp live_line.cpp)
 target_include_directories(cfddem_driver PUBLIC .)
 target_link_libraries(cfddem_driver PUBLIC cfddem_coupling ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
 target_include_directories(cfddem_driver PUBLIC ${HDF5_INCLUDE_DIRS})
 
 add_executable(cfddem main.cpp)
 target_link_libraries(cfddem PRIVATE cfddem_driver)
+
+# The renderer runs beside cfddem (`cfddem render`).
+configure_file(render.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/cfddem_render.py COPYONLY
+               FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)

@@ -3,7 +3,10 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cerrno>
 #include <csignal>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <functional>
 #include <optional>
@@ -21,6 +24,7 @@
 #include "child_process.hpp"
 #include "live_line.hpp"
 #include "results.hpp"
+#include "snapshots.hpp"
 #include "run_folder.hpp"
 #include "wall_control.hpp"
 
@@ -71,7 +75,8 @@ class CoupledRun {
   CoupledRun(const Case& c, const RunFolder& folder, std::shared_ptr<spdlog::logger> log,
              std::shared_ptr<LiveLine> live, bool resuming, std::function<void(const json&)> stage_done)
       : case_(c), folder_(folder), log_(std::move(log)), live_(std::move(live)),
-        segment_(Segment::create(folder.segment_name(), std::max<std::uint64_t>(1, c.dem.capacity()))),
+        segment_(Segment::create(folder.segment_name(), std::max<std::uint64_t>(1, c.dem.capacity()),
+                                 c.fluid ? c.fluid->cell_count() : 0)),
         guard_(folder.segment_name()), results_(folder.results(), resuming), stage_done_(std::move(stage_done)) {}
 
   // Runs the plan from its first stage without a checkpoint among `done` (the stage
@@ -100,6 +105,7 @@ class CoupledRun {
   Segment segment_;
   SegmentGuard guard_;
   Results results_;
+  Snapshots snapshots_{case_, folder_.snapshot_index()};
   zmq::context_t context_;
   Peer dem_, cfd_;
   ErosionRecord erosion_{case_.dem};
@@ -208,22 +214,27 @@ void CoupledRun::run_stage(const StageSpec& stage, int index, const std::string&
   if (stage.fluid) call(cfd_, {protocol::command::kBeginStage, index, 0, "", json::object(), pressures_for(stage, start)});
   else cfd_.last = {};
   results_.begin_stage(label);
+  snapshots_.begin_stage(results_.file(), results_.stage_group(), segment_.header().dem_time);
   dem_.busy_seconds = cfd_.busy_seconds = 0;
 
   StageWalls walls(stage, start);
   // The first row is the state the stage starts from.
   call(dem_, {protocol::command::kReadContacts});
   append_row(stage, start, walls);
+  if (snapshots_.none_yet()) snapshots_.write(segment_, stage.fluid);
+  const auto steps_of = [&](double seconds) {
+    return std::max<std::int64_t>(1, std::llround(seconds / case_.dem.timestep));
+  };
   const auto total = static_cast<std::int64_t>(std::llround(stage.duration / case_.dem.timestep));
-  const auto output_every = std::max<std::int64_t>(1, std::llround(stage.output_interval / case_.dem.timestep));
+  const auto output_every = steps_of(stage.output_interval), snapshot_every = steps_of(stage.snapshot_interval);
   // With nothing to exchange or control, the DEM runs from one output row to the next.
   const std::int64_t chunk = stage.fluid || walls.active() ? case_.coupling_interval : output_every;
-  std::int64_t done = 0, next_output = 0, next_progress = total / 10;
+  std::int64_t done = 0, next_output = 0, next_snapshot = snapshot_every, next_progress = total / 10;
   auto next_live = std::chrono::steady_clock::now();
   for (bool settled = false; done < total && !settled;) {
     stop_if_signalled();
     const std::int64_t steps = std::min<std::int64_t>(chunk, total - done);
-    const bool output_row = done + steps >= next_output || done + steps == total;
+    const bool output_row = done + steps >= std::min(next_output, next_snapshot) || done + steps == total;
     call(dem_, {protocol::command::kAdvance, -1, steps});
     std::optional<WallBox> box;  // the walls as this interval left them
     if (walls.active() || output_row) box = wall_box(dem_.last.values);
@@ -235,7 +246,11 @@ void CoupledRun::run_stage(const StageSpec& stage, int index, const std::string&
     if (output_row || settled) {
       call(dem_, {protocol::command::kReadContacts});
       append_row(stage, *box, walls);
-      next_output += output_every;
+      if (done >= next_output) next_output += output_every;
+      if (done >= next_snapshot || done == total || settled) {
+        snapshots_.write(segment_, stage.fluid);
+        next_snapshot += snapshot_every;
+      }
     }
     if (done >= next_progress) {
       log_->info("  {}", progress(label, done, total, stage_start));
@@ -377,6 +392,18 @@ void print_findings(const std::vector<Finding>& findings, spdlog::logger& log) {
 }
 
 }  // namespace
+
+int render_run(const fs::path& run_folder) {
+  try {
+    const std::string script = find_executable("cfddem_render.py").string();
+    const std::string folder = run_folder.string();
+    ::execl(script.c_str(), script.c_str(), folder.c_str(), static_cast<char*>(nullptr));
+    std::fprintf(stderr, "error: could not start %s: %s\n", script.c_str(), std::strerror(errno));
+  } catch (const CaseError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+  }
+  return 2;
+}
 
 int check_case(const fs::path& case_path, const std::vector<std::string>& overrides) {
   try {

@@ -24,8 +24,12 @@ int main(int argc, char** argv) {
   check->add_option("--set", options.overrides, "override a case key: key.sub=value (repeatable)")
       ->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 
+  auto* render = app.add_subcommand("render", "pictures of a run from its snapshots, into RUN_FOLDER/pictures");
+  render->add_option("run_folder", run_folder, "the run's folder")->required();
+
   CLI11_PARSE(app, argc, argv);
   if (*run) return cfddem::run_case(case_path, options);
   if (*resume) return cfddem::resume_run(run_folder);
+  if (*render) return cfddem::render_run(run_folder);
   return cfddem::check_case(case_path, options.overrides);
 }

@@ -26,6 +26,9 @@ class Results {
   nlohmann::json stage_summary() const;
   // The current stage's values of one column so far (empty when there is no such column).
   std::vector<double> column(const std::string& name) const;
+  // The file and the current stage's group, for what is written beside the series.
+  H5::H5File& file() { return file_; }
+  H5::Group& stage_group() { return stage_; }
 
  private:
   H5::H5File file_;

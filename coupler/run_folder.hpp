@@ -18,6 +18,8 @@ struct RunFolder {
   std::filesystem::path workdir(const std::string& process) const { return root / process; }
   std::filesystem::path resolved_case() const { return root / "case.yaml"; }
   std::filesystem::path results() const { return root / "results.h5"; }
+  // The XDMF index of the snapshots in results.h5, for ParaView.
+  std::filesystem::path snapshot_index() const { return root / "results.xmf"; }
   std::filesystem::path summary() const { return root / "summary.json"; }
   std::filesystem::path checkpoints() const { return root / "checkpoints"; }
   // The DEM checkpoint written at the end of a stage (or of a branch's stage).

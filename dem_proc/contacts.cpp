@@ -1,5 +1,6 @@
 #include "contacts.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -17,6 +18,7 @@ namespace {
 
 struct Contact {
   int type_a, type_b;  // LIGGGHTS atom types, i.e. case group index + 1
+  int tag_a, tag_b;
   double normal_force;
 };
 
@@ -34,15 +36,30 @@ std::vector<Contact> list_contacts(LAMMPS_NS::LAMMPS* lmp) {
     const double force = std::sqrt(c[3] * c[3] + c[4] * c[4] + c[5] * c[5]);
     const int i = atom->map(static_cast<int>(c[0])), j = atom->map(static_cast<int>(c[1]));
     if (force <= 0 || i < 0 || j < 0) continue;
-    out.push_back({std::min(atom->type[i], atom->type[j]), std::max(atom->type[i], atom->type[j]), force});
+    out.push_back({std::min(atom->type[i], atom->type[j]), std::max(atom->type[i], atom->type[j]), atom->tag[i],
+                   atom->tag[j], force});
   }
   return out;
 }
 
+// As many as the segment has room for; the header says how many there were.
+void write_contacts(const std::vector<Contact>& contacts, Segment& segment) {
+  auto& h = segment.header();
+  const auto& arrays = segment.contacts();
+  h.contacts_found = contacts.size();
+  h.contact_count = std::min<std::uint64_t>(contacts.size(), h.contact_capacity);
+  for (std::uint64_t k = 0; k < h.contact_count; ++k) {
+    arrays.tags[2 * k] = contacts[k].tag_a;
+    arrays.tags[2 * k + 1] = contacts[k].tag_b;
+    arrays.normal_force[k] = contacts[k].normal_force;
+  }
+}
+
 }  // namespace
 
-std::map<std::string, double> contact_statistics(LAMMPS_NS::LAMMPS* lmp, const DemSpec& dem) {
+std::map<std::string, double> read_contacts(LAMMPS_NS::LAMMPS* lmp, const DemSpec& dem, Segment& segment) {
   const auto contacts = list_contacts(lmp);
+  write_contacts(contacts, segment);
   double mean = 0;
   for (const auto& c : contacts) mean += c.normal_force;
   if (!contacts.empty()) mean /= static_cast<double>(contacts.size());

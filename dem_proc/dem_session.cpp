@@ -312,7 +312,7 @@ protocol::Reply DemSession::handle(const protocol::Request& r) {
   } else if (r.command == cmd::kReadRestart) {
     read_checkpoint(r.path);
   } else if (r.command == cmd::kReadContacts) {
-    reply.values = contact_statistics(lmp_, case_.dem);
+    reply.values = read_contacts(lmp_, case_.dem, segment_);
   } else if (r.command == cmd::kReadState || r.command == cmd::kShutdown) {
   } else {
     throw std::runtime_error(fmt::format("unknown command '{}'", r.command));

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs the default case, one quick gap-graded specimen through the
 # paper's whole programme (generate, prepare, seepage, then consolidation and shear at
-# 100, 200 and 400 kPa), and plots its results; the run folder is runs/<case file name>.
+# 100, 200 and 400 kPa), plots its results and draws pictures of it (runs/<case>/pictures);
+# the run folder is runs/<case file name>.
 # Another case: scripts/quickstart.sh cases/validation/settling.yaml
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -12,3 +13,4 @@ out="$root/runs/$(basename "$case_file" .yaml)"
 if [ -f "$out/results.h5" ] && grep -q '"triaxial"\|"erosion' "$out/summary.json"; then
   /usr/bin/python3 "$root/scripts/analyse.py" "$out"
 fi
+"$root/build/bin/cfddem" render "$out"

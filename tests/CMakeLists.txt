@@ -50,6 +50,10 @@ integration_test(settling_explicit_openfoam settling.py --treatment explicit --s
 integration_test(packed_bed_openfoam packed_bed.py --solver openfoam)
 integration_test(fluidisation_openfoam fluidisation.py --solver openfoam)
 integration_test(solver_swap solver_swap.py)
+integration_test(openfoam_error openfoam_error.py)
+integration_test(snapshots snapshots.py)
+set_tests_properties(programme PROPERTIES FIXTURES_SETUP programme_runs)
+set_tests_properties(snapshots PROPERTIES FIXTURES_REQUIRED programme_runs)
 set_tests_properties(packed_bed packed_bed_openfoam settling_implicit settling_implicit_openfoam
                      PROPERTIES FIXTURES_SETUP solver_runs)
 set_tests_properties(solver_swap PROPERTIES FIXTURES_REQUIRED solver_runs)

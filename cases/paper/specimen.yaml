@@ -56,6 +56,7 @@ stages:
   - name: seepage
     duration: 30
     output_interval: 0.05
+    snapshot_interval: 2.5    # ParaView snapshots (results.xmf)
     screen: true
     seepage: {hydraulic_gradient: 3.2, flow_direction: down}
   - name: consolidate

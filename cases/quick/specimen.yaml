@@ -55,6 +55,7 @@ stages:
     until: {stress_tolerance: 0.01, kinetic_energy_ratio: 1.0e-4}
   - name: seepage
     duration: 0.3
+    snapshot_interval: 0.05   # ParaView snapshots (results.xmf) every 0.05 s of seepage
     screen: true
     seepage: {hydraulic_gradient: 3.2, flow_direction: down}
   - name: consolidate

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
 
 namespace cfddem::cfd {
 
@@ -11,7 +14,11 @@ ParticleCoupling::ParticleCoupling(const Case& c, Segment& segment, const Struct
       segment_(segment),
       grid_(grid),
       drag_(make_drag_law(c.fluid->drag)),
-      implicit_forces_(c.fluid->force_treatment == "implicit") {}
+      implicit_forces_(c.fluid->force_treatment == "implicit") {
+  if (segment.header().cell_count != static_cast<std::uint64_t>(grid.count()))
+    throw std::runtime_error(fmt::format("the segment has room for {} cells, the fluid grid has {}",
+                                         segment.header().cell_count, grid.count()));
+}
 
 void ParticleCoupling::map_particles() { map_.build(segment_.slots(), segment_.capacity(), grid_); }
 
@@ -68,6 +75,11 @@ void ParticleCoupling::drag_sources(const CellFields& fluid, DragSources& out) c
   }
 }
 
+void ParticleCoupling::publish(const CellFields& fluid, const std::vector<double>& pressure, double time) const {
+  write_forces(fluid);
+  write_cells(fluid, pressure, time);
+}
+
 void ParticleCoupling::write_forces(const CellFields& fluid) const {
   const auto& s = segment_.slots();
   const Vec3& g = case_.dem.gravity;
@@ -85,6 +97,16 @@ void ParticleCoupling::write_forces(const CellFields& fluid) const {
     s.drag_coefficient[k] = implicit_forces_ ? K : 0.0;
   }
   segment_.header().force_step = segment_.header().dem_step;
+}
+
+void ParticleCoupling::write_cells(const CellFields& fluid, const std::vector<double>& pressure, double time) const {
+  const auto& cells = segment_.cells();
+  for (int c = 0; c < grid_.count(); ++c) {
+    cells.porosity[c] = fluid.porosity[c];
+    cells.pressure[c] = pressure[c];
+    for (int a = 0; a < 3; ++a) cells.velocity[3 * c + a] = fluid.velocity[c][a];
+  }
+  segment_.header().fluid_time = time;
 }
 
 }  // namespace cfddem::cfd

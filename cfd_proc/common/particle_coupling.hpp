@@ -37,12 +37,16 @@ class ParticleCoupling {
   // Porosity of every cell from the mapped particles, never below the case's floor.
   std::vector<double> porosity() const;
   void drag_sources(const CellFields& fluid, DragSources& out) const;
+  // Hands a solve's result over through the segment: the fluid force of every particle
+  // and the cell fields at `time` [s] (`pressure` above hydrostatic [Pa], grid order).
+  void publish(const CellFields& fluid, const std::vector<double>& pressure, double time) const;
+
+ private:
   // Drag K (u_f - v) and pressure-gradient force -V grad(p) of every particle (with
   // p = P + rho g.x, which is where buoyancy enters); with implicit forces the drag
   // goes to the DEM side as K and u_f instead.
   void write_forces(const CellFields& fluid) const;
-
- private:
+  void write_cells(const CellFields& fluid, const std::vector<double>& pressure, double time) const;
   struct ParticleView {
     Vec3 fluid_velocity;
     Vec3 pressure_gradient;

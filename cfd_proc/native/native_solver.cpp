@@ -44,7 +44,7 @@ void NativeSolver::begin_stage(const StageSpec& stage) {
   particles_.map_particles();
   porosity_ = particles_.porosity();
   fluid_ = cell_fields();
-  particles_.write_forces(fluid_);
+  particles_.publish(fluid_, pressure_, time_);
 }
 
 Vec3 NativeSolver::cell_velocity(int c) const {
@@ -99,7 +99,7 @@ void NativeSolver::advance(double duration) {
   last_step_ = dt;
   check_finite();
   fluid_ = cell_fields();
-  particles_.write_forces(fluid_);
+  particles_.publish(fluid_, pressure_, time_);
 }
 
 void NativeSolver::substep(double dt, const std::vector<double>& eps_old, const std::vector<double>& eps_new) {

@@ -46,13 +46,14 @@ const char* kSchemes =
     "interpolationSchemes { default linear; }\n"
     "snGradSchemes { default corrected; }\n";
 
-std::string solution_dict() {
+// The solvers named in the case; each reads the preconditioner or smoother it needs.
+std::string solution_dict(const FluidSpec& f) {
   return fmt::format(
       "solvers\n{{\n"
-      "    p {{ solver PCG; preconditioner DIC; tolerance 1e-12; relTol 0; }}\n"
-      "    U {{ solver PBiCGStab; preconditioner DILU; tolerance 1e-12; relTol 0; }}\n}}\n\n"
+      "    p {{ solver {}; preconditioner DIC; smoother GaussSeidel; tolerance 1e-12; relTol 0; }}\n"
+      "    U {{ solver {}; preconditioner DILU; smoother GaussSeidel; tolerance 1e-12; relTol 0; }}\n}}\n\n"
       "PISO\n{{\n    nCorrectors {};\n    nNonOrthogonalCorrectors 0;\n    pRefCell 0;\n    pRefValue 0;\n}}\n",
-      kPisoCorrectors);
+      f.pressure_solver, f.velocity_solver, kPisoCorrectors);
 }
 
 std::string block_mesh_dict(const FluidSpec& f) {
@@ -79,7 +80,7 @@ void write_openfoam_case(const Case& c, const std::string& folder) {
   const fs::path root(folder);
   write_dictionary(root / "system/controlDict", "controlDict", control_dict(f));
   write_dictionary(root / "system/fvSchemes", "fvSchemes", kSchemes);
-  write_dictionary(root / "system/fvSolution", "fvSolution", solution_dict());
+  write_dictionary(root / "system/fvSolution", "fvSolution", solution_dict(f));
   write_dictionary(root / "system/blockMeshDict", "blockMeshDict", block_mesh_dict(f));
   write_dictionary(root / "constant/transportProperties", "transportProperties",
                    fmt::format("rho [1 -3 0 0 0 0 0] {:.10g};\nnu [0 2 -1 0 0 0 0] {:.10g};\n", f.density,

@@ -65,19 +65,16 @@ std::unique_ptr<Field> make_field(const Foam::fvMesh& mesh, const char* name, co
       mesh, Foam::dimensioned<Value>(name, dims, value), "zeroGradient");
 }
 
-// OpenFOAM's ddtCorr, written for porosity: the old time's share of HbyA comes from cell
-// values; this puts the old flux itself back (times rAU_f), so an odd-even pressure
-// pattern, which the cell gradient cannot see, does not persist from step to step. It
-// compares the old flux with the old superficial velocity n U (smooth across a bed's
-// surface, where U jumps), and fades where the two differ much, as OpenFOAM's
-// ddtCouplingCoeff does: at full strength inside a bed it made the flow unstable.
-Foam::tmp<Foam::surfaceScalarField> old_flux_correction(const Foam::surfaceScalarField& phi,
-                                                        const Foam::volScalarField& eps, const Foam::volVectorField& U) {
-  const auto& phi_old = phi.oldTime();
-  const Foam::surfaceScalarField mismatch(phi_old - Foam::fvc::flux(eps.oldTime() * U.oldTime()));
-  const Foam::dimensionedScalar tiny("tiny", phi_old.dimensions(), 1e-300);
-  const Foam::surfaceScalarField coupling(1.0 - Foam::min(Foam::mag(mismatch) / (Foam::mag(phi_old) + tiny), 1.0));
-  return coupling * Foam::fvc::interpolate(eps) / phi.time().deltaT() * mismatch;
+// Walls pass nothing and inlets their set flow; only pressure faces leave it to the solve.
+void constrain_boundary_flux(Foam::surfaceScalarField& flux, const Foam::volVectorField& U,
+                             const Foam::volScalarField& eps, const Boundaries& bc) {
+  const auto& mesh = U.mesh();
+  for (Face fc : kFaces) {
+    if (bc[static_cast<int>(fc)].kind == BoundaryKind::Pressure) continue;
+    const Foam::label patch = mesh.boundaryMesh().findPatchID(face_name(fc));
+    flux.boundaryFieldRef()[patch] =
+        eps.boundaryField()[patch] * (U.boundaryField()[patch] & mesh.Sf().boundaryField()[patch]);
+  }
 }
 
 }  // namespace
@@ -195,7 +192,7 @@ void OpenFoamSolver::begin_stage(const StageSpec& stage) {
     *foam_->phi = Foam::fvc::flux(*foam_->porosity * *foam_->U);
     write_fields();
     fluid_ = cell_fields();
-    particles_.write_forces(fluid_);
+    particles_.publish(fluid_, cell_pressure(), foam_->time->value());
   });
 }
 
@@ -232,10 +229,16 @@ void OpenFoamSolver::advance(double duration) {
     last_step_ = dt;
     check_finite();
     fluid_ = cell_fields();
-    particles_.write_forces(fluid_);
+    particles_.publish(fluid_, cell_pressure(), foam_->time->value());
   });
 }
 
+// PISO with the momentum balance taken at the faces, as the native solver's staggered
+// grid has it: the face's inertia and drag are the means of its two cells', and the old
+// time enters through the old flux itself. Interpolating cell velocities instead let an
+// odd-even pressure pattern grow at a bed's surface, where porosity and drag jump, and
+// the bed's pressure drop came out 3-4 % high. Cell velocities are rebuilt from the face
+// fluxes, so the particles see the flow that satisfies continuity.
 void OpenFoamSolver::piso_step() {
   namespace fvm = Foam::fvm;
   namespace fvc = Foam::fvc;
@@ -246,21 +249,21 @@ void OpenFoamSolver::piso_step() {
   auto& phi = *f.phi;
   const Foam::dimensionedScalar nu("nu", Foam::dimViscosity, spec_.viscosity / spec_.density);
   const Foam::surfaceScalarField eps_f(fvc::interpolate(eps));
-  Foam::fvVectorMatrix UEqn(fvm::ddt(eps, U) + fvm::div(phi, U) - fvm::laplacian(nu * eps_f, U) +
-                            fvm::Sp(*f.drag, U) == *f.drag_velocity);
-  Foam::solve(UEqn == -eps * fvc::grad(p));
-  const Foam::surfaceScalarField old_flux(old_flux_correction(phi, eps, U));
+  Foam::fvVectorMatrix transport(fvm::div(phi, U) - fvm::laplacian(nu * eps_f, U) + fvm::Sp(*f.drag, U) ==
+                                 *f.drag_velocity);
+  Foam::solve(fvm::ddt(eps, U) + transport == -eps * fvc::grad(p));
+  const Foam::surfaceScalarField old_flux(phi.oldTime() / f.time->deltaT());
+  const Foam::volScalarField inertia(eps / f.time->deltaT());
   for (int corrector = 0; corrector < kPisoCorrectors; ++corrector) {
-    const Foam::volScalarField rAU(1.0 / UEqn.A());
-    const Foam::surfaceScalarField rAU_f(fvc::interpolate(rAU));
-    const Foam::volVectorField HbyA(Foam::constrainHbyA(rAU * UEqn.H(), U, p));
-    Foam::surfaceScalarField phiHbyA("phiHbyA", eps_f * fvc::flux(HbyA) + rAU_f * old_flux);
+    const Foam::surfaceScalarField rA_f(1.0 / fvc::interpolate(transport.A() + inertia));
+    Foam::surfaceScalarField phiHbyA("phiHbyA", eps_f * rA_f * (fvc::flux(transport.H()) + old_flux));
+    constrain_boundary_flux(phiHbyA, U, eps, bc_);
     if (p.needReference()) Foam::adjustPhi(phiHbyA, U, p);
-    Foam::fvScalarMatrix pEqn(fvm::laplacian(eps_f * eps_f * rAU_f, p) == fvc::div(phiHbyA) + fvc::ddt(eps));
+    Foam::fvScalarMatrix pEqn(fvm::laplacian(eps_f * eps_f * rA_f, p) == fvc::div(phiHbyA) + fvc::ddt(eps));
     pEqn.setReference(f.reference_cell, f.reference_value);
     pEqn.solve();
     phi = phiHbyA - pEqn.flux();
-    U = HbyA - rAU * eps * fvc::grad(p);
+    U.primitiveFieldRef() = fvc::reconstruct(phi / eps_f)().primitiveField();
     U.correctBoundaryConditions();
   }
 }

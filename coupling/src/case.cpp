@@ -1,6 +1,7 @@
 #include "cfddem/case.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <set>
 
@@ -391,6 +392,16 @@ void read_boundaries(Reader r, Boundaries& b) {
   r.done();
 }
 
+// OpenFOAM judges the names itself (its error lists the ones it knows); only a bare word
+// may go into its dictionary.
+std::string read_foam_solver(Reader& r, const std::string& key, const std::string& fallback) {
+  const char* expected = "an OpenFOAM linear solver name such as PCG or GAMG (letters and digits)";
+  const auto name = r.optional<std::string>(key, fallback, expected);
+  if (name.empty() || !std::all_of(name.begin(), name.end(), [](unsigned char c) { return std::isalnum(c); }))
+    r.fail(key, expected, fmt::format("'{}'", name));
+  return name;
+}
+
 FluidSpec read_fluid(Reader r, const DemSpec& dem) {
   FluidSpec f{};
   f.solver = r.choice("solver", "native", {"native", "openfoam"});
@@ -411,6 +422,10 @@ FluidSpec read_fluid(Reader r, const DemSpec& dem) {
     r.fail("porosity_floor", "a number in (0, 1)", fmt::format("{}", f.porosity_floor));
   f.no_slip_walls = r.choice("walls", "no_slip", {"no_slip", "slip"}) == "no_slip";
   read_boundaries(r.child_or_empty("boundaries"), f.boundaries);
+  Reader foam = r.child_or_empty("openfoam");
+  f.pressure_solver = read_foam_solver(foam, "pressure_solver", "PCG");
+  f.velocity_solver = read_foam_solver(foam, "velocity_solver", "PBiCGStab");
+  foam.done();
   r.done();
   return f;
 }
@@ -478,6 +493,7 @@ StageSpec read_stage(Reader r, const DemSpec& dem, const std::optional<FluidSpec
   s.integrate = r.optional<bool>("integrate", true, "true or false");
   s.output_interval = r.positive("output_interval", std::max(exchange_time, s.duration / 200),
                                  "a positive number [s]");
+  s.snapshot_interval = r.positive("snapshot_interval", s.duration, "a positive number [s]");
   if (fluid) {
     s.boundaries = fluid->boundaries;
     if (r.has("boundaries")) read_boundaries(r.child("boundaries"), s.boundaries);

@@ -12,15 +12,16 @@ namespace cfddem {
 Segment::Segment(std::string name, bip::mapped_region region)
     : name_(std::move(name)), region_(std::make_unique<bip::mapped_region>(std::move(region))) {
   header_ = static_cast<protocol::SegmentHeader*>(region_->get_address());
-  slots_ = protocol::map_slots(region_->get_address(), header_->capacity);
+  layout_ = protocol::map_segment(region_->get_address(), *header_);
 }
 
-Segment Segment::create(const std::string& name, std::uint64_t capacity) {
+Segment Segment::create(const std::string& name, std::uint64_t capacity, std::uint64_t cells) {
   remove(name);
   bip::permissions owner_only;
   owner_only.set_permissions(0600);  // other users may neither read nor write a run's arrays
   bip::shared_memory_object shm(bip::create_only, name.c_str(), bip::read_write, owner_only);
-  const std::size_t bytes = protocol::segment_bytes(capacity);
+  const std::uint64_t contacts = protocol::kContactsPerSlot * capacity;
+  const std::size_t bytes = protocol::segment_bytes(capacity, cells, contacts);
   shm.truncate(static_cast<bip::offset_t>(bytes));
   bip::mapped_region region(shm, bip::read_write);
   std::memset(region.get_address(), 0, bytes);
@@ -28,6 +29,8 @@ Segment Segment::create(const std::string& name, std::uint64_t capacity) {
   h->magic = protocol::kMagic;
   h->layout_version = protocol::kLayoutVersion;
   h->capacity = capacity;
+  h->cell_count = cells;
+  h->contact_capacity = contacts;
   return Segment(name, std::move(region));
 }
 
@@ -42,7 +45,7 @@ Segment Segment::attach(const std::string& name) {
   if (h->layout_version != protocol::kLayoutVersion)
     throw std::runtime_error(fmt::format("segment '{}' has layout version {}, this program expects {}",
                                          name, h->layout_version, protocol::kLayoutVersion));
-  if (region.get_size() < protocol::segment_bytes(h->capacity))
+  if (region.get_size() < protocol::segment_bytes(h->capacity, h->cell_count, h->contact_capacity))
     throw std::runtime_error(fmt::format("segment '{}' is smaller than its capacity says", name));
   return Segment(name, std::move(region));
 }

@@ -1,9 +1,8 @@
 """Swap test: the native and the OpenFOAM fluid solver, run on the same scenes with the
-same DEM side, agree on the settling grain's terminal velocity within 2 % and on the
-packed bed's pressure drop at every velocity within 5 %. (The target was 2 % for both:
-the two discretisations, staggered and collocated, differ by 3 to 4.5 % on this bed's
-drop whatever the fluid step, and their difference is documented in the README rather
-than hidden by a looser physics check.) Reads the run folders of the packed_bed,
+same DEM side, agree within 2 % on the settling grain's terminal velocity, on the packed
+bed's pressure drop at every velocity, on the pressure along the column (no odd-even
+pattern at the bed's surfaces) and on the flow a pressure difference drives through the
+bed. Reads the run folders of the packed_bed,
 packed_bed_openfoam, settling_implicit and settling_implicit_openfoam tests (CTest runs
 them first)."""
 import os
@@ -32,15 +31,18 @@ pour = [harness.series(f, "pour") for f in (native, openfoam)]
 checks.true("same poured bed with either solver (mean height, kinetic energy)",
             pour[0]["particles.mean_z"][-1] == pour[1]["particles.mean_z"][-1]
             and pour[0]["dem.kinetic_energy"][-1] == pour[1]["dem.kinetic_energy"][-1])
-for stage in ["flow_re2", "flow_re6", "flow_re20", "flow_re60", "flow_re200", "pressure_driven"]:
-    drop = []
+for stage in ["flow_re2", "flow_re6", "flow_re20", "flow_re60", "flow_re200"]:
+    drop, profile = [], []
     for f in (native, openfoam):
         s = harness.series(f, stage)
         drop.append(s["fluid.pressure.z_min"][-1] - s["fluid.pressure.z_max"][-1])
-    checks.near(f"{stage}: pressure drop, OpenFOAM against native [Pa]", drop[1], drop[0], 0.05)
+        profile.append(harness.profiles(f, stage)["z.pressure"])
+    checks.near(f"{stage}: pressure drop, OpenFOAM against native [Pa]", drop[1], drop[0], 0.02)
+    worst = np.abs(profile[1] - profile[0]).max() / drop[0]
+    checks.true(f"{stage}: pressure along the column within 2 % of the drop", worst < 0.02, f"({worst:.2%})")
 s = [harness.series(f, "pressure_driven") for f in (native, openfoam)]
 checks.near("pressure_driven: flow, OpenFOAM against native [m3/s]", s[1]["fluid.inflow.z_min"][-1],
-            s[0]["fluid.inflow.z_min"][-1], 0.05)
+            s[0]["fluid.inflow.z_min"][-1], 0.02)
 
 native, openfoam = folder("settling_implicit"), folder("settling_implicit_openfoam")
 terminal = []

@@ -108,6 +108,10 @@ struct FluidSpec {
   double porosity_floor;     // [-]
   bool no_slip_walls;
   Boundaries boundaries;
+  std::string pressure_solver;  // OpenFOAM's linear solver names, for fluid.solver openfoam
+  std::string velocity_solver;
+
+  std::uint64_t cell_count() const { return static_cast<std::uint64_t>(cells[0]) * cells[1] * cells[2]; }
 };
 
 // Walls held at a target stress by the coupler's servo during a stage.
@@ -149,6 +153,7 @@ struct StageSpec {
   bool fluid;                // solve the fluid in this stage
   bool integrate;            // move the particles (false: a fixed bed)
   double output_interval;    // simulated time between time-series rows [s]
+  double snapshot_interval;  // simulated time between snapshots for ParaView [s]
   Boundaries boundaries;     // the fluid's, with this stage's overrides applied
   std::optional<ServoSpec> servo;
   std::optional<LoadingSpec> loading;

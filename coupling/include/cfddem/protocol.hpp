@@ -13,7 +13,9 @@
 namespace cfddem::protocol {
 
 inline constexpr std::uint64_t kMagic = 0x31304d4544444643ULL;  // "CFDDEM01"
-inline constexpr std::uint32_t kLayoutVersion = 1;
+inline constexpr std::uint32_t kLayoutVersion = 2;
+// Room for contacts per particle slot: a dense packing has about 3 (coordination 6).
+inline constexpr std::uint64_t kContactsPerSlot = 8;
 
 // Fixed-size header at offset 0 of the segment.
 struct SegmentHeader {
@@ -25,12 +27,17 @@ struct SegmentHeader {
   std::uint64_t dem_step;        // DEM step of the particle state in the arrays
   double dem_time;               // simulated time of that state [s]
   std::uint64_t force_step;      // DEM step at which the fluid wrote the forces
-  std::uint64_t padding[1];
+  std::uint64_t cell_count;      // fluid grid cells (0 without a fluid)
+  std::uint64_t contact_capacity;
+  std::uint64_t contact_count;   // contacts the DEM side wrote at its last read_contacts
+  std::uint64_t contacts_found;  // contacts it found (more than the capacity: the rest is cut)
+  double fluid_time;             // simulated time of the cell fields [s]
+  std::uint64_t padding[4];
 };
-static_assert(sizeof(SegmentHeader) == 64, "header must stay 64 bytes");
+static_assert(sizeof(SegmentHeader) == 128, "header must stay 128 bytes");
 
-// Per-slot arrays, laid out one after another behind the header (struct of arrays).
-// Vectors are stored as xyz triples. The force a particle feels at DEM step s is
+// Per-slot arrays (struct of arrays). Vectors are stored as xyz triples. The force a
+// particle feels at DEM step s is
 //   force_explicit + drag_coefficient * (fluid_velocity - v(s)),
 // so explicit coupling sends drag_coefficient = 0 and implicit coupling sends the
 // pressure-gradient force in force_explicit and the drag as (K, u_f).
@@ -45,31 +52,60 @@ struct SlotArrays {
   std::uint8_t* alive;     // 1 if the slot holds a particle, 0 for a hole
 };
 
-inline std::size_t segment_bytes(std::uint64_t capacity) {
-  const std::size_t doubles = capacity * (1 + 3 + 3 + 3 + 1 + 3);
-  return sizeof(SegmentHeader) + doubles * sizeof(double) + capacity * sizeof(std::int32_t) +
-         capacity;
+// The fluid grid's cell fields, written by the fluid side after every solve, in grid
+// order (x fastest, then y, then z).
+struct CellArrays {
+  double* porosity;        // [-]
+  double* pressure;        // [Pa] above hydrostatic
+  double* velocity;        // [m/s], 3 per cell, interstitial
+};
+
+// Particle-particle contacts, written by the DEM side on read_contacts.
+struct ContactArrays {
+  std::int32_t* tags;      // the two particles' LIGGGHTS tags, 2 per contact
+  double* normal_force;    // [N], magnitude
+};
+
+struct Layout {
+  SlotArrays slots;
+  CellArrays cells;
+  ContactArrays contacts;
+};
+
+// Doubles first, then 32-bit integers, then bytes: every array stays aligned.
+inline std::size_t segment_bytes(std::uint64_t capacity, std::uint64_t cells, std::uint64_t contacts) {
+  const std::size_t doubles = capacity * (1 + 3 + 3 + 3 + 1 + 3) + cells * (1 + 1 + 3) + contacts;
+  const std::size_t ints = capacity + 2 * contacts;
+  return sizeof(SegmentHeader) + doubles * sizeof(double) + ints * sizeof(std::int32_t) + capacity;
 }
 
-inline SlotArrays map_slots(void* base, std::uint64_t capacity) {
+inline Layout map_segment(void* base, const SegmentHeader& h) {
   auto* d = reinterpret_cast<double*>(static_cast<char*>(base) + sizeof(SegmentHeader));
-  SlotArrays a{};
-  a.radius = d;               d += capacity;
-  a.position = d;             d += 3 * capacity;
-  a.velocity = d;             d += 3 * capacity;
-  a.force_explicit = d;       d += 3 * capacity;
-  a.drag_coefficient = d;     d += capacity;
-  a.fluid_velocity = d;       d += 3 * capacity;
-  a.type = reinterpret_cast<std::int32_t*>(d);
-  a.alive = reinterpret_cast<std::uint8_t*>(a.type + capacity);
-  return a;
+  auto take = [&d](std::uint64_t n) { double* p = d; d += n; return p; };
+  Layout l{};
+  l.slots.radius = take(h.capacity);
+  l.slots.position = take(3 * h.capacity);
+  l.slots.velocity = take(3 * h.capacity);
+  l.slots.force_explicit = take(3 * h.capacity);
+  l.slots.drag_coefficient = take(h.capacity);
+  l.slots.fluid_velocity = take(3 * h.capacity);
+  l.cells.porosity = take(h.cell_count);
+  l.cells.pressure = take(h.cell_count);
+  l.cells.velocity = take(3 * h.cell_count);
+  l.contacts.normal_force = take(h.contact_capacity);
+  auto* i = reinterpret_cast<std::int32_t*>(d);
+  l.slots.type = i;
+  l.contacts.tags = i + h.capacity;
+  l.slots.alive = reinterpret_cast<std::uint8_t*>(i + h.capacity + 2 * h.contact_capacity);
+  return l;
 }
 
 // Commands the coupler sends (ZeroMQ request/reply; only small messages, never arrays).
 namespace command {
 inline constexpr const char* kBeginStage = "begin_stage";   // stage: index into case stages;
                                                             // pressures: {face: Pa} for the fluid
-inline constexpr const char* kReadContacts = "read_contacts";  // returns contact statistics
+inline constexpr const char* kReadContacts = "read_contacts";  // returns contact statistics and
+                                                               // writes the contacts' arrays
 inline constexpr const char* kAdvance = "advance";          // steps: DEM steps of this interval
 inline constexpr const char* kReadState = "read_state";     // returns observables only
 inline constexpr const char* kSetWallMotion = "set_wall_motion";  // walls: {name: [vx,vy,vz]}

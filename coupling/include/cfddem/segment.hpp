@@ -13,15 +13,18 @@ namespace cfddem {
 
 class Segment {
  public:
-  // The coupler creates the segment (replacing a leftover of the same name).
-  static Segment create(const std::string& name, std::uint64_t capacity);
+  // The coupler creates the segment (replacing a leftover of the same name) for
+  // `capacity` particle slots and `cells` fluid cells.
+  static Segment create(const std::string& name, std::uint64_t capacity, std::uint64_t cells = 0);
   // The children attach and check magic and layout version; throws with the reason.
   static Segment attach(const std::string& name);
   // Removes the named segment; safe to call when it does not exist.
   static void remove(const std::string& name);
 
   protocol::SegmentHeader& header() const { return *header_; }
-  const protocol::SlotArrays& slots() const { return slots_; }
+  const protocol::SlotArrays& slots() const { return layout_.slots; }
+  const protocol::CellArrays& cells() const { return layout_.cells; }
+  const protocol::ContactArrays& contacts() const { return layout_.contacts; }
   std::uint64_t capacity() const { return header_->capacity; }
   const std::string& name() const { return name_; }
 
@@ -30,7 +33,7 @@ class Segment {
   std::string name_;
   std::unique_ptr<boost::interprocess::mapped_region> region_;
   protocol::SegmentHeader* header_ = nullptr;
-  protocol::SlotArrays slots_{};
+  protocol::Layout layout_{};
 };
 
 // Removes a segment when it goes out of scope, on every exit path of the owner.
