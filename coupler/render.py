@@ -6,7 +6,8 @@ and writes into RUN_FOLDER/pictures/:
   specimen_before_seepage.png   the grains coloured by group, as seepage starts
   specimen_after_seepage.png    the same when it ends
   strong_contacts_after_seepage.png  the strong-contact network (normal force above the
-                                mean) when seepage ends, line width by normal force
+                                mean) when seepage ends, line width by normal force,
+                                colour by class (coarse-coarse, coarse-fine, ...)
   fluid_during_seepage.png      porosity and pressure on the vertical cut through the
                                 fluid grid's middle, halfway through seepage
 A run without a seepage stage gets the same pictures of its first and last snapshots
@@ -98,11 +99,19 @@ def strong_contacts(snap, title, path):
     fig = plt.figure(figsize=SIZE, dpi=DPI)
     ax = fig.add_subplot(projection="3d")
     box_limits(ax, pos, radius)
-    force, strong = c["normal_force"][:], c["strong"][:].astype(bool)
+    force, strong, klass = c["normal_force"][:], c["strong"][:].astype(bool), c["class"][:]
+    names = c.attrs["classes"]
+    names = (names.decode() if isinstance(names, bytes) else str(names)).split(",")
+    colours = plt.cm.Dark2.colors
+    for k, name in enumerate(names):
+        mine = strong & (klass == k)
+        if mine.any():
+            ends = pos[c["connectivity"][:][mine]]
+            width = 0.3 + 4.0 * force[mine] / force[strong].max()
+            ax.add_collection3d(Line3DCollection(ends, linewidths=width, colors=colours[k % 8],
+                                                 label=f"{name} ({mine.sum()})"))
     if strong.any():
-        ends = pos[c["connectivity"][:][strong]]
-        width = 0.3 + 4.0 * force[strong] / force[strong].max()
-        ax.add_collection3d(Line3DCollection(ends, linewidths=width, colors="black"))
+        ax.legend(loc="upper left")
     ax.set_title(f"{title}\n{strong.sum()} strong of {len(force)} contacts; width by normal force "
                  f"(max {force.max() if len(force) else 0:.3g} N)")
     fig.savefig(path, dpi=DPI)
