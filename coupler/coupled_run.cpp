@@ -393,11 +393,13 @@ void print_findings(const std::vector<Finding>& findings, spdlog::logger& log) {
 
 }  // namespace
 
-int render_run(const fs::path& run_folder) {
+int exec_script(const std::string& name, const std::vector<std::string>& arguments) {
   try {
-    const std::string script = find_executable("cfddem_render.py").string();
-    const std::string folder = run_folder.string();
-    ::execl(script.c_str(), script.c_str(), folder.c_str(), static_cast<char*>(nullptr));
+    const std::string script = find_executable("cfddem_" + name + ".py").string();
+    std::vector<char*> argv{const_cast<char*>(script.c_str())};
+    for (const auto& a : arguments) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(script.c_str(), argv.data());
     std::fprintf(stderr, "error: could not start %s: %s\n", script.c_str(), std::strerror(errno));
   } catch (const CaseError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -27,9 +27,16 @@ int main(int argc, char** argv) {
   auto* render = app.add_subcommand("render", "pictures of a run from its snapshots, into RUN_FOLDER/pictures");
   render->add_option("run_folder", run_folder, "the run's folder")->required();
 
+  // The sweep's own parser (coupler/sweep.py) reads its arguments.
+  auto* sweep = app.add_subcommand("sweep", "run a case over combinations of key values and chart cost against "
+                                            "accuracy (cfddem sweep --help)");
+  sweep->prefix_command();
+  sweep->set_help_flag();  // --help is the sweep's own
+
   CLI11_PARSE(app, argc, argv);
   if (*run) return cfddem::run_case(case_path, options);
   if (*resume) return cfddem::resume_run(run_folder);
-  if (*render) return cfddem::render_run(run_folder);
+  if (*render) return cfddem::exec_script("render", {run_folder});
+  if (*sweep) return cfddem::exec_script("sweep", sweep->remaining());
   return cfddem::check_case(case_path, options.overrides);
 }

@@ -52,6 +52,8 @@ integration_test(fluidisation_openfoam fluidisation.py --solver openfoam)
 integration_test(solver_swap solver_swap.py)
 integration_test(openfoam_error openfoam_error.py)
 integration_test(snapshots snapshots.py)
+integration_test(sweep sweep.py)
+set_tests_properties(sweep PROPERTIES PROCESSORS 2)
 set_tests_properties(programme PROPERTIES FIXTURES_SETUP programme_runs)
 set_tests_properties(snapshots PROPERTIES FIXTURES_REQUIRED programme_runs)
 set_tests_properties(packed_bed packed_bed_openfoam settling_implicit settling_implicit_openfoam

@@ -1,0 +1,237 @@
+#!/usr/bin/python3
+"""`cfddem sweep CASE --vary KEY=V1,V2,... [--vary ...]`: one run per combination of the
+values (several --vary multiply), each compared with a reference run, and what each
+costs against how far it lands from the reference.
+
+    cfddem sweep cases/validation/settling.yaml --vary coupling.interval=1,10,100 \\
+        --vary fluid.force_treatment=explicit,implicit --jobs 2 [--out DIR] [--reference NAME]
+
+The reference is the variant that took the longest (the most expensive settings), or the
+one named by --reference (a variant's name, as in the CSV). Observables, by what the run
+has: a seepage stage's erosion-ratio curve (largest and final difference), final
+permeability and void-ratio change; a shear stage's q - axial strain curve (largest
+difference relative to the reference's peak) and peak and residual friction angles; and
+the mean vertical particle velocity over the last fifth of the last stage (the settling
+scene's terminal velocity). Writes into DIR (default runs/sweep-<case name>): one run
+folder per variant, sweep.csv (a row per variant: the varied values, status, wall time,
+each observable and its difference from the reference) and sweep.png (wall time against
+the headline difference, a point per variant, a line per combination of the other keys,
+along the first key). Variants already completed in DIR are not run again."""
+import argparse
+import csv
+import itertools
+import json
+import math
+import pathlib
+import subprocess
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+import h5py
+import matplotlib
+import numpy as np
+import yaml
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
+
+CFDDEM = pathlib.Path(__file__).resolve().parent / "cfddem"
+
+
+def fail(message):
+    print(f"error: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
+def parse_vary(text):
+    key, _, values = text.partition("=")
+    if not key or not values:
+        fail(f"--vary {text}: expected KEY=V1,V2,... (for example coupling.interval=10,100)")
+    return key, [v.strip() for v in values.split(",") if v.strip()]
+
+
+def variant_name(values):
+    return ",".join(f"{k}={v}" for k, v in values.items())
+
+
+def run_variant(case, out, values, extra):
+    """Runs one variant unless it completed before; returns its folder."""
+    folder = out / variant_name(values).replace("/", "_")
+    summary = folder / "summary.json"
+    if summary.is_file() and json.loads(summary.read_text()).get("status") == "completed":
+        print(f"{variant_name(values)}: completed before, kept", flush=True)
+        return folder
+    command = [str(CFDDEM), "run", str(case), "--out", str(folder)]
+    for k, v in list(values.items()) + extra:
+        command += ["--set", f"{k}={v}"]
+    started = time.monotonic()
+    out.mkdir(parents=True, exist_ok=True)
+    with open(out / f"{folder.name}.log", "w") as log:
+        status = subprocess.run(command, stdout=log, stderr=subprocess.STDOUT).returncode
+    print(f"{variant_name(values)}: {'completed' if status == 0 else f'FAILED (exit {status})'} "
+          f"in {time.monotonic() - started:.0f} s", flush=True)
+    return folder
+
+
+def stage_series(h5, stage, *columns):
+    s = h5[f"stages/{stage}/series"]
+    return [s[c][:] for c in columns]
+
+
+def observe(folder):
+    """The run's observables: scalars, and curves as (x, y) to compare on the reference's x."""
+    summary = json.loads((folder / "summary.json").read_text())
+    case = yaml.safe_load((folder / "case.yaml").read_text())
+    scalars, curves = {}, {}
+    stages = summary["stages"]
+    with h5py.File(folder / "results.h5", "r") as h5:
+        for spec in case["stages"]:
+            name = spec["name"]
+            if spec.get("skip"):
+                continue
+            if spec.get("seepage") and name in stages:
+                t, ratio = stage_series(h5, name, "time", "erosion.ratio")
+                curves["erosion_ratio"] = (t - t[0], ratio)
+                final = stages[name]["final"]
+                scalars["final_erosion_ratio"] = final["erosion.ratio"]
+                scalars["final_permeability_cm_per_s"] = final["seepage.permeability_cm_per_s"]
+                start = h5[f"stages/{name}/series/specimen.void_ratio"][0]
+                scalars["void_ratio_change"] = final["specimen.void_ratio"] - start
+        for label, stage in stages.items():
+            if "triaxial" in stage:
+                tri = stage["triaxial"]
+                scalars[f"{label}.peak_friction_angle"] = tri["peak_friction_angle"]
+                scalars[f"{label}.residual_friction_angle"] = tri["residual_friction_angle"]
+                strain, q = stage_series(h5, label, "triaxial.axial_strain", "triaxial.deviatoric_stress")
+                curves[f"{label}.q"] = (strain, q)
+    last = list(stages.values())[-1]["mean_last_fifth"]
+    if "particles.mean_velocity.z" in last:
+        scalars["mean_vertical_velocity"] = last["particles.mean_velocity.z"]
+    return summary, scalars, curves
+
+
+def curve_difference(curve, reference):
+    """Largest and final |difference| on the reference's x, within both curves' range."""
+    (x, y), (rx, ry) = curve, reference
+    keep = (rx >= x.min()) & (rx <= x.max())
+    if not keep.any():
+        return math.nan, math.nan
+    diff = np.abs(np.interp(rx[keep], x, y) - ry[keep])
+    return float(diff.max()), float(diff[-1])
+
+
+def compare(obs, ref):
+    """Differences from the reference; the headline one first."""
+    _, scalars, curves = obs
+    _, ref_scalars, ref_curves = ref
+    out = {}
+    if "erosion_ratio" in curves and "erosion_ratio" in ref_curves:
+        out["erosion_ratio.max_difference"], out["erosion_ratio.final_difference"] = curve_difference(
+            curves["erosion_ratio"], ref_curves["erosion_ratio"])
+    for key, value in scalars.items():
+        if key not in ref_scalars:
+            continue
+        r = ref_scalars[key]
+        if key.endswith("friction_angle") or key == "void_ratio_change":
+            out[f"{key}.difference"] = abs(value - r)  # degrees, or void ratio
+        else:
+            out[f"{key}.relative_difference"] = abs(value - r) / abs(r) if r else math.nan
+    for key, curve in curves.items():
+        if key.endswith(".q") and key in ref_curves:
+            peak = np.abs(ref_curves[key][1]).max()
+            out[f"{key}.max_relative_difference"] = curve_difference(curve, ref_curves[key])[0] / peak
+    return out
+
+
+def chart(rows, keys, headline, reference, path):
+    fig, ax = plt.subplots(figsize=(7, 5), dpi=100)
+    first, others = keys[0], keys[1:]
+    lines = {}
+    for row in rows:
+        # The reference differs from itself by zero, off a log scale: it is named instead.
+        if row["status"] == "completed" and row.get(headline, 0) > 0:
+            lines.setdefault(tuple(row[k] for k in others), []).append(row)
+    for method, points in lines.items():
+        label = ", ".join(f"{k}={v}" for k, v in zip(others, method)) or first
+        x = [p["wall_time"] for p in points]
+        y = [p[headline] for p in points]
+        ax.plot(x, y, "o-", label=label)
+        for p, xi, yi in zip(points, x, y):
+            ax.annotate(f"{p[first]}", (xi, yi), textcoords="offset points", xytext=(4, 4), fontsize=8)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set(xlabel="wall time [s]", ylabel=f"{headline}\nfrom the reference",
+           title=f"points labelled by {first}; reference {reference}")
+    ax.title.set_fontsize(9)
+    if lines:
+        ax.legend()
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def main():
+    parser = argparse.ArgumentParser(prog="cfddem sweep", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("case", type=pathlib.Path)
+    parser.add_argument("--vary", action="append", required=True, help="KEY=V1,V2,... (repeatable)")
+    parser.add_argument("--set", action="append", default=[], help="KEY=VALUE for every variant (repeatable)")
+    parser.add_argument("--out", type=pathlib.Path)
+    parser.add_argument("--jobs", type=int, default=1, help="variants run at the same time")
+    parser.add_argument("--reference", help="the variant to compare with (default: the longest run)")
+    args = parser.parse_args()
+    if not args.case.is_file():
+        fail(f"{args.case}: no such case file")
+    varied = dict(parse_vary(v) for v in args.vary)
+    keys = list(varied)
+    extra = [tuple(s.split("=", 1)) for s in args.set]
+    # Every variant is checked before any runs: a typo costs nothing.
+    variants = [dict(zip(keys, combo)) for combo in itertools.product(*varied.values())]
+    for values in variants:
+        command = [str(CFDDEM), "check", str(args.case)]
+        for k, v in list(values.items()) + extra:
+            command += ["--set", f"{k}={v}"]
+        p = subprocess.run(command, capture_output=True, text=True)
+        if p.returncode:
+            fail(f"variant {variant_name(values)}: {p.stderr.strip()}")
+    out = args.out or pathlib.Path("runs") / f"sweep-{args.case.stem}"
+    with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+        folders = list(pool.map(lambda v: run_variant(args.case, out, v, extra), variants))
+
+    rows, observed = [], {}
+    for values, folder in zip(variants, folders):
+        name = variant_name(values)
+        summary_path = folder / "summary.json"
+        status = json.loads(summary_path.read_text())["status"] if summary_path.is_file() else "failed"
+        rows.append({"variant": name, **values, "status": status})
+        if status == "completed":
+            observed[name] = observe(folder)
+            rows[-1]["wall_time"] = observed[name][0]["wall_time"]
+    if not observed:
+        fail("no variant completed; see the logs in " + str(out))
+    reference = args.reference or max(observed, key=lambda n: observed[n][0]["wall_time"])
+    if reference not in observed:
+        fail(f"--reference {reference}: no completed variant of that name (variants: {', '.join(observed)})")
+    headline = None
+    for row in rows:
+        if row["variant"] in observed:
+            row.update({k: v for k, v in observed[row["variant"]][1].items()})
+            differences = compare(observed[row["variant"]], observed[reference])
+            headline = headline or next(iter(differences), None)
+            row.update(differences)
+        row["reference"] = row["variant"] == reference
+    columns = list(dict.fromkeys(k for row in rows for k in row))
+    with open(out / "sweep.csv", "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=columns)
+        writer.writeheader()
+        writer.writerows(rows)
+    if headline:
+        chart(rows, keys, headline, reference, out / "sweep.png")
+    print(f"sweep: {len(observed)} of {len(variants)} variants completed; reference {reference}; "
+          f"{out / 'sweep.csv'}" + (f", {out / 'sweep.png'} ({headline})" if headline else ""))
+    return 0 if len(observed) == len(variants) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
