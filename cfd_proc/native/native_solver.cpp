@@ -28,6 +28,7 @@ NativeSolver::NativeSolver(const Case& c, Segment& segment)
   }
   pressure_.assign(cells_, 0.0);
   porosity_.assign(cells_, 1.0);
+  iterative_.setTolerance(kPressureTolerance);
   fluid_ = cell_fields();
 }
 
@@ -213,6 +214,11 @@ void NativeSolver::solve_pressure(double dt, const std::vector<double>& eps_old,
       }
   matrix_.resize(cells_, cells_);
   matrix_.setFromTriplets(entries.begin(), entries.end());
+  const Eigen::VectorXd p = cells_ <= kDirectSolveCells ? solve_directly(rhs) : solve_iteratively(rhs);
+  std::copy(p.data(), p.data() + cells_, pressure_.begin());
+}
+
+Eigen::VectorXd NativeSolver::solve_directly(const Eigen::VectorXd& rhs) {
   if (!pattern_analysed_) {
     factor_.analyzePattern(matrix_);
     pattern_analysed_ = true;
@@ -220,8 +226,21 @@ void NativeSolver::solve_pressure(double dt, const std::vector<double>& eps_old,
   factor_.factorize(matrix_);
   if (factor_.info() != Eigen::Success)
     throw std::runtime_error(fmt::format("fluid pressure equation could not be factorised at t = {:.6g} s", time_));
-  const Eigen::VectorXd p = factor_.solve(rhs);
-  std::copy(p.data(), p.data() + cells_, pressure_.begin());
+  return factor_.solve(rhs);
+}
+
+// From the last step's pressure, which a fluid step changes little.
+Eigen::VectorXd NativeSolver::solve_iteratively(const Eigen::VectorXd& rhs) {
+  iterative_.compute(matrix_);
+  if (iterative_.info() != Eigen::Success)
+    throw std::runtime_error(fmt::format("fluid pressure equation could not be preconditioned at t = {:.6g} s", time_));
+  const Eigen::Map<const Eigen::VectorXd> previous(pressure_.data(), cells_);
+  Eigen::VectorXd p = iterative_.solveWithGuess(rhs, previous);
+  if (iterative_.info() != Eigen::Success)
+    throw std::runtime_error(fmt::format("fluid pressure equation did not converge at t = {:.6g} s ({} iterations, "
+                                         "relative residual {:.3g}): check the Courant number with `cfddem check`",
+                                         time_, iterative_.iterations(), iterative_.error()));
+  return p;
 }
 
 void NativeSolver::correct() {

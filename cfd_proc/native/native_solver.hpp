@@ -11,6 +11,7 @@
 #include <array>
 #include <vector>
 
+#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
@@ -74,9 +75,20 @@ class NativeSolver final : public FluidSolver {
   double time_ = 0;
   double last_step_ = 0;
 
+  // The pressure equation: a sparse Cholesky factorisation on small grids, conjugate
+  // gradients with an incomplete Cholesky preconditioner on large ones, where the
+  // factorisation's fill grows fastest (scripts/bench_solvers.py: on 1,000 cells the
+  // factorisation takes 1.7 ms a step and CG 3.2 ms; on 14,580 cells 263 ms and 63 ms).
+  static constexpr int kDirectSolveCells = 4000;
+  static constexpr double kPressureTolerance = 1e-10;  // CG's relative residual
+  Eigen::VectorXd solve_directly(const Eigen::VectorXd& rhs);
+  Eigen::VectorXd solve_iteratively(const Eigen::VectorXd& rhs);
   Eigen::SparseMatrix<double> matrix_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> factor_;
   bool pattern_analysed_ = false;
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper,
+                           Eigen::IncompleteCholesky<double>>
+      iterative_;
 };
 
 }  // namespace cfddem::cfd

@@ -108,6 +108,7 @@ interrupt_run(signal.SIGINT)
 interrupt_run(signal.SIGTERM)
 kill_during_run("dem_proc", "dem_proc")
 kill_during_run("cfd_native", "cfd_native")
-# A child that hangs (stopped, not dead) is caught by the reply timeout, 2 s here.
-kill_during_run("dem_proc", "dem_proc", signal.SIGSTOP, "dem_proc did not answer 'advance' in time", within=5)
+# A child that hangs (stopped, not dead) is caught by the reply timeout, 2 s here, whichever
+# command it was stopped in (on a loaded machine the stage may not have got to 'advance').
+kill_during_run("dem_proc", "dem_proc", signal.SIGSTOP, "dem_proc did not answer '", within=5)
 checks.finish()
