@@ -51,6 +51,17 @@ fs::path find_executable(const std::string& name) {
   return p;
 }
 
+// The fastest terminal velocity of any group alone in the fluid.
+double largest_settling_speed(const Case& c) {
+  if (!c.fluid) return 0;
+  const auto law = make_drag_law(c.fluid->drag);
+  double u = 0;
+  for (const auto& g : c.dem.particles)
+    u = std::max(u, terminal_velocity(*law, g.diameter, g.density, c.fluid->density, c.fluid->viscosity,
+                                      norm(c.dem.gravity)));
+  return u;
+}
+
 bool any_fluid_stage(const Case& c) {
   return std::any_of(c.stages.begin(), c.stages.end(), [](const StageSpec& s) { return s.fluid; });
 }
@@ -95,6 +106,8 @@ class CoupledRun {
   std::map<std::string, double> pressures_for(const StageSpec& stage, const WallBox& start) const;
   std::map<std::string, double> row(double wall_seconds) const;
   void check_blow_up(const std::map<std::string, double>& values, const StageSpec& stage) const;
+  void check_interval(const StageSpec& stage) const;
+  [[noreturn]] void unstable(const StageSpec& stage, const std::string& what) const;
   void shutdown();
   void append_row(const StageSpec& stage, const WallBox& box, const StageWalls& walls);
 
@@ -111,6 +124,7 @@ class CoupledRun {
   ErosionRecord erosion_{case_.dem};
   std::function<void(const json&)> stage_done_;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+  double settling_speed_ = largest_settling_speed(case_);  // [m/s], 0 without a fluid
 };
 
 void CoupledRun::start_peer(Peer& peer, const std::string& name, const std::string& executable,
@@ -182,10 +196,44 @@ std::map<std::string, double> CoupledRun::row(double wall_seconds) const {
 
 void CoupledRun::check_blow_up(const std::map<std::string, double>& values, const StageSpec& stage) const {
   for (const auto& [k, v] : values)
-    if (!std::isfinite(v))
-      throw std::runtime_error(fmt::format("stage {}: {} is no longer finite at t = {:.6g} s; the run is unstable "
-                                           "(see `cfddem check` for the limits)", stage.name, k,
-                                           segment_.header().dem_time));
+    if (!std::isfinite(v)) unstable(stage, fmt::format("{} is no longer finite", k));
+}
+
+// After every interval: a grain that moves more than a tenth of the smallest radius in
+// one DEM step, or (native solver, explicit convection) a fluid Courant number above 1,
+// means the run has left the range where its methods hold; it stops there.
+void CoupledRun::check_interval(const StageSpec& stage) const {
+  const double speed = dem_.last.values.at("max_particle_speed");
+  const double limit = 0.1 * 0.5 * case_.dem.smallest_diameter() / case_.dem.timestep;
+  if (!std::isfinite(speed) || speed > limit)
+    unstable(stage, fmt::format("a grain moves at {:.3g} m/s, more than a tenth of the smallest radius per DEM "
+                                "step ({:.3g} m/s)", speed, limit));
+  if (stage.fluid) {
+    // In a fluid no grain outruns, by far, its settling speed plus the fluid and the walls.
+    const double reach = settling_speed_ + cfd_.last.values.at("max_fluid_speed") +
+                         (stage.servo ? stage.servo->max_wall_speed : 0.0);
+    if (speed > 10 * reach)
+      unstable(stage, fmt::format("a grain moves at {:.3g} m/s, more than ten times its settling speed plus the "
+                                  "fluid's and the walls' ({:.3g} m/s)", speed, reach));
+  }
+  if (stage.fluid && case_.fluid->solver == "native") {
+    const double courant = cfd_.last.values.at("courant");
+    if (!std::isfinite(courant) || courant > 1)
+      unstable(stage, fmt::format("the fluid's Courant number is {:.3g}, above 1 (its convection is explicit)",
+                                  courant));
+  }
+}
+
+// Names the limits of `cfddem check` this case crosses, with what to change.
+void CoupledRun::unstable(const StageSpec& stage, const std::string& what) const {
+  std::string crossed;
+  for (const auto& f : stability_report(case_))
+    if (!f.ok) crossed += fmt::format("\n  {}: {:.3g} (limit {:.3g}): {}", f.name, f.value, f.limit, f.explanation);
+  throw std::runtime_error(fmt::format(
+      "stage {}: the run became unstable at t = {:.6g} s: {}.{}", stage.name, segment_.header().dem_time, what,
+      crossed.empty() ? " None of the limits `cfddem check` knows is crossed; lower dem.timestep and "
+                        "coupling.interval"
+                      : " Limits this case crosses:" + crossed));
 }
 
 // A seepage stage's inlet pressure above hydrostatic, i rho_f |g| L, from the
@@ -241,6 +289,7 @@ void CoupledRun::run_stage(const StageSpec& stage, int index, const std::string&
     settled = walls.active() && walls.settled(*box, dem_.last.values.at("kinetic_energy"),
                                               dem_.last.values.at("solid_volume"));
     if (stage.fluid) call(cfd_, {protocol::command::kAdvance, -1, steps});
+    check_interval(stage);
     if (walls.active()) call(dem_, {protocol::command::kSetWallMotion, -1, 0, "", walls.update(*box, case_.exchange_time())});
     done += steps;
     if (output_row || settled) {

@@ -1,0 +1,71 @@
+"""Where methods fail, the failure is predicted and caught, not hidden: `cfddem check`
+flags the limit before the run (exit 1), and the run stops within a few intervals with
+a message that says what happened, which limit the case crosses and what to change; the
+rows written until then stay readable. Three limits:
+  explicit forces past their stable interval (a grain in a viscous fluid, interval 3.5
+    relaxation times: the velocity overshoots and grows from interval to interval; with
+    implicit forces the same interval settles steadily, slipping past the fluid at the
+    drag law's speed);
+  a DEM step past the Rayleigh step (the packed bed's pour at 1.1 Rayleigh steps);
+  a fluid Courant number above 1 in the native solver (explicit convection)."""
+import os
+import subprocess
+
+import h5py
+import numpy as np
+
+import harness
+
+args = harness.arguments()
+checks = harness.Checks()
+settling = ["fluid.viscosity=0.1", "coupling.interval=1800"]  # relaxation time 5.2 ms, interval 18 ms
+
+
+def attempt(label, case, overrides, limit_line, advice, detected_before):
+    case = os.path.join(args.root, case)
+    sets = [x for o in overrides for x in ("--set", o)]
+    p = subprocess.run([args.cfddem, "check", case, *sets], capture_output=True, text=True, timeout=60)
+    said = p.stdout + p.stderr
+    flagged = [line for line in said.splitlines() if limit_line in line]
+    checks.true(f"{label}: cfddem check flags '{limit_line}' (exit 1)",
+                p.returncode == 1 and flagged and "NOT OK" in flagged[0], f"({p.returncode}: {flagged})")
+    out = os.path.join(args.work, label)
+    rc, err, _ = harness.run(args, case, out, *overrides, timeout=120)
+    checks.true(f"{label}: the run stops with exit 1", rc == 1, f"(got {rc})")
+    checks.true(f"{label}: says it became unstable, the limit and what to change",
+                "became unstable" in err and limit_line in err and advice in err, f"({err.strip()[-700:]})")
+    summary = harness.summary(out)
+    checks.true(f"{label}: summary says failed", summary["status"] == "failed")
+    with h5py.File(os.path.join(out, "results.h5"), "r") as f:
+        stage = list(summary["stages"])[-1] if summary["stages"] else None
+        names = list(f["stages"])
+        last = max(f[f"stages/{n}/series/time"][-1] for n in names)
+    checks.true(f"{label}: caught by t = {detected_before} s, rows so far readable", 0 < last <= detected_before,
+                f"(last row at {last:.4g} s; stages {names}, finished {stage})")
+
+
+attempt("explicit_past_its_interval", "cases/validation/settling.yaml", ["fluid.force_treatment=explicit"] + settling,
+        "exchange interval / particle relaxation time", "fluid.force_treatment: implicit", 0.1)
+attempt("dem_step_past_rayleigh", "cases/validation/packed_bed.yaml", ["dem.timestep=1e-4"],
+        "DEM step / Rayleigh step", "lower dem.timestep", 0.1)
+attempt("courant_above_one", "cases/validation/packed_bed.yaml", ["fluid.timestep=0.01", "coupling.interval=1000"],
+        "fluid Courant number", "lower fluid.timestep", 0.45)
+
+# The control: the same interval with implicit forces settles at the drag law's speed.
+d, rho_p, rho, mu, g = 0.002, 2720.0, 1000.0, 0.1, 9.81
+weight = (rho_p - rho) * g * np.pi * d ** 3 / 6
+u_t = harness.bisect(lambda u: harness.di_felice_total_force(d, 1.0, u, rho, mu) - weight, 1e-6, 10.0)
+out = os.path.join(args.work, "implicit_same_interval")
+rc, err, _ = harness.run(args, os.path.join(args.root, "cases/validation/settling.yaml"), out,
+                         "fluid.force_treatment=implicit", *settling)
+checks.true("implicit at the same interval: completes", rc == 0, err[-600:])
+if rc == 0:
+    s = harness.series(out, "settle")
+    late = s["time"] > 0.25
+    v = -s["particles.mean_velocity.z"][late]
+    checks.true("implicit at the same interval: steady (spread under 2 %)", np.ptp(v) < 0.02 * v.mean(),
+                f"(spread {np.ptp(v):.2e} of {v.mean():.4f} m/s)")
+    # The viscous fluid in the grain's cell moves with it: the drag law holds for the slip.
+    slip = v.mean() - s["fluid.max_fluid_speed"][late].mean()
+    checks.near("implicit at the same interval: slip against the fluid = the drag law's speed [m/s]", slip, u_t, 0.05)
+checks.finish()
