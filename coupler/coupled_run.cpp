@@ -200,8 +200,9 @@ void CoupledRun::check_blow_up(const std::map<std::string, double>& values, cons
 }
 
 // After every interval: a grain that moves more than a tenth of the smallest radius in
-// one DEM step, or (native solver, explicit convection) a fluid Courant number above 1,
-// means the run has left the range where its methods hold; it stops there.
+// one DEM step, in a fluid a grain far faster than anything there could drive it, or
+// (native solver, explicit convection) a fluid Courant number above 1 means the run has
+// left the range where its methods hold; it stops there.
 void CoupledRun::check_interval(const StageSpec& stage) const {
   const double speed = dem_.last.values.at("max_particle_speed");
   const double limit = 0.1 * 0.5 * case_.dem.smallest_diameter() / case_.dem.timestep;

@@ -186,14 +186,15 @@ def main():
     varied = dict(parse_vary(v) for v in args.vary)
     keys = list(varied)
     extra = [tuple(s.split("=", 1)) for s in args.set]
-    # Every variant is checked before any runs: a typo costs nothing.
+    # Every variant is checked before any runs: a typo costs nothing. (Exit 1, a stability
+    # limit crossed, is no reason to stop: finding where methods fail is what sweeps are for.)
     variants = [dict(zip(keys, combo)) for combo in itertools.product(*varied.values())]
     for values in variants:
         command = [str(CFDDEM), "check", str(args.case)]
         for k, v in list(values.items()) + extra:
             command += ["--set", f"{k}={v}"]
         p = subprocess.run(command, capture_output=True, text=True)
-        if p.returncode:
+        if p.returncode not in (0, 1):
             fail(f"variant {variant_name(values)}: {p.stderr.strip()}")
     out = args.out or pathlib.Path("runs") / f"sweep-{args.case.stem}"
     with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:

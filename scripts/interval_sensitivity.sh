@@ -1,16 +1,21 @@
 #!/usr/bin/env bash
 # Coupling-interval sensitivity (docs/coupling_interval.md): `cfddem sweep` over the
 # exchange interval 1 ... 1000 DEM steps with explicit and implicit forces, on the
-# settling scene and on the quick specimen's seepage (generate, prepare, 0.15 s of
-# seepage; consolidation and shear left out). Each compared with interval 1, implicit.
-#   scripts/interval_sensitivity.sh [OUT]     (default runs/interval; about 25 min on 2 cores)
-set -euo pipefail
+# settling scene (in water, and in a fluid of 0.1 Pa s where the grain's relaxation time,
+# 5.2 ms, falls inside the range) and on the quick specimen's seepage (generate, prepare,
+# 0.15 s of seepage; consolidation and shear left out). Each against interval 1, implicit.
+#   scripts/interval_sensitivity.sh [OUT]     (default runs/interval; about 20 min on 2 cores)
+# A sweep exits 1 when a variant failed (explicit forces past their limit do): the
+# others still count, so every sweep runs.
+set -uo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 out=${1:-$root/runs/interval}
 cfddem="$root/build/bin/cfddem"
 vary=(--vary coupling.interval=1,10,50,100,200,500,1000 --vary fluid.force_treatment=explicit,implicit
       --reference "coupling.interval=1,fluid.force_treatment=implicit" --jobs 2)
 "$cfddem" sweep "$root/cases/validation/settling.yaml" "${vary[@]}" --out "$out/settling"
+"$cfddem" sweep "$root/cases/validation/settling.yaml" "${vary[@]}" --out "$out/settling_viscous" \
+  --set fluid.viscosity=0.1
 "$cfddem" sweep "$root/cases/quick/specimen.yaml" "${vary[@]}" --out "$out/seepage" \
   --set 'stages[2].duration=0.15' --set 'confining_pressures=[]' \
   --set 'stages[3].skip=true' --set 'stages[3].servo.target_stress=100000' \
