@@ -253,9 +253,9 @@ void OpenFoamSolver::piso_step() {
                                  *f.drag_velocity);
   Foam::solve(fvm::ddt(eps, U) + transport == -eps * fvc::grad(p));
   const Foam::surfaceScalarField old_flux(phi.oldTime() / f.time->deltaT());
-  const Foam::volScalarField inertia(eps / f.time->deltaT());
+  // The face's inertia and drag do not change between correctors; only H does.
+  const Foam::surfaceScalarField rA_f(1.0 / fvc::interpolate(transport.A() + eps / f.time->deltaT()));
   for (int corrector = 0; corrector < kPisoCorrectors; ++corrector) {
-    const Foam::surfaceScalarField rA_f(1.0 / fvc::interpolate(transport.A() + inertia));
     Foam::surfaceScalarField phiHbyA("phiHbyA", eps_f * rA_f * (fvc::flux(transport.H()) + old_flux));
     constrain_boundary_flux(phiHbyA, U, eps, bc_);
     if (p.needReference()) Foam::adjustPhi(phiHbyA, U, p);
