@@ -36,8 +36,13 @@ namespace cfddem {
 
 namespace {
 
-std::atomic<int> g_stop_signal{0};
-void on_stop_signal(int sig) { g_stop_signal = sig; }
+// SIGINT or SIGTERM: the run stops after the current interval, with a checkpoint; a
+// second one stops it at once.
+std::atomic<int> g_stop_signal{0}, g_stop_count{0};
+void on_stop_signal(int sig) {
+  g_stop_signal = sig;
+  ++g_stop_count;
+}
 
 fs::path own_directory() { return fs::canonical("/proc/self/exe").parent_path(); }
 
@@ -72,6 +77,15 @@ void find_children(const Case& c) {
   if (any_fluid_stage(c)) find_executable("cfd_" + c.fluid->solver);
 }
 
+// Where a stage is: the loop's counters and the walls' start and last motion, which a
+// checkpoint inside the stage keeps beside the processes' own state.
+struct StageCursor {
+  std::int64_t done = 0, next_output = 0, next_snapshot = 0, next_progress = 0;
+  std::map<std::string, double> start;   // dem_proc's values as the stage began
+  json wall_motion = json::object();     // the walls' velocities sent last
+  double elapsed = 0;                    // the stage's wall time before this process took it up [s]
+};
+
 // One coupled process: its process, its channel and its last reply.
 struct Peer {
   std::unique_ptr<ChildProcess> process;
@@ -99,8 +113,14 @@ class CoupledRun {
   protocol::Reply call(Peer& peer, protocol::Request request);
   void alive();
   void stop_if_signalled() const;
-  void run_stage(const StageSpec& stage, int index, const std::string& label, json& stage_summaries);
+  // `resume`: the coupler's part of a checkpoint inside this stage, to take it up from.
+  void run_stage(const StageSpec& stage, int index, const std::string& label, json& stage_summaries,
+                 const json* resume);
+  void take_up_stage(const std::string& label, const json& resume, StageCursor& cursor, StageWalls& walls);
   void checkpoint(const std::string& label);
+  void checkpoint_in_stage(const std::string& label, const StageSpec& stage, const StageCursor& cursor,
+                           const StageWalls& walls);
+  std::optional<json> stage_checkpoint_state() const;
   std::string progress(const std::string& label, std::int64_t done, std::int64_t total,
                        std::chrono::steady_clock::time_point stage_start) const;
   std::map<std::string, double> pressures_for(const StageSpec& stage, const WallBox& start) const;
@@ -124,6 +144,7 @@ class CoupledRun {
   ErosionRecord erosion_{case_.dem};
   std::function<void(const json&)> stage_done_;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_checkpoint_ = started_;
   double settling_speed_ = largest_settling_speed(case_);  // [m/s], 0 without a fluid
 };
 
@@ -141,13 +162,16 @@ void CoupledRun::start_peer(Peer& peer, const std::string& name, const std::stri
 void CoupledRun::alive() {
   dem_.process->check_alive();
   if (cfd_.process) cfd_.process->check_alive();
-  stop_if_signalled();
+  if (g_stop_count > 1)
+    throw std::runtime_error(fmt::format("stopped at once by a second signal {} ({}) at t = {:.6g} s",
+                                         g_stop_signal.load(), strsignal(g_stop_signal), segment_.header().dem_time));
 }
 
 void CoupledRun::stop_if_signalled() const {
   if (g_stop_signal)
-    throw std::runtime_error(fmt::format("stopped by signal {} ({}) at t = {:.6g} s", g_stop_signal.load(),
-                                         strsignal(g_stop_signal), segment_.header().dem_time));
+    throw std::runtime_error(fmt::format("stopped by signal {} ({}) at t = {:.6g} s; `cfddem resume {}` continues "
+                                         "from its last checkpoint", g_stop_signal.load(), strsignal(g_stop_signal),
+                                         segment_.header().dem_time, folder_.root.string()));
 }
 
 protocol::Reply CoupledRun::call(Peer& peer, protocol::Request request) {
@@ -255,35 +279,51 @@ std::map<std::string, double> CoupledRun::pressures_for(const StageSpec& stage, 
   return {{face_name(stage.seepage->inlet), pressure}};
 }
 
-void CoupledRun::run_stage(const StageSpec& stage, int index, const std::string& label, json& stage_summaries) {
-  const auto stage_start = std::chrono::steady_clock::now();
-  log_->info("stage {} ({} s{})", label, stage.duration, stage.fluid ? ", with fluid" : "");
+void CoupledRun::run_stage(const StageSpec& stage, int index, const std::string& label, json& stage_summaries,
+                           const json* resume) {
+  log_->info("stage {} ({} s{}){}", label, stage.duration, stage.fluid ? ", with fluid" : "",
+             resume ? fmt::format(": taken up at t = {:.6g} s", resume->at("time").get<double>()) : "");
   call(dem_, {protocol::command::kBeginStage, index});
-  const WallBox start = wall_box(dem_.last.values);
-  if (stage.fluid) call(cfd_, {protocol::command::kBeginStage, index, 0, "", json::object(), pressures_for(stage, start)});
-  else cfd_.last = {};
-  results_.begin_stage(label);
-  snapshots_.begin_stage(results_.file(), results_.stage_group(), segment_.header().dem_time);
-  dem_.busy_seconds = cfd_.busy_seconds = 0;
-
+  StageCursor cursor;
+  cursor.start = resume ? resume->at("start").get<std::map<std::string, double>>() : dem_.last.values;
+  const WallBox start = wall_box(cursor.start);
+  if (stage.fluid) {
+    call(cfd_, {protocol::command::kBeginStage, index, 0, "", json::object(), pressures_for(stage, start)});
+    if (resume) call(cfd_, {protocol::command::kReadRestart, -1, 0, resume->at("fluid_state").get<std::string>()});
+  } else {
+    cfd_.last = {};
+  }
   StageWalls walls(stage, start);
-  // The first row is the state the stage starts from.
-  call(dem_, {protocol::command::kReadContacts});
-  append_row(stage, start, walls);
-  if (snapshots_.none_yet()) snapshots_.write(segment_, stage.fluid);
   const auto steps_of = [&](double seconds) {
     return std::max<std::int64_t>(1, std::llround(seconds / case_.dem.timestep));
   };
   const auto total = static_cast<std::int64_t>(std::llround(stage.duration / case_.dem.timestep));
   const auto output_every = steps_of(stage.output_interval), snapshot_every = steps_of(stage.snapshot_interval);
+  if (resume) {
+    take_up_stage(label, *resume, cursor, walls);
+  } else {
+    results_.begin_stage(label);
+    snapshots_.begin_stage(results_.file(), results_.stage_group(), segment_.header().dem_time);
+    dem_.busy_seconds = cfd_.busy_seconds = 0;
+    // The first row is the state the stage starts from.
+    call(dem_, {protocol::command::kReadContacts});
+    append_row(stage, start, walls);
+    if (snapshots_.none_yet()) snapshots_.write(segment_, stage.fluid);
+    cursor.next_snapshot = snapshot_every;
+    cursor.next_progress = total / 10;
+  }
+  const auto stage_start =
+      std::chrono::steady_clock::now() - std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                             std::chrono::duration<double>(cursor.elapsed));
   // With nothing to exchange or control, the DEM runs from one output row to the next.
   const std::int64_t chunk = stage.fluid || walls.active() ? case_.coupling_interval : output_every;
-  std::int64_t done = 0, next_output = 0, next_snapshot = snapshot_every, next_progress = total / 10;
+  auto& done = cursor.done;
   auto next_live = std::chrono::steady_clock::now();
   for (bool settled = false; done < total && !settled;) {
     stop_if_signalled();
     const std::int64_t steps = std::min<std::int64_t>(chunk, total - done);
-    const bool output_row = done + steps >= std::min(next_output, next_snapshot) || done + steps == total;
+    const bool output_row =
+        done + steps >= std::min(cursor.next_output, cursor.next_snapshot) || done + steps == total;
     call(dem_, {protocol::command::kAdvance, -1, steps});
     std::optional<WallBox> box;  // the walls as this interval left them
     if (walls.active() || output_row) box = wall_box(dem_.last.values);
@@ -291,20 +331,23 @@ void CoupledRun::run_stage(const StageSpec& stage, int index, const std::string&
                                               dem_.last.values.at("solid_volume"));
     if (stage.fluid) call(cfd_, {protocol::command::kAdvance, -1, steps});
     check_interval(stage);
-    if (walls.active()) call(dem_, {protocol::command::kSetWallMotion, -1, 0, "", walls.update(*box, case_.exchange_time())});
+    if (walls.active()) {
+      cursor.wall_motion = walls.update(*box, case_.exchange_time());
+      call(dem_, {protocol::command::kSetWallMotion, -1, 0, "", cursor.wall_motion});
+    }
     done += steps;
     if (output_row || settled) {
       call(dem_, {protocol::command::kReadContacts});
       append_row(stage, *box, walls);
-      if (done >= next_output) next_output += output_every;
-      if (done >= next_snapshot || done == total || settled) {
+      if (done >= cursor.next_output) cursor.next_output += output_every;
+      if (done >= cursor.next_snapshot || done == total || settled) {
         snapshots_.write(segment_, stage.fluid);
-        next_snapshot += snapshot_every;
+        cursor.next_snapshot += snapshot_every;
       }
     }
-    if (done >= next_progress) {
+    if (done >= cursor.next_progress) {
       log_->info("  {}", progress(label, done, total, stage_start));
-      next_progress += std::max<std::int64_t>(1, total / 10);
+      cursor.next_progress += std::max<std::int64_t>(1, total / 10);
     } else if (live_->enabled() && std::chrono::steady_clock::now() > next_live) {
       live_->show(progress(label, done, total, stage_start));
       next_live = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
@@ -312,6 +355,12 @@ void CoupledRun::run_stage(const StageSpec& stage, int index, const std::string&
     if (settled)
       log_->info("  {} settled at t = {:.4g} s (stress within {:.2g}, kinetic energy ratio below {:.2g})", label,
                  segment_.header().dem_time, stage.until->stress_tolerance, stage.until->kinetic_energy_ratio);
+    const bool due = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint_).count() >=
+                     case_.supervision.checkpoint_interval;
+    if (done < total && !settled && (due || g_stop_signal)) {
+      cursor.elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - stage_start).count();
+      checkpoint_in_stage(label, stage, cursor, walls);
+    }
   }
   if (walls.active()) call(dem_, {protocol::command::kSetWallMotion, -1, 0, "", walls.halt()});
   if (stage.fluid) results_.write_profiles(cfd_.last.profiles);
@@ -323,6 +372,25 @@ void CoupledRun::run_stage(const StageSpec& stage, int index, const std::string&
   summary["ended_by"] = done < total ? "until" : "duration";
   if (stage.loading) summary["triaxial"] = triaxial_summary(results_);
   stage_summaries[label] = summary;
+}
+
+// Back where a checkpoint inside the stage left it: its rows and snapshots so far (later
+// ones dropped), the erosion rate's last point, the servo's learnt state, the walls' motion.
+void CoupledRun::take_up_stage(const std::string& label, const json& resume, StageCursor& cursor, StageWalls& walls) {
+  cursor.done = resume.at("done");
+  cursor.next_output = resume.at("next_output");
+  cursor.next_snapshot = resume.at("next_snapshot");
+  cursor.next_progress = resume.at("next_progress");
+  cursor.wall_motion = resume.at("wall_motion");
+  cursor.elapsed = resume.at("stage_wall_time");
+  erosion_.resume_after(results_.resume_stage(label, resume.at("rows")));
+  snapshots_.resume_stage(results_.file(), results_.stage_group(), resume.at("snapshots"));
+  walls.restore(resume.at("walls"));
+  if (!cursor.wall_motion.empty()) call(dem_, {protocol::command::kSetWallMotion, -1, 0, "", cursor.wall_motion});
+  dem_.busy_seconds = resume.at("dem_wall_time");
+  cfd_.busy_seconds = resume.at("fluid_wall_time");
+  started_ -= std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(resume.at("run_wall_time").get<double>()));
 }
 
 // How far a stage is, how many grains are left, how long it took so far and will take
@@ -337,9 +405,51 @@ std::string CoupledRun::progress(const std::string& label, std::int64_t done, st
 }
 
 // Each stage ends with a checkpoint of the DEM: branches start from one, and a run
-// can be taken up again from it.
+// can be taken up again from it; it supersedes any checkpoint inside the stage.
 void CoupledRun::checkpoint(const std::string& label) {
   call(dem_, {protocol::command::kWriteRestart, -1, 0, folder_.checkpoint(label).string()});
+  fs::remove_all(folder_.stage_checkpoint());
+  last_checkpoint_ = std::chrono::steady_clock::now();
+}
+
+// Every supervision.checkpoint_interval of wall time, and on SIGINT/SIGTERM: the DEM's
+// restart, the fluid's state and the coupler's cursor, written into a fresh folder that
+// then replaces the last one (renamed aside, never a moment without a whole one).
+void CoupledRun::checkpoint_in_stage(const std::string& label, const StageSpec& stage, const StageCursor& cursor,
+                                     const StageWalls& walls) {
+  const fs::path dir = folder_.stage_checkpoint(), fresh = dir.string() + ".tmp", aside = dir.string() + ".old";
+  fs::remove_all(fresh);
+  fs::create_directories(fresh);
+  call(dem_, {protocol::command::kWriteRestart, -1, 0, (fresh / "dem.restart").string()});
+  if (stage.fluid) call(cfd_, {protocol::command::kWriteRestart, -1, 0, (fresh / "fluid.state").string()});
+  const double run_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  write_json_atomically(fresh / "coupler.json",
+                        {{"stage", label}, {"time", segment_.header().dem_time}, {"done", cursor.done},
+                         {"next_output", cursor.next_output}, {"next_snapshot", cursor.next_snapshot},
+                         {"next_progress", cursor.next_progress}, {"start", cursor.start},
+                         {"wall_motion", cursor.wall_motion}, {"walls", walls.state()}, {"rows", results_.rows()},
+                         {"snapshots", snapshots_.state()}, {"stage_wall_time", cursor.elapsed},
+                         {"dem_wall_time", dem_.busy_seconds}, {"fluid_wall_time", cfd_.busy_seconds},
+                         {"run_wall_time", run_wall}});
+  fs::remove_all(aside);
+  if (fs::exists(dir)) fs::rename(dir, aside);
+  fs::rename(fresh, dir);
+  fs::remove_all(aside);
+  last_checkpoint_ = std::chrono::steady_clock::now();
+  log_->info("  checkpoint inside {} at t = {:.6g} s", label, segment_.header().dem_time);
+}
+
+// The coupler's part of the newest whole checkpoint inside a stage, with its files'
+// paths (a crash between the two renames leaves it aside).
+std::optional<json> CoupledRun::stage_checkpoint_state() const {
+  for (const fs::path dir : {folder_.stage_checkpoint(), fs::path(folder_.stage_checkpoint().string() + ".old")}) {
+    if (!fs::is_regular_file(dir / "coupler.json") || !fs::is_regular_file(dir / "dem.restart")) continue;
+    json state = json::parse(std::ifstream(dir / "coupler.json"));
+    state["dem_restart"] = (dir / "dem.restart").string();
+    state["fluid_state"] = (dir / "fluid.state").string();
+    return state;
+  }
+  return std::nullopt;
 }
 
 void CoupledRun::append_row(const StageSpec& stage, const WallBox& box, const StageWalls& walls) {
@@ -388,25 +498,31 @@ json CoupledRun::execute(json done) {
   if (any_fluid_stage(case_)) start_peer(cfd_, "cfd_" + case_.fluid->solver, "cfd_" + case_.fluid->solver, "cfd");
   call(dem_, {protocol::command::kReadState});
   const auto stages = plan(case_);
-  // Resume after the last stage that both completed and left its checkpoint.
+  // Resume after the last stage that both completed and left its checkpoint, inside the
+  // next one when a checkpoint there is newer.
   std::size_t first = 0;
   while (first < stages.size() && done.contains(stages[first].label) &&
          fs::is_regular_file(folder_.checkpoint(stages[first].label)))
     ++first;
   json summaries = json::object();
   for (std::size_t i = 0; i < first; ++i) summaries[stages[i].label] = done[stages[i].label];
-  if (first > 0) log_->info("resuming after stage {}", stages[first - 1].label);
+  std::optional<json> inside = stage_checkpoint_state();
+  if (inside && (first == stages.size() || inside->at("stage") != stages[first].label)) inside.reset();
+  if (inside) log_->info("resuming inside stage {} at t = {:.6g} s", stages[first].label, inside->at("time").get<double>());
+  else if (first > 0) log_->info("resuming after stage {}", stages[first - 1].label);
   const std::string shared = case_.branch_point() > 0 ? case_.stages[case_.branch_point() - 1].name : "";
   for (std::size_t i = first; i < stages.size(); ++i) {
     const auto& planned = stages[i];
+    const json* resume = i == first && inside ? &*inside : nullptr;
     // Every branch starts from the same state (the case reader makes sure a shared
     // stage comes first); a resumed run starts from the checkpoint it stopped after.
-    if (planned.starts_branch) call(dem_, {protocol::command::kReadRestart, -1, 0, folder_.checkpoint(shared).string()});
+    if (resume) call(dem_, {protocol::command::kReadRestart, -1, 0, resume->at("dem_restart").get<std::string>()});
+    else if (planned.starts_branch) call(dem_, {protocol::command::kReadRestart, -1, 0, folder_.checkpoint(shared).string()});
     else if (i == first && first > 0)
       call(dem_, {protocol::command::kReadRestart, -1, 0, folder_.checkpoint(stages[i - 1].label).string()});
     StageSpec stage = case_.stages[planned.index];
     if (planned.pressure) stage.servo->target_stress = *planned.pressure;
-    run_stage(stage, planned.index, planned.label, summaries);
+    run_stage(stage, planned.index, planned.label, summaries, resume);
     checkpoint(planned.label);
     stage_done_(summaries);
   }
@@ -475,8 +591,7 @@ namespace {
 
 // Runs (or resumes) the case in its folder; summary.json is rewritten after every
 // stage, so a run that dies keeps what it finished.
-int execute_run(const Case& c, RunFolder& folder, const json& done) {
-  const bool resuming = !done.empty();
+int execute_run(const Case& c, RunFolder& folder, const json& done, bool resuming) {
   auto live = std::make_shared<LiveLine>();
   auto log = make_logger(folder.logs() / "coupler.log", !resuming, live);
   log->info("{} {} in {}", resuming ? "resume" : "run", c.name, folder.root.string());
@@ -493,6 +608,13 @@ int execute_run(const Case& c, RunFolder& folder, const json& done) {
     summary["wall_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     write_json_atomically(folder.summary(), summary);
   };
+  auto fail = [&](const std::string& what) {
+    log->error("{}", what);
+    summary["status"] = g_stop_signal ? "interrupted" : "failed";
+    summary["error"] = what;
+    write_summary(summary.value("stages", json::object()));
+    return 1;
+  };
   int status = 0;
   try {
     CoupledRun run(c, folder, log, live, resuming, write_summary);
@@ -500,11 +622,9 @@ int execute_run(const Case& c, RunFolder& folder, const json& done) {
     summary["status"] = "completed";
     write_summary(stages);
   } catch (const std::exception& e) {
-    log->error("{}", e.what());
-    summary["status"] = g_stop_signal ? "interrupted" : "failed";
-    summary["error"] = e.what();
-    status = 1;
-    write_summary(summary.value("stages", json::object()));
+    status = fail(e.what());
+  } catch (const H5::Exception& e) {  // HDF5's exceptions are not std::exceptions
+    status = fail(fmt::format("{}: {}", folder.results().string(), e.getDetailMsg()));
   }
   live->clear();
   end_orphans(2.0);
@@ -528,7 +648,7 @@ int run_case(const fs::path& case_path, const RunOptions& options) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
   }
-  return execute_run(*c, *folder, json::object());
+  return execute_run(*c, *folder, json::object(), false);
 }
 
 int resume_run(const fs::path& run_folder) {
@@ -551,7 +671,7 @@ int resume_run(const fs::path& run_folder) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
   }
-  return execute_run(*c, *folder, done);
+  return execute_run(*c, *folder, done, true);
 }
 
 }  // namespace cfddem

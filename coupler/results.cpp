@@ -4,6 +4,8 @@
 #include <cmath>
 #include <fstream>
 
+#include <fmt/format.h>
+
 namespace cfddem {
 
 Results::Results(const std::filesystem::path& h5_path, bool append)
@@ -19,6 +21,36 @@ void Results::begin_stage(const std::string& name) {
   columns_.clear();
   datasets_.clear();
   rows_.clear();
+}
+
+std::map<std::string, double> Results::resume_stage(const std::string& name, std::size_t rows) {
+  const std::string path = "/stages/" + name;
+  if (!file_.nameExists(path) || !file_.nameExists(path + "/series"))
+    throw std::runtime_error(fmt::format("{}: no stage {} to take up again", file_.getFileName(), name));
+  stage_ = file_.openGroup(path);
+  if (stage_.nameExists("profiles")) stage_.unlink("profiles");
+  columns_.clear();
+  datasets_.clear();
+  rows_.assign(rows, {});
+  const H5::Group series = stage_.openGroup("series");
+  for (hsize_t i = 0; i < series.getNumObjs(); ++i) {
+    columns_.push_back(series.getObjnameByIdx(i));
+    datasets_.push_back(series.openDataSet(columns_.back()));
+    hsize_t size[1] = {0};
+    datasets_.back().getSpace().getSimpleExtentDims(size);
+    if (size[0] < rows)
+      throw std::runtime_error(fmt::format("{}: stage {} has {} rows of {}, the checkpoint saw {}",
+                                           file_.getFileName(), name, size[0], columns_.back(), rows));
+    std::vector<double> values(size[0]);
+    if (size[0] > 0) datasets_.back().read(values.data(), H5::PredType::NATIVE_DOUBLE);
+    const hsize_t kept[1] = {rows};
+    datasets_.back().extend(kept);
+    for (std::size_t r = 0; r < rows; ++r) rows_[r].push_back(values[r]);
+  }
+  file_.flush(H5F_SCOPE_GLOBAL);
+  std::map<std::string, double> last;
+  for (std::size_t c = 0; c < columns_.size() && rows > 0; ++c) last[columns_[c]] = rows_.back()[c];
+  return last;
 }
 
 void Results::append(const std::map<std::string, double>& row) {

@@ -19,6 +19,9 @@ class Results {
   Results(const std::filesystem::path& h5_path, bool append);
   // A stage of that name already in the file (cut short by a crash) is replaced.
   void begin_stage(const std::string& name);
+  // Takes up a stage already in the file again after its first `rows` rows (those a
+  // checkpoint inside the stage had seen; later ones are dropped). Returns the last kept row.
+  std::map<std::string, double> resume_stage(const std::string& name, std::size_t rows);
   // Appends one row; the first row of a stage fixes its columns, a missing value is NaN.
   void append(const std::map<std::string, double>& row);
   void write_profiles(const std::map<std::string, std::vector<double>>& profiles);
@@ -26,6 +29,8 @@ class Results {
   nlohmann::json stage_summary() const;
   // The current stage's values of one column so far (empty when there is no such column).
   std::vector<double> column(const std::string& name) const;
+  // Rows of the current stage so far.
+  std::size_t rows() const { return rows_.size(); }
   // The file and the current stage's group, for what is written beside the series.
   H5::H5File& file() { return file_; }
   H5::Group& stage_group() { return stage_; }

@@ -24,6 +24,9 @@ struct RunFolder {
   std::filesystem::path checkpoints() const { return root / "checkpoints"; }
   // The DEM checkpoint written at the end of a stage (or of a branch's stage).
   std::filesystem::path checkpoint(const std::string& stage) const { return checkpoints() / (stage + ".restart"); }
+  // The newest checkpoint inside a stage: a folder of dem.restart, fluid.state (stages
+  // with a fluid) and coupler.json, replaced whole by the next one.
+  std::filesystem::path stage_checkpoint() const { return checkpoints() / "in_stage"; }
   // Endpoint of a child's channel: a socket in the run folder, or under /tmp when the
   // folder's path is too long for a Unix socket.
   std::string endpoint(const std::string& process) const;

@@ -242,6 +242,23 @@ void Snapshots::begin_stage(H5::H5File& file, H5::Group& stage, double start_tim
   offset_ = offset_known_ ? existing.back().timeline : 0.0;
 }
 
+void Snapshots::resume_stage(H5::H5File& file, H5::Group& stage, const nlohmann::json& state) {
+  file_ = &file;
+  snapshots_ = stage.nameExists("snapshots") ? stage.openGroup("snapshots") : stage.createGroup("snapshots");
+  start_time_ = state.at("start_time");
+  offset_ = state.at("offset");
+  offset_known_ = state.at("offset_known");
+  count_ = state.at("count");
+  for (int k = static_cast<int>(snapshots_.getNumObjs()) - 1; k >= count_; --k)
+    snapshots_.unlink(fmt::format("{:04d}", k));
+  file_->flush(H5F_SCOPE_GLOBAL);
+  write_index(file);
+}
+
+nlohmann::json Snapshots::state() const {
+  return {{"start_time", start_time_}, {"offset", offset_}, {"offset_known", offset_known_}, {"count", count_}};
+}
+
 void Snapshots::write(const Segment& segment, bool with_fluid) {
   const double time = segment.header().dem_time;
   H5::Group g = snapshots_.createGroup(fmt::format("{:04d}", count_++));

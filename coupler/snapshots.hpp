@@ -15,6 +15,7 @@
 #include <vector>
 
 #include <H5Cpp.h>
+#include <nlohmann/json.hpp>
 
 #include "cfddem/case.hpp"
 #include "cfddem/segment.hpp"
@@ -26,6 +27,10 @@ class Snapshots {
   Snapshots(const Case& c, std::filesystem::path xdmf);
   // A stage begins at simulated time `start_time` [s] in `stage` of `file`.
   void begin_stage(H5::H5File& file, H5::Group& stage, double start_time);
+  // Takes up a stage again where a checkpoint inside it left the snapshots (`state()`
+  // then); snapshots written after that checkpoint are dropped.
+  void resume_stage(H5::H5File& file, H5::Group& stage, const nlohmann::json& state);
+  nlohmann::json state() const;
   // True until the run has its first snapshot.
   bool none_yet() const { return !offset_known_; }
   // The state in the segment now; the fluid's cells when the stage has a fluid.

@@ -99,6 +99,11 @@ void ErosionRecord::record(Observables& row) {
   previous_ = {time, ratio};
 }
 
+void ErosionRecord::resume_after(const Observables& row) {
+  if (fines_.empty()) return;
+  previous_ = {value(row, "time"), value(row, "erosion.ratio")};
+}
+
 void record_seepage(const SeepageSpec& seepage, const WallBox& box, Observables& row) {
   const double flow = value(row, fmt::format("fluid.inflow.{}", face_name(seepage.inlet)));
   const double area = box.cross_section(face_axis(seepage.inlet));

@@ -44,6 +44,8 @@ class ErosionRecord {
  public:
   explicit ErosionRecord(const DemSpec& dem);
   void record(Observables& row);
+  // Takes up a stage again after `row`, the last row it kept (a checkpoint inside a stage).
+  void resume_after(const Observables& row);
 
  private:
   std::vector<std::string> fines_;

@@ -46,6 +46,19 @@ double WallServo::largest_error(const WallBox& box) const {
   return largest;
 }
 
+nlohmann::json WallServo::state() const {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& c : controllers_) out.push_back(c->state());
+  return out;
+}
+
+void WallServo::restore(const nlohmann::json& state) {
+  if (state.size() != controllers_.size())
+    throw std::runtime_error(fmt::format("checkpoint: {} servo controllers, the stage has {}", state.size(),
+                                         controllers_.size()));
+  for (std::size_t i = 0; i < controllers_.size(); ++i) controllers_[i]->restore(state[i]);
+}
+
 AxialLoading::AxialLoading(const LoadingSpec& spec, const WallBox& start)
     : spec_(spec), start_length_(start.size[spec.axis]), start_volume_(start.volume()) {}
 
@@ -103,6 +116,17 @@ bool StageWalls::settled(const WallBox& box, double kinetic_energy, double solid
   ++intervals_;
   calm_intervals_ = calm ? calm_intervals_ + 1 : 0;
   return calm_intervals_ >= std::max<long>(10, intervals_ / 10);
+}
+
+nlohmann::json StageWalls::state() const {
+  return {{"intervals", intervals_}, {"calm_intervals", calm_intervals_},
+          {"servo", servo_ ? servo_->state() : nlohmann::json::array()}};
+}
+
+void StageWalls::restore(const nlohmann::json& state) {
+  intervals_ = state.at("intervals");
+  calm_intervals_ = state.at("calm_intervals");
+  if (servo_) servo_->restore(state.at("servo"));
 }
 
 std::string branch_label(const std::string& stage, double confining_pressure) {

@@ -30,6 +30,9 @@ class WallServo {
   void record(const WallBox& box, Observables& row) const;
   // The largest relative stress error over the servo walls.
   double largest_error(const WallBox& box) const;
+  // The controllers' learnt state, for a checkpoint inside a stage, and back.
+  nlohmann::json state() const;
+  void restore(const nlohmann::json& state);
 
  private:
   ServoSpec spec_;
@@ -65,6 +68,9 @@ class StageWalls {
   // and kinetic energy ratio small, without a break over the last tenth of the stage so
   // far (and at least 10 intervals), so that a passing moment does not end it.
   bool settled(const WallBox& box, double kinetic_energy, double solid_volume);
+  // Where the servo and the `until` rule are, for a checkpoint inside a stage, and back.
+  nlohmann::json state() const;
+  void restore(const nlohmann::json& state);
 
  private:
   std::optional<UntilSpec> until_;

@@ -19,6 +19,11 @@ class FluidSolver {
   virtual void advance(double duration) = 0;
   // Scalars and short profiles reported to the coupler after each command.
   virtual void observe(protocol::Reply& reply) const = 0;
+  // The fluid's state for a checkpoint inside a stage, and back: after `load` (in a stage
+  // begun with `begin_stage`, the particles as they were at `save`) the next `advance`
+  // continues as the saved run would have.
+  virtual void save(const std::string& path) const = 0;
+  virtual void load(const std::string& path) = 0;
 };
 
 }  // namespace cfddem::cfd

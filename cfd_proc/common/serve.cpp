@@ -29,6 +29,10 @@ protocol::Reply handle(FluidSolver& solver, const Case& c, const protocol::Reque
   } else if (r.command == cmd::kAdvance) {
     if (r.steps <= 0) throw std::runtime_error("advance needs a positive number of steps");
     solver.advance(static_cast<double>(r.steps) * c.dem.timestep);
+  } else if (r.command == cmd::kWriteRestart) {
+    solver.save(r.path);
+  } else if (r.command == cmd::kReadRestart) {
+    solver.load(r.path);
   } else if (r.command != cmd::kReadState && r.command != cmd::kShutdown) {
     throw std::runtime_error(fmt::format("unknown command '{}'", r.command));
   }

@@ -1,6 +1,7 @@
 #include "native_solver.hpp"
 
 #include "field_report.hpp"
+#include "state_file.hpp"
 
 #include <fmt/format.h>
 
@@ -99,6 +100,25 @@ void NativeSolver::advance(double duration) {
   time_ += duration;
   last_step_ = dt;
   check_finite();
+  fluid_ = cell_fields();
+  particles_.publish(fluid_, pressure_, time_);
+}
+
+void NativeSolver::save(const std::string& path) const {
+  write_state(path, {{"velocity.x", velocity_[0]}, {"velocity.y", velocity_[1]}, {"velocity.z", velocity_[2]},
+                     {"pressure", pressure_}, {"porosity", porosity_}, {"time", {time_, last_step_}}});
+}
+
+void NativeSolver::load(const std::string& path) {
+  const SolverState state = read_state(path);
+  for (int d = 0; d < 3; ++d)
+    velocity_[d] = state_array(state, fmt::format("velocity.{}", "xyz"[d]), velocity_[d].size());
+  pressure_ = state_array(state, "pressure", pressure_.size());
+  porosity_ = state_array(state, "porosity", porosity_.size());
+  const auto& time = state_array(state, "time", 2);
+  time_ = time[0];
+  last_step_ = time[1];
+  particles_.map_particles();
   fluid_ = cell_fields();
   particles_.publish(fluid_, pressure_, time_);
 }

@@ -27,6 +27,8 @@ class NativeSolver final : public FluidSolver {
   void begin_stage(const StageSpec& stage) override;
   void advance(double duration) override;
   void observe(protocol::Reply& reply) const override;
+  void save(const std::string& path) const override;
+  void load(const std::string& path) override;
 
  private:
   using Index3 = std::array<int, 3>;

@@ -9,6 +9,7 @@
 
 #include "field_report.hpp"
 #include "foam_case.hpp"
+#include "state_file.hpp"
 
 namespace cfddem::cfd {
 
@@ -75,6 +76,39 @@ void constrain_boundary_flux(Foam::surfaceScalarField& flux, const Foam::volVect
     flux.boundaryFieldRef()[patch] =
         eps.boundaryField()[patch] * (U.boundaryField()[patch] & mesh.Sf().boundaryField()[patch]);
   }
+}
+
+// A field's values, inside and on every patch, component by component, and back.
+template <class GeoField>
+std::vector<double> pack(const GeoField& field) {
+  std::vector<double> out;
+  auto add = [&out](const auto& values) {
+    for (const auto& v : values)
+      for (Foam::direction d = 0; d < Foam::pTraits<typename GeoField::value_type>::nComponents; ++d)
+        out.push_back(Foam::component(v, d));
+  };
+  add(field.primitiveField());
+  for (const auto& patch : field.boundaryField()) add(patch);
+  return out;
+}
+
+template <class GeoField>
+void unpack(GeoField& field, const std::vector<double>& values, const std::string& name) {
+  std::size_t next = 0;
+  auto take = [&](auto& target) {
+    for (auto& v : target)
+      for (Foam::direction d = 0; d < Foam::pTraits<typename GeoField::value_type>::nComponents; ++d) {
+        if (next == values.size()) throw std::runtime_error(fmt::format("the fluid state's {} is too short", name));
+        Foam::setComponent(v, d) = values[next++];
+      }
+  };
+  take(field.primitiveFieldRef());
+  for (auto& patch : field.boundaryFieldRef()) {
+    Foam::Field<typename GeoField::value_type> patch_values(patch);
+    take(patch_values);
+    patch == patch_values;  // forced: fixed-value patches take it too
+  }
+  if (next != values.size()) throw std::runtime_error(fmt::format("the fluid state's {} is too long", name));
 }
 
 }  // namespace
@@ -287,6 +321,31 @@ std::vector<double> OpenFoamSolver::cell_pressure() const {
   std::vector<double> out(grid_.count());
   for (int c = 0; c < grid_.count(); ++c) out[c] = foam_->p->primitiveField()[foam_cell_[c]] * spec_.density;
   return out;
+}
+
+void OpenFoamSolver::save(const std::string& path) const {
+  foam_call([&] {
+    const auto& f = *foam_;
+    write_state(path, {{"U", pack(*f.U)}, {"p", pack(*f.p)}, {"porosity", pack(*f.porosity)}, {"phi", pack(*f.phi)},
+                       {"time", {f.time->value(), static_cast<double>(f.time->timeIndex()), last_step_}}});
+  });
+}
+
+void OpenFoamSolver::load(const std::string& path) {
+  const SolverState state = read_state(path);
+  foam_call([&] {
+    auto& f = *foam_;
+    const auto& time = state_array(state, "time", 3);
+    f.time->setTime(time[0], static_cast<Foam::label>(time[1]));
+    last_step_ = time[2];
+    unpack(*f.U, state_array(state, "U", pack(*f.U).size()), "U");
+    unpack(*f.p, state_array(state, "p", pack(*f.p).size()), "p");
+    unpack(*f.porosity, state_array(state, "porosity", pack(*f.porosity).size()), "porosity");
+    unpack(*f.phi, state_array(state, "phi", pack(*f.phi).size()), "phi");
+    particles_.map_particles();
+    fluid_ = cell_fields();
+    particles_.publish(fluid_, cell_pressure(), f.time->value());
+  });
 }
 
 // Writes U, p, porosity and phi into the case folder's directory for the current time.

@@ -27,6 +27,8 @@ class OpenFoamSolver final : public FluidSolver {
   void begin_stage(const StageSpec& stage) override;
   void advance(double duration) override;
   void observe(protocol::Reply& reply) const override;
+  void save(const std::string& path) const override;
+  void load(const std::string& path) override;
 
  private:
   struct FoamState;  // OpenFOAM's objects, kept out of this header

@@ -637,6 +637,7 @@ Case load_case(const std::filesystem::path& path, const std::vector<std::string>
   coupling.done();
   Reader sup = top.child_or_empty("supervision");
   c.supervision.reply_timeout = sup.positive("reply_timeout", 600.0, "a positive number [s]");
+  c.supervision.checkpoint_interval = sup.positive("checkpoint_interval", 600.0, "a positive wall time [s]");
   sup.done();
   if (top.has("confining_pressures")) {
     c.confining_pressures = top.required<std::vector<double>>("confining_pressures", "a list of positive stresses [Pa]");

@@ -1,7 +1,11 @@
 """A killed or hung child ends the run cleanly: the message names it and what happened,
-the summary says failed, and no process, shared-memory segment or socket of the run is
-left. SIGINT and SIGTERM to the coupler stop the run as cleanly, as "interrupted"."""
+the summary says failed, no process, shared-memory segment or socket of the run is left,
+and the checkpoint written inside the stage before it (supervision.checkpoint_interval
+of 1 s here) is whole. SIGINT and SIGTERM to the coupler stop the run as cleanly, as
+"interrupted", after a checkpoint at the end of the current interval, which `cfddem
+resume` continues from to the same end as a run never stopped."""
 import glob
+import json
 import os
 import signal
 import subprocess
@@ -49,7 +53,8 @@ def kill_during_run(victim, executable, sig=signal.SIGKILL, expected=None, withi
     expected = expected or f"{victim} was killed by signal 9"
     out = os.path.join(args.work, f"kill_{victim}_{sig}")
     cmd = [args.cfddem, "run", os.path.join(args.root, "cases/validation/settling.yaml"), "--out", out,
-           "--set", "stages[0].duration=60", "--set", "supervision.reply_timeout=2"]
+           "--set", "stages[0].duration=60", "--set", "supervision.reply_timeout=2",
+           "--set", "supervision.checkpoint_interval=1"]
     coupler = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True)
     victim_pid = []
     deadline = time.time() + 30
@@ -78,13 +83,29 @@ def kill_during_run(victim, executable, sig=signal.SIGKILL, expected=None, withi
                 f"({[command_name(p) for p in left]})")
     checks.true(f"{victim}: no shared-memory segment left", not glob.glob(f"/dev/shm/cfddem-*-{coupler.pid}"))
     checks.true(f"{victim}: no socket left in the run folder", not glob.glob(os.path.join(out, "*.ipc")))
+    checks.true(f"{victim}: the checkpoint inside the stage is whole", whole_checkpoint(out))
 
 
-def interrupt_run(sig):
-    """SIGINT or SIGTERM to the coupler stops the run at the next interval, cleanly."""
+def whole_checkpoint(folder):
+    """The newest checkpoint inside a stage has the DEM's restart, the fluid's state and
+    the coupler's cursor, which names the stage."""
+    where = os.path.join(folder, "checkpoints", "in_stage")
+    try:
+        with open(os.path.join(where, "coupler.json")) as f:
+            cursor = json.load(f)
+    except (OSError, ValueError):
+        return False
+    return cursor.get("stage") == "settle" and all(os.path.getsize(os.path.join(where, name)) > 0
+                                                   for name in ("dem.restart", "fluid.state"))
+
+
+def interrupt_run(sig, reference=None):
+    """SIGINT or SIGTERM to the coupler stops the run after the current interval, with a
+    checkpoint, cleanly; with a `reference` run, the resumed run ends where it does."""
     out = os.path.join(args.work, f"interrupt_{sig}")
+    duration = "0.5" if reference else "60"
     cmd = [args.cfddem, "run", os.path.join(args.root, "cases/validation/settling.yaml"), "--out", out,
-           "--set", "stages[0].duration=60"]
+           "--set", f"stages[0].duration={duration}"]
     coupler = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True)
     deadline = time.time() + 30
     while not any(command_name(p) == "cfd_native" for p in pids_with(out)) and time.time() < deadline:
@@ -95,17 +116,34 @@ def interrupt_run(sig):
     _, err = coupler.communicate(timeout=60)
     name = signal.Signals(sig).name
     checks.true(f"{name}: coupler exits with 1", coupler.returncode == 1, f"(got {coupler.returncode})")
-    checks.true(f"{name}: says it was stopped by the signal", f"stopped by signal {int(sig)}" in err,
-                f"(said: {err.strip()[-300:]})")
+    checks.true(f"{name}: says it was stopped by the signal, and how to go on",
+                f"stopped by signal {int(sig)}" in err and "cfddem resume" in err, f"(said: {err.strip()[-300:]})")
+    checks.true(f"{name}: wrote a checkpoint first", "checkpoint inside settle" in err and whole_checkpoint(out))
     checks.true(f"{name}: summary says interrupted", harness.summary(out)["status"] == "interrupted")
     time.sleep(0.5)
     left = [p for p in family if alive(p)]
     checks.true(f"{name}: no process of the run left", not left, f"({[command_name(p) for p in left]})")
     checks.true(f"{name}: no shared-memory segment left", not glob.glob(f"/dev/shm/cfddem-*-{coupler.pid}"))
+    if not reference:
+        return
+    p = subprocess.run([args.cfddem, "resume", out], capture_output=True, text=True, timeout=120)
+    checks.true(f"{name}: resume completes", p.returncode == 0 and "resuming inside stage settle" in p.stderr,
+                p.stderr[-800:])
+    a, b = harness.series(reference, "settle"), harness.series(out, "settle")
+    checks.true(f"{name}: resumed run has the reference's rows", len(a["time"]) == len(b["time"]))
+    # Not bit for bit: after a restart LIGGGHTS takes the first step's drag at the full
+    # step's velocity instead of the half step's, an O(dt / relaxation time) change.
+    va, vb = a["particles.mean_velocity.z"], b["particles.mean_velocity.z"]
+    worst = max(abs(x - y) for x, y in zip(va, vb)) / max(abs(va))
+    checks.true(f"{name}: resumed settling velocity within 1e-3 of the run never stopped", worst < 1e-3,
+                f"({worst:.1e})")
 
 
 interrupt_run(signal.SIGINT)
-interrupt_run(signal.SIGTERM)
+rc, err, never_stopped = harness.run(args, "cases/validation/settling.yaml", os.path.join(args.work, "never_stopped"),
+                                     "stages[0].duration=0.5")
+checks.true("the run never stopped completes", rc == 0, err[-500:])
+interrupt_run(signal.SIGTERM, never_stopped)
 kill_during_run("dem_proc", "dem_proc")
 kill_during_run("cfd_native", "cfd_native")
 # A child that hangs (stopped, not dead) is caught by the reply timeout, 2 s here, whichever

@@ -1,9 +1,13 @@
 """Resume: the triaxial scene is run whole, and again with its coupler killed (kill -9)
-during shear; `cfddem resume` continues it from the consolidation's checkpoint. Known
-answers: the killed run's children end with it and its results file stays readable;
-the resumed run completes every stage, leaves no shared-memory segment behind, and its
-shear matches the whole run's (the restart carries positions, velocities, contact
-history and wall positions; only the order of force sums may differ)."""
+during shear, once after the consolidation's checkpoint and once after a checkpoint
+inside the shear (supervision.checkpoint_interval of 1 s); `cfddem resume` continues
+from the newest. Known answers: the killed run's children end with it and its results
+file stays readable; the resumed run completes every stage, leaves no shared-memory
+segment behind, and its shear matches the whole run's: the restart carries positions,
+velocities, contact history and wall positions, the checkpoint inside the stage also the
+servo's learnt stiffness and integral and the rows so far. What differs is the first
+step after a restart: LIGGGHTS evaluates the velocity-dependent contact damping at the
+full-step velocity instead of the half step (tolerance 1e-3 of the peak, measured 1e-5)."""
 import json
 import os
 import shutil
@@ -17,8 +21,7 @@ import harness
 args = harness.arguments()
 checks = harness.Checks()
 case = "cases/validation/triaxial.yaml"
-whole, cut = (os.path.join(args.work, name) for name in ("whole", "cut"))
-shutil.rmtree(cut, ignore_errors=True)  # an earlier test's finished run would look done already
+whole = os.path.join(args.work, "whole")
 rc, err, _ = harness.run(args, case, whole)
 checks.true("uninterrupted run completed", rc == 0, err[-1000:] if rc else "")
 
@@ -41,40 +44,83 @@ def segments_of(pid):
     return [name for name in os.listdir("/dev/shm") if name.startswith("cfddem-") and name.endswith(f"-{pid}")]
 
 
-coupler = subprocess.Popen([args.cfddem, "run", os.path.join(args.root, case), "--out", cut],
-                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-deadline = time.time() + 120
-while "consolidate" not in stages_done(cut) and time.time() < deadline and coupler.poll() is None:
-    time.sleep(0.05)
-time.sleep(0.5)  # well into the shear
-coupler.send_signal(signal.SIGKILL)
-coupler.wait()
-killed_at = time.time()
-while run_processes(cut) and time.time() < killed_at + 5:
-    time.sleep(0.1)
-checks.true("the killed coupler's children end within 5 s", not run_processes(cut), f"({run_processes(cut)})")
-checks.true("the killed coupler's segment is still there (nobody removed it)", segments_of(coupler.pid))
-checks.true("summary of the killed run lists the stages it finished", stages_done(cut) == ["pour", "consolidate"],
-            f"({stages_done(cut)})")
-with h5py.File(os.path.join(cut, "results.h5"), "r") as f:
-    rows = len(f["stages/consolidate/series/time"])
-checks.true("the killed run's results file opens, with the finished stage's rows", rows > 10, f"({rows} rows)")
+def in_stage_checkpoint(folder):
+    try:
+        with open(os.path.join(folder, "checkpoints", "in_stage", "coupler.json")) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return {}
 
-p = subprocess.run([args.cfddem, "resume", cut], capture_output=True, text=True, timeout=300)
-checks.true("resume completed", p.returncode == 0, p.stderr[-1500:] if p.returncode else "")
-checks.true("resume started after the consolidation", "resuming after stage consolidate" in p.stderr)
-summary = harness.summary(cut)
-checks.true("resumed run: every stage, completed", summary["status"] == "completed"
-            and list(summary["stages"]) == ["pour", "consolidate", "shear"], f"({summary['status']}, {list(summary['stages'])})")
-checks.true("resume removed the killed coupler's segment, and left none of its own",
-            not segments_of(coupler.pid) and not any(n.startswith("cfddem-") and n.rsplit("-", 1)[-1].isdigit()
-                                                     and not os.path.exists(f"/proc/{n.rsplit('-', 1)[-1]}")
-                                                     for n in os.listdir("/dev/shm")))
-a, b = (harness.summary(f)["stages"]["shear"]["triaxial"] for f in (whole, cut))
-for key in ("peak_friction_angle", "peak_deviatoric_stress", "final_volumetric_strain"):
-    checks.near(f"resumed shear = uninterrupted shear: {key}", b[key], a[key], 1e-4)
-s_whole, s_cut = harness.series(whole, "shear"), harness.series(cut, "shear")
-checks.true("same number of shear rows", len(s_whole["time"]) == len(s_cut["time"]))
+
+def kill_and_resume(label, inside):
+    """Kills the coupler during shear (after a checkpoint inside it when `inside`) and resumes."""
+    folder = os.path.join(args.work, label)
+    shutil.rmtree(folder, ignore_errors=True)
+    extra = ["--set", "supervision.checkpoint_interval=1"] if inside else []
+    coupler = subprocess.Popen([args.cfddem, "run", os.path.join(args.root, case), "--out", folder] + extra,
+                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    if inside:
+        while in_stage_checkpoint(folder).get("stage") != "shear" and time.time() < deadline and coupler.poll() is None:
+            time.sleep(0.05)
+        time.sleep(0.3)  # past the checkpoint: rows and snapshots it has not seen are dropped
+    else:
+        while "consolidate" not in stages_done(folder) and time.time() < deadline and coupler.poll() is None:
+            time.sleep(0.05)
+        time.sleep(0.5)  # well into the shear
+    checks.true(f"{label}: still running when killed", coupler.poll() is None)
+    coupler.send_signal(signal.SIGKILL)
+    coupler.wait()
+    killed_at = time.time()
+    while run_processes(folder) and time.time() < killed_at + 5:
+        time.sleep(0.1)
+    checks.true(f"{label}: the killed coupler's children end within 5 s", not run_processes(folder),
+                f"({run_processes(folder)})")
+    checks.true(f"{label}: the killed coupler's segment is still there (nobody removed it)", segments_of(coupler.pid))
+    checks.true(f"{label}: summary of the killed run lists the stages it finished",
+                stages_done(folder) == ["pour", "consolidate"], f"({stages_done(folder)})")
+    with h5py.File(os.path.join(folder, "results.h5"), "r") as f:
+        rows = len(f["stages/consolidate/series/time"])
+        shear_rows = len(f["stages/shear/series/time"]) if "stages/shear/series/time" in f else 0
+    checks.true(f"{label}: the killed run's results file opens, with the finished stage's rows", rows > 10,
+                f"({rows} rows)")
+    seen = in_stage_checkpoint(folder)
+    if inside:
+        checks.true(f"{label}: the file has shear rows beyond those the checkpoint saw", shear_rows > seen.get("rows", 0),
+                    f"({shear_rows} rows, checkpoint {seen.get('rows')})")
+
+    p = subprocess.run([args.cfddem, "resume", folder], capture_output=True, text=True, timeout=300)
+    checks.true(f"{label}: resume completed", p.returncode == 0, p.stderr[-1500:] if p.returncode else "")
+    expected = f"resuming inside stage shear at t = {seen['time']:.6g} s" if inside else "resuming after stage consolidate"
+    checks.true(f"{label}: resume started from the newest checkpoint", expected in p.stderr,
+                f"(wanted '{expected}')")
+    summary = harness.summary(folder)
+    checks.true(f"{label}: resumed run: every stage, completed", summary["status"] == "completed"
+                and list(summary["stages"]) == ["pour", "consolidate", "shear"],
+                f"({summary['status']}, {list(summary['stages'])})")
+    checks.true(f"{label}: resume removed the killed coupler's segment, and left none of its own",
+                not segments_of(coupler.pid) and not any(n.startswith("cfddem-") and n.rsplit("-", 1)[-1].isdigit()
+                                                         and not os.path.exists(f"/proc/{n.rsplit('-', 1)[-1]}")
+                                                         for n in os.listdir("/dev/shm")))
+    checks.true(f"{label}: no checkpoint inside a stage left once it completed",
+                not os.path.exists(os.path.join(folder, "checkpoints", "in_stage")))
+    a, b = (harness.summary(f)["stages"]["shear"]["triaxial"] for f in (whole, folder))
+    for key in ("peak_friction_angle", "peak_deviatoric_stress"):
+        checks.near(f"{label}: resumed shear = uninterrupted shear: {key}", b[key], a[key], 1e-3)
+    checks.true(f"{label}: resumed shear = uninterrupted shear: final volumetric strain within 1e-5",
+                abs(b["final_volumetric_strain"] - a["final_volumetric_strain"]) < 1e-5,
+                f"({b['final_volumetric_strain']} vs {a['final_volumetric_strain']})")
+    s_whole, s_cut = harness.series(whole, "shear"), harness.series(folder, "shear")
+    checks.true(f"{label}: same shear rows at the same times", len(s_whole["time"]) == len(s_cut["time"])
+                and max(abs(x - y) for x, y in zip(s_whole["time"], s_cut["time"])) < 1e-9)
+    q = s_whole["triaxial.deviatoric_stress"]
+    worst = max(abs(x - y) for x, y in zip(q, s_cut["triaxial.deviatoric_stress"])) / max(q)
+    checks.true(f"{label}: q along the shear within 1e-3 of the peak", worst < 1e-3, f"({worst:.2e})")
+    return folder
+
+
+cut = kill_and_resume("cut", inside=False)
+kill_and_resume("cut_inside", inside=True)
 
 again = subprocess.run([args.cfddem, "resume", cut], capture_output=True, text=True, timeout=60)
 checks.true("resuming a completed run: exit 2, says so", again.returncode == 2 and "nothing to resume" in again.stderr,

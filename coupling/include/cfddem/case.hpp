@@ -170,6 +170,7 @@ struct StageSpec {
 
 struct SupervisionSpec {
   double reply_timeout;      // [s] a child that does not answer within this ends the run
+  double checkpoint_interval;  // [s] of wall time between checkpoints inside a stage
 };
 
 struct Case {

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 namespace cfddem {
 
 struct ServoSettings {
@@ -26,6 +28,9 @@ class ServoController {
   virtual ~ServoController() = default;
   // Inward wall speed [m/s] to hold until the next update, `interval` seconds from now.
   virtual double velocity(const WallReading& wall, double interval) = 0;
+  // What it has learnt so far, for a checkpoint inside a stage, and back.
+  virtual nlohmann::json state() const = 0;
+  virtual void restore(const nlohmann::json& state) = 0;
 };
 
 // Throws std::invalid_argument listing the valid names when `name` is unknown.

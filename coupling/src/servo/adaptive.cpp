@@ -38,4 +38,18 @@ double AdaptiveServo::velocity(const WallReading& wall, double interval) {
   return speed;
 }
 
+nlohmann::json AdaptiveServo::state() const {
+  return {{"stiffness", stiffness_}, {"has_last", has_last_}, {"last_force", last_.force},
+          {"last_position", last_.position}, {"last_area", last_.area}, {"last_error", last_error_},
+          {"integral", integral_}};
+}
+
+void AdaptiveServo::restore(const nlohmann::json& s) {
+  stiffness_ = s.at("stiffness");
+  has_last_ = s.at("has_last");
+  last_ = {s.at("last_force"), s.at("last_position"), s.at("last_area")};
+  last_error_ = s.at("last_error");
+  integral_ = s.at("integral");
+}
+
 }  // namespace cfddem

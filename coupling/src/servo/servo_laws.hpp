@@ -14,6 +14,8 @@ class AdaptiveServo final : public ServoController {
  public:
   explicit AdaptiveServo(const ServoSettings& s) : settings_(s) {}
   double velocity(const WallReading& wall, double interval) override;
+  nlohmann::json state() const override;
+  void restore(const nlohmann::json& state) override;
 
  private:
   ServoSettings settings_;
