@@ -1,6 +1,9 @@
 // cfddem: the coupled CFD-DEM driver.
 #include <CLI/CLI.hpp>
 
+#include <utility>
+#include <vector>
+
 #include "coupled_run.hpp"
 
 int main(int argc, char** argv) {
@@ -27,16 +30,25 @@ int main(int argc, char** argv) {
   auto* render = app.add_subcommand("render", "pictures of a run from its snapshots, into RUN_FOLDER/pictures");
   render->add_option("run_folder", run_folder, "the run's folder")->required();
 
-  // The sweep's own parser (coupler/sweep.py) reads its arguments.
-  auto* sweep = app.add_subcommand("sweep", "run a case over combinations of key values and chart cost against "
-                                            "accuracy (cfddem sweep --help)");
-  sweep->prefix_command();
-  sweep->set_help_flag();  // --help is the sweep's own
+  // Subcommands written in Python (coupler/<name>.py) parse their own arguments.
+  const std::vector<std::pair<std::string, std::string>> scripts{
+      {"sweep", "run a case over combinations of key values and chart cost against accuracy (cfddem sweep --help)"},
+      {"campaign", "run every specimen of a programme, resume interrupted ones, then figures and tables over all "
+                   "(cfddem campaign --help); --slurm writes a job array instead"},
+      {"analyse", "the paper's figures and table3.md from a run folder or a folder of runs"}};
+  std::vector<CLI::App*> script_commands;
+  for (const auto& [name, help] : scripts) {
+    auto* sub = app.add_subcommand(name, help);
+    sub->prefix_command();
+    sub->set_help_flag();  // --help is the script's own
+    script_commands.push_back(sub);
+  }
 
   CLI11_PARSE(app, argc, argv);
   if (*run) return cfddem::run_case(case_path, options);
   if (*resume) return cfddem::resume_run(run_folder);
   if (*render) return cfddem::exec_script("render", {run_folder});
-  if (*sweep) return cfddem::exec_script("sweep", sweep->remaining());
+  for (auto* sub : script_commands)
+    if (*sub) return cfddem::exec_script(sub->get_name(), sub->remaining());
   return cfddem::check_case(case_path, options.overrides);
 }

@@ -25,7 +25,6 @@ import math
 import pathlib
 import subprocess
 import sys
-import time
 from concurrent.futures import ThreadPoolExecutor
 
 import h5py
@@ -33,10 +32,11 @@ import matplotlib
 import numpy as np
 import yaml
 
+import cfddem_runs as runs
+
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
 
-CFDDEM = pathlib.Path(__file__).resolve().parent / "cfddem"
 
 
 def fail(message):
@@ -58,19 +58,7 @@ def variant_name(values):
 def run_variant(case, out, values, extra):
     """Runs one variant unless it completed before; returns its folder."""
     folder = out / variant_name(values).replace("/", "_")
-    summary = folder / "summary.json"
-    if summary.is_file() and json.loads(summary.read_text()).get("status") == "completed":
-        print(f"{variant_name(values)}: completed before, kept", flush=True)
-        return folder
-    command = [str(CFDDEM), "run", str(case), "--out", str(folder)]
-    for k, v in list(values.items()) + extra:
-        command += ["--set", f"{k}={v}"]
-    started = time.monotonic()
-    out.mkdir(parents=True, exist_ok=True)
-    with open(out / f"{folder.name}.log", "w") as log:
-        status = subprocess.run(command, stdout=log, stderr=subprocess.STDOUT).returncode
-    print(f"{variant_name(values)}: {'completed' if status == 0 else f'FAILED (exit {status})'} "
-          f"in {time.monotonic() - started:.0f} s", flush=True)
+    runs.run_case(case, folder, list(values.items()) + extra, variant_name(values), resume=False)
     return folder
 
 
@@ -190,13 +178,14 @@ def main():
     # limit crossed, is no reason to stop: finding where methods fail is what sweeps are for.)
     variants = [dict(zip(keys, combo)) for combo in itertools.product(*varied.values())]
     for values in variants:
-        command = [str(CFDDEM), "check", str(args.case)]
+        command = [str(runs.CFDDEM), "check", str(args.case)]
         for k, v in list(values.items()) + extra:
             command += ["--set", f"{k}={v}"]
         p = subprocess.run(command, capture_output=True, text=True)
         if p.returncode not in (0, 1):
             fail(f"variant {variant_name(values)}: {p.stderr.strip()}")
     out = args.out or pathlib.Path("runs") / f"sweep-{args.case.stem}"
+    runs.stop_on_signals()
     with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
         folders = list(pool.map(lambda v: run_variant(args.case, out, v, extra), variants))
 

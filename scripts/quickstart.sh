@@ -11,6 +11,6 @@ case_file=${1:-$root/cases/quick/specimen.yaml}
 out="$root/runs/$(basename "$case_file" .yaml)"
 "$root/build/bin/cfddem" run "$case_file" --out "$out"
 if [ -f "$out/results.h5" ] && grep -q '"triaxial"\|"erosion' "$out/summary.json"; then
-  /usr/bin/python3 "$root/scripts/analyse.py" "$out"
+  "$root/build/bin/cfddem" analyse "$out"
 fi
 "$root/build/bin/cfddem" render "$out"

@@ -1,6 +1,6 @@
 # The paper's nine eroded specimens (fines content 10, 20, 30 % x hydraulic gradient
 # 0.8, 1.6, 3.2) and the three before erosion, each consolidated and sheared at 100,
-# 200 and 400 kPa:  scripts/programme.py cases/paper/programme.yaml --jobs N
+# 200 and 400 kPa:  cfddem campaign cases/paper/ --jobs N
 case: specimen.yaml
 specimens:
   - {name: FC10_before, set: {"dem.particles[1].fines_content.mass_fraction": 0.1, "stages[2].skip": true}}

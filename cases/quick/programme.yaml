@@ -2,7 +2,7 @@
 # and sheared at 100, 200 and 400 kPa. Two fines contents, two hydraulic gradients, and
 # for each fines content the specimen before erosion (seepage skipped). 12 minutes on
 # 2 cores, about 8 with a core per specimen (the longest one):
-#   scripts/programme.py cases/quick/programme.yaml --jobs 2
+#   cfddem campaign cases/quick/programme.yaml --jobs 2
 case: specimen.yaml
 specimens:
   - name: FC10_before

@@ -1,10 +1,9 @@
 #!/usr/bin/python3
-"""The paper's results from cfddem runs: plots, a table and the numbers behind them.
-
-    scripts/analyse.py FOLDER
+"""`cfddem analyse FOLDER`: the paper's results from cfddem runs: plots, a table and the
+numbers behind them.
 
 FOLDER is one run folder (results.h5, summary.json, case.yaml) or a folder of run
-folders (a programme, scripts/programme.py). Writes into FOLDER:
+folders (a campaign, `cfddem campaign`, which calls this). Writes into FOLDER:
   fig05_erosion.png       fines left in the specimen and cumulative erosion ratio vs time
   fig06_final_erosion.png final erosion ratio vs hydraulic gradient, per fines content
   fig07_contacts.png      strong and weak contacts by class, before and after seepage
@@ -321,17 +320,14 @@ def json_ready(spec):
     return out
 
 
-def main():
-    if len(sys.argv) != 2:
-        sys.exit(__doc__)
-    folder = pathlib.Path(sys.argv[1])
+def analyse(folder):
+    """Writes the plots, table3.md and analysis.json into `folder`; returns the analysed
+    specimens (None when there is no completed run)."""
     runs = [folder] if (folder / "summary.json").is_file() else sorted(
         p for p in folder.iterdir() if (p / "summary.json").is_file())
-    if not runs:
-        sys.exit(f"error: {folder}: no run folder (summary.json) here or in its subfolders")
     specs = [s for s in (analyse_run(r) for r in runs) if s is not None]
     if not specs:
-        sys.exit(f"error: {folder}: no completed run to analyse")
+        return None
     plot_seepage(specs, folder)
     plot_contacts(specs, folder)
     plot_void_ratio(specs, folder)
@@ -340,6 +336,17 @@ def main():
     write_table(specs, folder)
     (folder / "analysis.json").write_text(json.dumps(
         {"specimens": [json_ready(s) for s in specs], "friction_against_void_ratio": trend}, indent=2) + "\n")
+    return specs
+
+
+def main():
+    if len(sys.argv) != 2 or sys.argv[1].startswith("-"):
+        sys.exit(__doc__)
+    folder = pathlib.Path(sys.argv[1])
+    if not folder.is_dir():
+        sys.exit(f"error: {folder}: no such folder")
+    if analyse(folder) is None:
+        sys.exit(f"error: {folder}: no completed run (summary.json) here or in its subfolders")
     print((folder / "table3.md").read_text())
     print(f"plots, table3.md and analysis.json in {folder}")
 

@@ -1,0 +1,124 @@
+"""Campaign: three specimens of the quick specimen (seepage at i = 3.2 and 0.8, and one
+before erosion; short seepage and shear at 100 kPa) as a programme, run two at a time by
+`cfddem campaign`, which is stopped with SIGTERM while they run and then started again.
+Known answers: the stop ends every run under way with a checkpoint and exit 1, leaving
+no process behind; the second campaign keeps what completed, takes the interrupted runs
+up again from their checkpoints, and then every specimen has completed, once; the table
+has a row per specimen with its erosion ratio (the stronger gradient erodes more) and
+friction angle; the figures are written; a third campaign runs nothing. With --slurm it
+writes a job array of three tasks whose task script, run here as Slurm would run it,
+finds its specimen completed. Bad programmes exit 2 naming what is wrong."""
+import csv
+import os
+import shutil
+import signal
+import subprocess
+import time
+
+import yaml
+import harness
+
+args = harness.arguments()
+checks = harness.Checks()
+shutil.rmtree(args.work, ignore_errors=True)
+os.makedirs(args.work)
+short = {"stages[2].duration": 0.15, "stages[4].duration": 0.1, "confining_pressures": [100000]}
+programme = os.path.join(args.work, "programme.yaml")
+with open(programme, "w") as f:
+    yaml.safe_dump({"case": os.path.join(args.root, "cases/quick/specimen.yaml"), "specimens": [
+        {"name": "strong", "set": {**short, "stages[2].seepage.hydraulic_gradient": 3.2}},
+        {"name": "gentle", "set": {**short, "stages[2].seepage.hydraulic_gradient": 0.8}},
+        {"name": "intact", "set": {**short, "stages[2].skip": True}},
+    ]}, f)
+out = os.path.join(args.work, "campaign")
+command = [args.cfddem, "campaign", programme, "--out", out, "--jobs", "2"]
+
+
+def status(name):
+    try:
+        return harness.summary(os.path.join(out, name))["status"]
+    except (OSError, ValueError):
+        return None
+
+
+def couplers():
+    found = subprocess.run(["pgrep", "-f", f"cfddem (run|resume) .*{out}"], capture_output=True, text=True)
+    return found.stdout.split()
+
+
+# First campaign: stopped once both first specimens are well under way (in preparation).
+first = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+deadline = time.time() + 120
+while time.time() < deadline and first.poll() is None:
+    if all(os.path.isfile(os.path.join(out, n, "checkpoints", "generate.restart")) for n in ("strong", "gentle")):
+        break
+    time.sleep(0.2)
+time.sleep(2)
+checks.true("campaign still running when stopped", first.poll() is None)
+first.send_signal(signal.SIGTERM)
+said, _ = first.communicate(timeout=120)
+checks.true("stopped campaign exits 1 and says how to go on",
+            first.returncode == 1 and "the same command goes on" in said, said[-800:])
+checks.true("stopped campaign: its runs say interrupted", status("strong") == "interrupted"
+            and status("gentle") == "interrupted", f"({status('strong')}, {status('gentle')})")
+checks.true("stopped campaign: the third specimen never started", status("intact") is None)
+checks.true("stopped campaign: no coupler left", not couplers(), f"({couplers()})")
+
+# Second campaign: takes both up again, runs the third.
+second = subprocess.run(command, capture_output=True, text=True, timeout=600)
+checks.true("second campaign completes", second.returncode == 0, (second.stdout + second.stderr)[-1500:])
+checks.true("second campaign resumed the interrupted specimens",
+            "strong: resumed, completed" in second.stdout and "gentle: resumed, completed" in second.stdout,
+            second.stdout[-600:])
+checks.true("second campaign ran the third afresh", "intact: run, completed" in second.stdout)
+for name in ("strong", "gentle"):
+    with open(os.path.join(out, name, "logs", "coupler.log")) as f:
+        log = f.read()
+    checks.true(f"{name}: resumed from a checkpoint, not started over", "resuming" in log
+                and log.count("stage generate (") == 1)
+with open(os.path.join(out, "campaign.csv")) as f:
+    rows = {r["specimen"]: r for r in csv.DictReader(f)}
+checks.true("table: a completed row per specimen", sorted(rows) == ["gentle", "intact", "strong"]
+            and all(r["status"] == "completed" for r in rows.values()))
+strong, gentle = (float(rows[n]["final_erosion_ratio"]) for n in ("strong", "gentle"))
+checks.true("table: the stronger gradient eroded more", strong > gentle > 0, f"({strong:.3f} > {gentle:.3f})")
+checks.true("table: the specimen before erosion has no erosion ratio", rows["intact"]["final_erosion_ratio"] == "")
+phis = [float(rows[n]["peak_friction_angle_100kPa"]) for n in rows]
+checks.true("table: peak friction angles of a dense sand", all(25 < p < 70 for p in phis), f"({phis})")
+for figure in ("fig05_erosion.png", "fig06_final_erosion.png", "fig13_friction_void.png", "table3.md"):
+    checks.true(f"campaign wrote {figure}", os.path.getsize(os.path.join(out, figure)) > 0)
+
+third = subprocess.run(command, capture_output=True, text=True, timeout=120)
+checks.true("third campaign keeps everything", third.returncode == 0 and third.stdout.count("completed before, kept") == 3,
+            third.stdout[-500:])
+
+# Slurm: the job array's script, one task run as Slurm would.
+slurm = subprocess.run(command + ["--slurm", "--slurm-option=--time=2-00:00:00"], capture_output=True, text=True)
+script = os.path.join(out, "campaign.slurm")
+checks.true("--slurm writes the array and says how to submit it", slurm.returncode == 0 and "sbatch" in slurm.stdout
+            and os.path.isfile(os.path.join(out, "analysis.slurm")), slurm.stdout + slurm.stderr)
+with open(script) as f:
+    text = f.read()
+checks.true("job array: one task per specimen, the option passed on",
+            "#SBATCH --array=0-2\n" in text and "#SBATCH --time=2-00:00:00\n" in text)
+task = subprocess.run(["bash", script], env={**os.environ, "SLURM_ARRAY_TASK_ID": "1"}, capture_output=True,
+                      text=True, timeout=120)
+checks.true("array task 1 runs the second specimen, which completed before", task.returncode == 0
+            and "gentle: completed before, kept" in task.stdout and "strong" not in task.stdout,
+            task.stdout + task.stderr)
+
+# Bad programmes: exit 2, naming the problem.
+bad = {"no_specimens.yaml": {"case": "x.yaml"}, "twice.yaml": {
+    "case": os.path.join(args.root, "cases/quick/specimen.yaml"), "specimens": [{"name": "a"}, {"name": "a"}]},
+    "bad_key.yaml": {"case": os.path.join(args.root, "cases/quick/specimen.yaml"),
+                     "specimens": [{"name": "a", "set": {"stages[2].seepage.hydraulic_gradien": 1}}]}}
+for name, content in bad.items():
+    path = os.path.join(args.work, name)
+    with open(path, "w") as f:
+        yaml.safe_dump(content, f)
+    p = subprocess.run([args.cfddem, "campaign", path, "--out", os.path.join(args.work, "bad")], capture_output=True,
+                       text=True, timeout=60)
+    checks.true(f"bad programme {name}: exit 2 with a message", p.returncode == 2 and "error:" in p.stderr,
+                f"({p.returncode}: {p.stderr.strip()[-300:]})")
+checks.true("bad programmes ran nothing", not os.path.exists(os.path.join(args.work, "bad")))
+checks.finish()
