@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <functional>
@@ -71,10 +72,27 @@ bool any_fluid_stage(const Case& c) {
   return std::any_of(c.stages.begin(), c.stages.end(), [](const StageSpec& s) { return s.fluid; });
 }
 
-// The child executables the case needs are beside this one (throws naming a missing one).
+// A launcher's first word as execv takes it: a path, or found on PATH.
+fs::path find_launcher(const std::string& word, const char* key) {
+  if (word.find('/') != std::string::npos && ::access(word.c_str(), X_OK) == 0) return word;
+  const char* path = std::getenv("PATH");
+  for (std::string dirs = path ? path : ""; !dirs.empty();) {
+    const auto end = dirs.find(':');
+    const fs::path candidate = fs::path(dirs.substr(0, end)) / word;
+    if (word.find('/') == std::string::npos && ::access(candidate.c_str(), X_OK) == 0) return candidate;
+    dirs = end == std::string::npos ? "" : dirs.substr(end + 1);
+  }
+  throw CaseError(fmt::format("{}: '{}' is not an executable (neither a path nor on PATH)", key, word));
+}
+
+// The child executables the case needs are beside this one, their launchers where the
+// case says (throws naming a missing one).
 void find_children(const Case& c) {
   find_executable("dem_proc");
-  if (any_fluid_stage(c)) find_executable("cfd_" + c.fluid->solver);
+  if (!c.dem_process.launcher.empty()) find_launcher(c.dem_process.launcher[0], "processes.dem.launcher");
+  if (!any_fluid_stage(c)) return;
+  find_executable("cfd_" + c.fluid->solver);
+  if (!c.fluid_process.launcher.empty()) find_launcher(c.fluid_process.launcher[0], "processes.fluid.launcher");
 }
 
 // Where a stage is: the loop's counters and the walls' start and last motion, which a
@@ -100,8 +118,8 @@ class CoupledRun {
   CoupledRun(const Case& c, const RunFolder& folder, std::shared_ptr<spdlog::logger> log,
              std::shared_ptr<LiveLine> live, bool resuming, std::function<void(const json&)> stage_done)
       : case_(c), folder_(folder), log_(std::move(log)), live_(std::move(live)),
-        segment_(Segment::create(folder.segment_name(), std::max<std::uint64_t>(1, c.dem.capacity()),
-                                 c.fluid ? c.fluid->cell_count() : 0)),
+        segment_(tcp() ? Segment::create_private(c.segment_slots(), c.segment_cells())
+                       : Segment::create(folder.segment_name(), c.segment_slots(), c.segment_cells())),
         guard_(folder.segment_name()), results_(folder.results(), resuming), stage_done_(std::move(stage_done)) {}
 
   // Runs the plan from its first stage without a checkpoint among `done` (the stage
@@ -109,7 +127,9 @@ class CoupledRun {
   json execute(json done);
 
  private:
-  void start_peer(Peer& peer, const std::string& name, const std::string& executable, const std::string& work);
+  bool tcp() const { return case_.transport.kind == "tcp"; }
+  void start_peer(Peer& peer, const std::string& name, const std::string& executable, const std::string& work,
+                  protocol::Role role, const ProcessSpec& how);
   protocol::Reply call(Peer& peer, protocol::Request request);
   void alive();
   void stop_if_signalled() const;
@@ -148,15 +168,23 @@ class CoupledRun {
   double settling_speed_ = largest_settling_speed(case_);  // [m/s], 0 without a fluid
 };
 
+// The coupler binds each child's endpoint (a socket in the run folder, or with TCP a port
+// the system picks on the case's interface) and starts the child, through its launcher.
 void CoupledRun::start_peer(Peer& peer, const std::string& name, const std::string& executable,
-                            const std::string& work) {
-  const std::string endpoint = folder_.endpoint(work);
-  peer.client = std::make_unique<Client>(context_, name, endpoint);
-  peer.process = std::make_unique<ChildProcess>(
-      name, find_executable(executable),
-      std::vector<std::string>{"--case", folder_.resolved_case().string(), "--endpoint", endpoint, "--segment",
-                               segment_.name(), "--workdir", folder_.workdir(work).string()},
-      folder_.logs() / (name + ".log"));
+                            const std::string& work, protocol::Role role, const ProcessSpec& how) {
+  const std::string bind = tcp() ? fmt::format("tcp://{}:*", case_.transport.interface) : folder_.endpoint(work);
+  peer.client = std::make_unique<Client>(context_, name, bind, role, tcp() ? &segment_ : nullptr);
+  std::vector<std::string> args{"--case", folder_.resolved_case().string(), "--endpoint", peer.client->endpoint()};
+  if (tcp()) args.push_back("--tcp");
+  else args.insert(args.end(), {"--segment", segment_.name()});
+  args.insert(args.end(), {"--workdir", folder_.workdir(work).string()});
+  fs::path program = find_executable(executable);
+  if (!how.launcher.empty()) {
+    args.insert(args.begin(), program.string());
+    args.insert(args.begin(), how.launcher.begin() + 1, how.launcher.end());
+    program = find_launcher(how.launcher[0], "launcher");
+  }
+  peer.process = std::make_unique<ChildProcess>(name, program, args, folder_.logs() / (name + ".log"));
 }
 
 void CoupledRun::alive() {
@@ -494,8 +522,10 @@ std::vector<PlannedStage> plan(const Case& c) {
 }
 
 json CoupledRun::execute(json done) {
-  start_peer(dem_, "dem_proc", "dem_proc", "dem");
-  if (any_fluid_stage(case_)) start_peer(cfd_, "cfd_" + case_.fluid->solver, "cfd_" + case_.fluid->solver, "cfd");
+  start_peer(dem_, "dem_proc", "dem_proc", "dem", protocol::Role::Dem, case_.dem_process);
+  if (any_fluid_stage(case_))
+    start_peer(cfd_, "cfd_" + case_.fluid->solver, "cfd_" + case_.fluid->solver, "cfd", protocol::Role::Fluid,
+               case_.fluid_process);
   call(dem_, {protocol::command::kReadState});
   const auto stages = plan(case_);
   // Resume after the last stage that both completed and left its checkpoint, inside the

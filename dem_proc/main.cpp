@@ -1,5 +1,5 @@
 // dem_proc: runs LIGGGHTS for the coupler. Started by the coupler, never by hand:
-//   dem_proc --case RUN/case.yaml --endpoint ipc://... --segment NAME --workdir RUN/dem
+//   dem_proc --case RUN/case.yaml --endpoint ipc://... (--segment NAME | --tcp) --workdir RUN/dem
 #include <cstdio>
 #include <exception>
 
@@ -22,9 +22,9 @@ int main(int argc, char** argv) {
   int status = 0;
   try {
     const cfddem::Case c = cfddem::load_case(options.case_path);
-    cfddem::Segment segment = cfddem::Segment::attach(options.segment);
+    cfddem::Segment segment = cfddem::open_segment(options, c);
     zmq::context_t ctx;
-    cfddem::Server server(ctx, options.endpoint);
+    cfddem::Server server(ctx, options.endpoint, cfddem::protocol::Role::Dem, options.tcp ? &segment : nullptr);
     cfddem::dem::DemSession session(c, segment, options.workdir);
     server.serve([&](const cfddem::protocol::Request& r) { return session.handle(r); });
   } catch (const std::exception& e) {

@@ -49,10 +49,10 @@ int serve(int argc, char** argv, const std::string& solver_name, const SolverFac
   CLI11_PARSE(app, argc, argv);
   try {
     const Case c = load_case(options.case_path);
-    Segment segment = Segment::attach(options.segment);
+    Segment segment = open_segment(options, c);
     auto solver = make_solver(c, segment, options.workdir);
     zmq::context_t ctx;
-    Server server(ctx, options.endpoint);
+    Server server(ctx, options.endpoint, protocol::Role::Fluid, options.tcp ? &segment : nullptr);
     server.serve([&](const protocol::Request& r) { return handle(*solver, c, r); });
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cfd_%s: %s\n", solver_name.c_str(), e.what());

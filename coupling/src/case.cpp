@@ -5,6 +5,8 @@
 #include <cmath>
 #include <set>
 
+#include <arpa/inet.h>
+
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <yaml-cpp/yaml.h>
@@ -611,6 +613,30 @@ std::size_t Case::branch_point() const {
   return static_cast<std::size_t>(it - stages.begin());
 }
 
+TransportSpec read_transport(Reader r) {
+  TransportSpec t;
+  t.kind = r.choice("kind", "shared_memory", {"shared_memory", "tcp"});
+  // Loopback unless the case names an interface: nothing else can reach a run by default.
+  t.interface = r.optional<std::string>("interface", "127.0.0.1", "an IPv4 address, e.g. 10.0.0.1");
+  in_addr address{};
+  if (::inet_pton(AF_INET, t.interface.c_str(), &address) != 1)
+    r.fail("interface", "an IPv4 address, e.g. 10.0.0.1", t.interface);
+  r.done();
+  return t;
+}
+
+ProcessSpec read_process(Reader r) {
+  ProcessSpec p;
+  p.launcher = r.optional<std::vector<std::string>>("launcher", {}, "a list of words, e.g. [ip, netns, exec, b]");
+  if (std::any_of(p.launcher.begin(), p.launcher.end(), [](const std::string& w) { return w.empty(); }))
+    r.fail("launcher", "a list of non-empty words", fmt::format("[{}]", fmt::join(p.launcher, ", ")));
+  r.done();
+  return p;
+}
+
+std::uint64_t Case::segment_slots() const { return std::max<std::uint64_t>(1, dem.capacity()); }
+std::uint64_t Case::segment_cells() const { return fluid ? fluid->cell_count() : 0; }
+
 Case load_case(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
   const std::string file = path.string();
   if (!std::filesystem::is_regular_file(path))
@@ -639,6 +665,11 @@ Case load_case(const std::filesystem::path& path, const std::vector<std::string>
   c.supervision.reply_timeout = sup.positive("reply_timeout", 600.0, "a positive number [s]");
   c.supervision.checkpoint_interval = sup.positive("checkpoint_interval", 600.0, "a positive wall time [s]");
   sup.done();
+  c.transport = read_transport(top.child_or_empty("transport"));
+  Reader processes = top.child_or_empty("processes");
+  c.dem_process = read_process(processes.child_or_empty("dem"));
+  c.fluid_process = read_process(processes.child_or_empty("fluid"));
+  processes.done();
   if (top.has("confining_pressures")) {
     c.confining_pressures = top.required<std::vector<double>>("confining_pressures", "a list of positive stresses [Pa]");
     if (std::any_of(c.confining_pressures.begin(), c.confining_pressures.end(), [](double p) { return !(p > 0); }))

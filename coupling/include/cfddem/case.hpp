@@ -173,6 +173,19 @@ struct SupervisionSpec {
   double checkpoint_interval;  // [s] of wall time between checkpoints inside a stage
 };
 
+// How the processes reach each other: one shared-memory segment on one host, or TCP
+// with the arrays inside the messages, for processes on different hosts.
+struct TransportSpec {
+  std::string kind;       // shared_memory | tcp
+  std::string interface;  // tcp: the IPv4 address the coupler binds and the children connect to
+};
+
+// How a child process is started: words put before its executable (none: directly),
+// e.g. [ip, netns, exec, host_b] or [ssh, node2]; the run folder must be where it runs too.
+struct ProcessSpec {
+  std::vector<std::string> launcher;
+};
+
 struct Case {
   std::string name;
   std::filesystem::path source;
@@ -180,6 +193,8 @@ struct Case {
   std::optional<FluidSpec> fluid;
   int coupling_interval;     // DEM steps per exchange
   SupervisionSpec supervision;
+  TransportSpec transport;
+  ProcessSpec dem_process, fluid_process;
   std::vector<StageSpec> stages;
   // After the last shared stage the specimen branches: the per-pressure stages run
   // from its checkpoint once for each of these [Pa].
@@ -187,6 +202,9 @@ struct Case {
   std::string resolved_yaml; // the complete case with every default filled in
 
   double exchange_time() const { return coupling_interval * dem.timestep; }
+  // The segment's particle slots and fluid cells for this case.
+  std::uint64_t segment_slots() const;
+  std::uint64_t segment_cells() const;
   // Index of the first per-pressure stage (stages.size() when there is none).
   std::size_t branch_point() const;
 };

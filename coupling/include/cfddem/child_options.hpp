@@ -5,20 +5,33 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cfddem/case.hpp"
+#include "cfddem/segment.hpp"
+
 namespace cfddem {
 
 struct ChildOptions {
   std::string case_path;  // the resolved case in the run folder
   std::string endpoint;   // the coupler's ZeroMQ endpoint for this child
-  std::string segment;    // the shared-memory segment's name
+  std::string segment;    // the shared-memory segment's name (shared-memory transport)
   std::string workdir;    // the child's own folder in the run folder
+  bool tcp = false;       // the arrays travel in the messages; the segment is this process's own
 };
 
 inline void add_child_options(CLI::App& app, ChildOptions& o) {
   app.add_option("--case", o.case_path, "resolved case file")->required();
   app.add_option("--endpoint", o.endpoint, "ZeroMQ endpoint of the coupler")->required();
-  app.add_option("--segment", o.segment, "shared-memory segment name")->required();
+  auto* segment = app.add_option("--segment", o.segment, "shared-memory segment name");
+  app.add_flag("--tcp", o.tcp, "arrays inside the messages (processes on different hosts)")->excludes(segment);
   app.add_option("--workdir", o.workdir, "folder for this process's own files")->required();
+}
+
+// The segment the coupler made, by name; or with the TCP transport this process's own
+// copy, whose parts the channel keeps up to date.
+inline Segment open_segment(const ChildOptions& o, const Case& c) {
+  if (o.tcp) return Segment::create_private(c.segment_slots(), c.segment_cells());
+  if (o.segment.empty()) throw std::runtime_error("--segment NAME or --tcp is needed");
+  return Segment::attach(o.segment);
 }
 
 }  // namespace cfddem

@@ -100,7 +100,19 @@ inline Layout map_segment(void* base, const SegmentHeader& h) {
   return l;
 }
 
-// Commands the coupler sends (ZeroMQ request/reply; only small messages, never arrays).
+// Parts of the segment. On one host every process maps the same segment; with the TCP
+// transport (processes on different hosts) each has its own copy and the parts travel as
+// frames after a message's JSON: a request carries what the command reads, a reply what
+// it wrote (parts_sent, parts_returned), the coupler's copy being the hub between them.
+enum class Part : std::uint8_t {
+  Particles,  // radius, position, velocity, type, alive; live_count, dem_step, dem_time
+  Contacts,   // the contacts written; contact_count, contacts_found
+  Forces,     // force_explicit, drag_coefficient, fluid_velocity; force_step
+  Cells,      // the fluid's cell fields; fluid_time
+};
+enum class Role { Dem, Fluid };
+
+// Commands the coupler sends (ZeroMQ request/reply; arrays only with the TCP transport).
 namespace command {
 inline constexpr const char* kBeginStage = "begin_stage";   // stage: index into case stages;
                                                             // pressures: {face: Pa} for the fluid
@@ -113,6 +125,25 @@ inline constexpr const char* kWriteRestart = "write_restart";     // path
 inline constexpr const char* kReadRestart = "read_restart";       // path: replaces the scene
 inline constexpr const char* kShutdown = "shutdown";
 }  // namespace command
+
+// What a command reads from the coupler's copy (TCP transport): the DEM integrates with
+// the fluid's forces, the fluid maps the particles.
+inline std::vector<Part> parts_sent(Role role, const std::string& cmd) {
+  if (role == Role::Dem) return cmd == command::kAdvance ? std::vector<Part>{Part::Forces} : std::vector<Part>{};
+  const bool maps = cmd == command::kBeginStage || cmd == command::kAdvance || cmd == command::kReadRestart;
+  return maps ? std::vector<Part>{Part::Particles} : std::vector<Part>{};
+}
+
+// What a command writes, sent back with its reply.
+inline std::vector<Part> parts_returned(Role role, const std::string& cmd) {
+  if (role == Role::Dem) {
+    if (cmd == command::kReadContacts) return {Part::Contacts};
+    const bool moves = cmd == command::kAdvance || cmd == command::kReadRestart || cmd == command::kReadState;
+    return moves ? std::vector<Part>{Part::Particles} : std::vector<Part>{};
+  }
+  const bool solves = cmd == command::kBeginStage || cmd == command::kAdvance || cmd == command::kReadRestart;
+  return solves ? std::vector<Part>{Part::Forces, Part::Cells} : std::vector<Part>{};
+}
 
 struct Request {
   std::string command;

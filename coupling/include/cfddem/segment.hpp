@@ -3,6 +3,8 @@
 
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <boost/interprocess/mapped_region.hpp>
 #include <boost/interprocess/shared_memory_object.hpp>
@@ -20,6 +22,12 @@ class Segment {
   static Segment attach(const std::string& name);
   // Removes the named segment; safe to call when it does not exist.
   static void remove(const std::string& name);
+  // A copy of the layout in this process's own memory, for the TCP transport (no name).
+  static Segment create_private(std::uint64_t capacity, std::uint64_t cells = 0);
+  // One part of the segment as bytes (with the header's fields of that part), and back;
+  // `unpack` throws when the bytes do not fit this segment's layout.
+  std::string pack(protocol::Part part) const;
+  void unpack(protocol::Part part, const void* data, std::size_t size);
 
   protocol::SegmentHeader& header() const { return *header_; }
   const protocol::SlotArrays& slots() const { return layout_.slots; }
@@ -30,6 +38,10 @@ class Segment {
 
  private:
   Segment(std::string name, boost::interprocess::mapped_region region);
+  static Segment initialise(std::string name, boost::interprocess::mapped_region region, std::uint64_t capacity,
+                            std::uint64_t cells);
+  // The byte ranges of a part in the mapped memory.
+  std::vector<std::pair<char*, std::size_t>> ranges(protocol::Part part) const;
   std::string name_;
   std::unique_ptr<boost::interprocess::mapped_region> region_;
   protocol::SegmentHeader* header_ = nullptr;
