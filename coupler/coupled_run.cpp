@@ -344,7 +344,7 @@ void CoupledRun::run_stage(const StageSpec& stage, int index, const std::string&
       std::chrono::steady_clock::now() - std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                              std::chrono::duration<double>(cursor.elapsed));
   // With nothing to exchange or control, the DEM runs from one output row to the next.
-  const std::int64_t chunk = stage.fluid || walls.active() ? case_.coupling_interval : output_every;
+  const std::int64_t chunk = stage.fluid || walls.active() ? stage.coupling_interval : output_every;
   auto& done = cursor.done;
   auto next_live = std::chrono::steady_clock::now();
   for (bool settled = false; done < total && !settled;) {
@@ -360,7 +360,7 @@ void CoupledRun::run_stage(const StageSpec& stage, int index, const std::string&
     if (stage.fluid) call(cfd_, {protocol::command::kAdvance, -1, steps});
     check_interval(stage);
     if (walls.active()) {
-      cursor.wall_motion = walls.update(*box, case_.exchange_time());
+      cursor.wall_motion = walls.update(*box, case_.exchange_time(stage));
       call(dem_, {protocol::command::kSetWallMotion, -1, 0, "", cursor.wall_motion});
     }
     done += steps;

@@ -485,11 +485,16 @@ SeepageSpec read_seepage(Reader r) {
   return s;
 }
 
-StageSpec read_stage(Reader r, const DemSpec& dem, const std::optional<FluidSpec>& fluid, double exchange_time,
+StageSpec read_stage(Reader r, const DemSpec& dem, const std::optional<FluidSpec>& fluid, int case_interval,
                      bool branching) {
   StageSpec s{};
   s.name = r.required<std::string>("name", "a stage name");
   s.duration = r.positive("duration", "a positive number [s]");
+  // A stage of its own interval: e.g. a sweep of the seepage's interval on one prepared specimen.
+  s.coupling_interval = r.optional<int>("coupling_interval", case_interval, "a positive whole number of DEM steps");
+  if (s.coupling_interval <= 0)
+    r.fail("coupling_interval", "a positive whole number of DEM steps", fmt::format("{}", s.coupling_interval));
+  const double exchange_time = s.coupling_interval * dem.timestep;
   s.fluid = r.optional<bool>("fluid", fluid.has_value(), "true or false");
   if (s.fluid && !fluid) r.fail("fluid", "false (the case has no fluid section)", "true");
   s.integrate = r.optional<bool>("integrate", true, "true or false");
@@ -627,6 +632,11 @@ TransportSpec read_transport(Reader r) {
 
 ProcessSpec read_process(Reader r) {
   ProcessSpec p;
+  if (!r.has("launcher")) {  // written as [] in the resolved case, which reads back the same
+    YAML::Node none(YAML::NodeType::Sequence);
+    none.SetStyle(YAML::EmitterStyle::Flow);
+    r.raw("launcher") = none;
+  }
   p.launcher = r.optional<std::vector<std::string>>("launcher", {}, "a list of words, e.g. [ip, netns, exec, b]");
   if (std::any_of(p.launcher.begin(), p.launcher.end(), [](const std::string& w) { return w.empty(); }))
     r.fail("launcher", "a list of non-empty words", fmt::format("[{}]", fmt::join(p.launcher, ", ")));
@@ -680,7 +690,7 @@ Case load_case(const std::filesystem::path& path, const std::vector<std::string>
   for (auto& s : top.list("stages")) {
     // `skip: true` leaves a stage out (e.g. seepage, for the specimen before erosion).
     const bool skip = s.optional<bool>("skip", false, "true or false");
-    const StageSpec stage = read_stage(s, c.dem, c.fluid, c.exchange_time(), !c.confining_pressures.empty());
+    const StageSpec stage = read_stage(s, c.dem, c.fluid, c.coupling_interval, !c.confining_pressures.empty());
     if (!names.insert(stage.name).second) s.fail("name", "a stage name used once", stage.name);
     if (stage.fluid && !skip) check_fluid_boundaries(stage.boundaries, file, s.path() + ".boundaries");
     if (!skip) c.stages.push_back(stage);

@@ -70,7 +70,13 @@ std::vector<Finding> fluid_findings(const Case& c) {
     dx_min = std::min(dx_min, size[a] / f.cells[a]);
     cell_volume *= size[a] / f.cells[a];
   }
-  const double fluid_step = std::min(f.timestep, c.exchange_time());
+  // Over the stages with a fluid: the shortest exchange bounds the fluid's step, the
+  // longest sets how far explicit forces lag.
+  double shortest = INFINITY, longest = 0;
+  for (const auto& s : c.stages)
+    if (s.fluid) shortest = std::min(shortest, c.exchange_time(s)), longest = std::max(longest, c.exchange_time(s));
+  if (longest == 0) shortest = longest = c.exchange_time();
+  const double fluid_step = std::min(f.timestep, shortest);
   const double speed = speed_estimate(c, *law);
   const double courant = speed * fluid_step / dx_min;
 
@@ -80,7 +86,7 @@ std::vector<Finding> fluid_findings(const Case& c) {
     const double mass = g.density * M_PI * std::pow(g.diameter, 3) / 6;
     tau = std::min(tau, mass / law->coefficient({g.diameter, 1.0, u_t, f.density, f.viscosity}));
   }
-  const double interval_ratio = c.exchange_time() / tau;
+  const double interval_ratio = longest / tau;
   const bool explicit_forces = f.force_treatment == "explicit";
   const double volume_ratio =
       cell_volume / (M_PI * std::pow(c.dem.largest_diameter(), 3) / 6);
@@ -92,7 +98,7 @@ std::vector<Finding> fluid_findings(const Case& c) {
       {"exchange interval / particle relaxation time", interval_ratio, explicit_forces ? 0.5 : INFINITY,
        !explicit_forces || interval_ratio < 0.5,
        fmt::format("interval {:.3g} s, drag relaxation time of the smallest particle {:.3g} s; "
-                   "{}", c.exchange_time(), tau,
+                   "{}", longest, tau,
                    explicit_forces ? "explicit forces oscillate and grow past about half of it: lower "
                                      "coupling.interval or use fluid.force_treatment: implicit"
                                    : "implicit forces are re-evaluated every DEM step")},

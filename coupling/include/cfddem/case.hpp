@@ -154,6 +154,7 @@ struct StageSpec {
   bool integrate;            // move the particles (false: a fixed bed)
   double output_interval;    // simulated time between time-series rows [s]
   double snapshot_interval;  // simulated time between snapshots for ParaView [s]
+  int coupling_interval;     // DEM steps per exchange in this stage (default: the case's)
   Boundaries boundaries;     // the fluid's, with this stage's overrides applied
   std::optional<ServoSpec> servo;
   std::optional<LoadingSpec> loading;
@@ -202,6 +203,7 @@ struct Case {
   std::string resolved_yaml; // the complete case with every default filled in
 
   double exchange_time() const { return coupling_interval * dem.timestep; }
+  double exchange_time(const StageSpec& s) const { return s.coupling_interval * dem.timestep; }
   // The segment's particle slots and fluid cells for this case.
   std::uint64_t segment_slots() const;
   std::uint64_t segment_cells() const;
