@@ -104,6 +104,9 @@ struct StageCursor {
   double elapsed = 0;                    // the stage's wall time before this process took it up [s]
 };
 
+// The share of the particles' volume the porosity field may lose to its floor.
+constexpr double kMostClippedSolid = 0.05;
+
 // One coupled process: its process, its channel and its last reply.
 struct Peer {
   std::unique_ptr<ChildProcess> process;
@@ -268,6 +271,15 @@ void CoupledRun::check_interval(const StageSpec& stage) const {
     if (speed > 10 * reach)
       unstable(stage, fmt::format("a grain moves at {:.3g} m/s, more than ten times its settling speed plus the "
                                   "fluid's and the walls' ({:.3g} m/s)", speed, reach));
+  }
+  // Cells much smaller than the grains: the porosity floor clips whole cells inside them,
+  // and the drag and buoyancy the fluid applies no longer match the particles' volume.
+  if (stage.fluid) {
+    const double clipped = cfd_.last.values.at("clipped_solid_share");
+    if (clipped > kMostClippedSolid)
+      unstable(stage, fmt::format("the porosity field holds {:.1f} % less solid than the particles (the cells are so "
+                                  "small that the porosity floor clips them; at most {:.0f} % is allowed)",
+                                  100 * clipped, 100 * kMostClippedSolid));
   }
   if (stage.fluid && case_.fluid->solver == "native") {
     const double courant = cfd_.last.values.at("courant");

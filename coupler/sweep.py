@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """`cfddem sweep CASE --vary KEY=V1,V2,... [--vary ...]`: one run per combination of the
-values (several --vary multiply), each compared with a reference run, and what each
-costs against how far it lands from the reference.
+values (several --vary multiply, or with --together change in step), each compared with
+a reference run, and what each costs against how far it lands from the reference.
 
     cfddem sweep cases/validation/settling.yaml --vary coupling.interval=1,10,100 \\
         --vary fluid.force_treatment=explicit,implicit --jobs 2 [--out DIR] [--reference NAME]
@@ -44,11 +44,24 @@ def fail(message):
     sys.exit(2)
 
 
+def split_values(text):
+    """V1,V2,... split at the commas outside brackets: fluid.cells=[6,6,30],[12,12,60]."""
+    values, depth, current = [], 0, ""
+    for ch in text:
+        depth += (ch in "[{") - (ch in "]}")
+        if ch == "," and depth == 0:
+            values.append(current)
+            current = ""
+        else:
+            current += ch
+    return [v.strip() for v in values + [current] if v.strip()]
+
+
 def parse_vary(text):
     key, _, values = text.partition("=")
     if not key or not values:
         fail(f"--vary {text}: expected KEY=V1,V2,... (for example coupling.interval=10,100)")
-    return key, [v.strip() for v in values.split(",") if v.strip()]
+    return key, split_values(values)
 
 
 def variant_name(values):
@@ -57,7 +70,7 @@ def variant_name(values):
 
 def run_variant(case, out, values, extra):
     """Runs one variant unless it completed before; returns its folder."""
-    folder = out / variant_name(values).replace("/", "_")
+    folder = out / variant_name(values).replace("/", "_").replace(" ", "")
     runs.run_case(case, folder, list(values.items()) + extra, variant_name(values), resume=False)
     return folder
 
@@ -168,6 +181,9 @@ def main():
     parser.add_argument("--out", type=pathlib.Path)
     parser.add_argument("--jobs", type=int, default=1, help="variants run at the same time")
     parser.add_argument("--reference", help="the variant to compare with (default: the longest run)")
+    parser.add_argument("--together", action="store_true",
+                        help="the --vary keys change together (their n-th values make variant n) instead of "
+                             "multiplying, e.g. a stiffness with the DEM step it allows")
     args = parser.parse_args()
     if not args.case.is_file():
         fail(f"{args.case}: no such case file")
@@ -176,7 +192,14 @@ def main():
     extra = [tuple(s.split("=", 1)) for s in args.set]
     # Every variant is checked before any runs: a typo costs nothing. (Exit 1, a stability
     # limit crossed, is no reason to stop: finding where methods fail is what sweeps are for.)
-    variants = [dict(zip(keys, combo)) for combo in itertools.product(*varied.values())]
+    if args.together:
+        counts = {k: len(v) for k, v in varied.items()}
+        if len(set(counts.values())) != 1:
+            fail(f"--together: every --vary needs as many values ({counts})")
+        combos = zip(*varied.values())
+    else:
+        combos = itertools.product(*varied.values())
+    variants = [dict(zip(keys, combo)) for combo in combos]
     for values in variants:
         command = [str(runs.CFDDEM), "check", str(args.case)]
         for k, v in list(values.items()) + extra:
@@ -217,7 +240,7 @@ def main():
         writer.writeheader()
         writer.writerows(rows)
     if headline:
-        chart(rows, keys, headline, reference, out / "sweep.png")
+        chart(rows, keys[:1] if args.together else keys, headline, reference, out / "sweep.png")
     print(f"sweep: {len(observed)} of {len(variants)} variants completed; reference {reference}; "
           f"{out / 'sweep.csv'}" + (f", {out / 'sweep.png'} ({headline})" if headline else ""))
     return 0 if len(observed) == len(variants) else 1

@@ -22,10 +22,16 @@ ParticleCoupling::ParticleCoupling(const Case& c, Segment& segment, const Struct
 
 void ParticleCoupling::map_particles() { map_.build(segment_.slots(), segment_.capacity(), grid_); }
 
-std::vector<double> ParticleCoupling::porosity() const {
+std::vector<double> ParticleCoupling::porosity() {
   std::vector<double> eps = map_.solid_volume(segment_.slots(), grid_.count());
-  const double volume = grid_.cell_volume();
-  for (double& e : eps) e = std::max(1.0 - e / volume, spec_.porosity_floor);
+  const double volume = grid_.cell_volume(), most = (1 - spec_.porosity_floor) * volume;
+  double solid = 0, clipped = 0;
+  for (double& e : eps) {
+    solid += e;
+    clipped += std::max(0.0, e - most);
+    e = std::max(1.0 - e / volume, spec_.porosity_floor);
+  }
+  clipped_share_ = solid > 0 ? clipped / solid : 0.0;
   return eps;
 }
 

@@ -35,7 +35,10 @@ class ParticleCoupling {
   // Re-maps the particles onto the cells; call after they moved.
   void map_particles();
   // Porosity of every cell from the mapped particles, never below the case's floor.
-  std::vector<double> porosity() const;
+  std::vector<double> porosity();
+  // The share of the particles' volume the last porosity() lost to the floor: cells much
+  // smaller than the particles fill up and clip it, so the fluid sees less solid than there is.
+  double clipped_solid_share() const { return clipped_share_; }
   void drag_sources(const CellFields& fluid, DragSources& out) const;
   // Hands a solve's result over through the segment: the fluid force of every particle
   // and the cell fields at `time` [s] (`pressure` above hydrostatic [Pa], grid order).
@@ -62,6 +65,7 @@ class ParticleCoupling {
   std::unique_ptr<DragLaw> drag_;
   bool implicit_forces_;
   ParticleMap map_;
+  double clipped_share_ = 0;
 };
 
 }  // namespace cfddem::cfd

@@ -309,6 +309,7 @@ void NativeSolver::observe(protocol::Reply& reply) const {
   v["max_fluid_speed"] = max_speed;
   v["courant"] = courant;
   v["min_porosity"] = *std::min_element(porosity_.begin(), porosity_.end());
+  v["clipped_solid_share"] = particles_.clipped_solid_share();
   // Flow into the domain through each face.
   for (Face fc : kFaces) {
     const int d = face_axis(fc);

@@ -374,6 +374,7 @@ void OpenFoamSolver::observe(protocol::Reply& reply) const {
   v["max_fluid_speed"] = max_speed;
   v["courant"] = courant;
   v["min_porosity"] = Foam::min(f.porosity->primitiveField());
+  v["clipped_solid_share"] = particles_.clipped_solid_share();
   for (Face fc : kFaces) {
     const Foam::label patch = f.mesh->boundaryMesh().findPatchID(face_name(fc));
     v[fmt::format("inflow.{}", face_name(fc))] = -Foam::sum(f.phi->boundaryField()[patch]);

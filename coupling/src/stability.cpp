@@ -104,7 +104,9 @@ std::vector<Finding> fluid_findings(const Case& c) {
                                    : "implicit forces are re-evaluated every DEM step")},
       {"cell volume / largest particle volume", volume_ratio, 1.0, volume_ratio >= 1.0,
        fmt::format("cells smaller than a particle are allowed (its volume is spread over the cells "
-                   "it overlaps), but porosity then varies strongly from cell to cell")},
+                   "it overlaps), but porosity then varies strongly from cell to cell, and where cells "
+                   "fill up the porosity floor clips them (the run stops past 5 % of the solid): coarsen "
+                   "fluid.cells")},
   };
 }
 

@@ -1,13 +1,16 @@
 """Where methods fail, the failure is predicted and caught, not hidden: `cfddem check`
 flags the limit before the run (exit 1), and the run stops within a few intervals with
 a message that says what happened, which limit the case crosses and what to change; the
-rows written until then stay readable. Three limits:
+rows written until then stay readable. Four limits:
   explicit forces past their stable interval (a grain in a viscous fluid, interval 3.5
     relaxation times: the velocity overshoots and grows from interval to interval; with
     implicit forces the same interval settles steadily, slipping past the fluid at the
     drag law's speed);
   a DEM step past the Rayleigh step (the packed bed's pour at 1.1 Rayleigh steps);
-  a fluid Courant number above 1 in the native solver (explicit convection)."""
+  a fluid Courant number above 1 in the native solver (explicit convection);
+  fluid cells much smaller than the particles (the packed bed's 2 mm grains in 0.5 mm
+    cells: cells inside a grain fill up, the porosity floor clips them, and the fluid
+    sees 10 % less solid than there is; on 1 mm cells, 2.7 %, the run goes on)."""
 import os
 import subprocess
 
@@ -50,6 +53,15 @@ attempt("dem_step_past_rayleigh", "cases/validation/packed_bed.yaml", ["dem.time
         "DEM step / Rayleigh step", "lower dem.timestep", 0.1)
 attempt("courant_above_one", "cases/validation/packed_bed.yaml", ["fluid.timestep=0.01", "coupling.interval=1000"],
         "fluid Courant number", "lower fluid.timestep", 0.45)
+
+attempt("cells_much_smaller_than_grains", "cases/validation/packed_bed.yaml",
+        ["fluid.cells=[40, 40, 160]", "stages[1].duration=0.005"] + [f"stages[{i}].skip=true" for i in range(2, 7)],
+        "cell volume / largest particle volume", "porosity floor clips", 0.26)
+# The control: the same bed on cells half the grain's size keeps under the floor's 5 %.
+rc, err, _ = harness.run(args, "cases/validation/packed_bed.yaml", os.path.join(args.work, "cells_half_the_grain"),
+                         "fluid.cells=[20, 20, 80]", "stages[1].duration=0.005",
+                         *[f"stages[{i}].skip=true" for i in range(2, 7)])
+checks.true("cells half the grain's size: the run goes on", rc == 0, err[-500:])
 
 # The control: the same interval with implicit forces settles at the drag law's speed.
 d, rho_p, rho, mu, g = 0.002, 2720.0, 1000.0, 0.1, 9.81
