@@ -150,6 +150,7 @@ class CoupledRun {
   std::map<std::string, double> row(double wall_seconds) const;
   void check_blow_up(const std::map<std::string, double>& values, const StageSpec& stage) const;
   void check_interval(const StageSpec& stage) const;
+  double largest_slip() const;
   [[noreturn]] void unstable(const StageSpec& stage, const std::string& what) const;
   void shutdown();
   void append_row(const StageSpec& stage, const WallBox& box, const StageWalls& walls);
@@ -255,23 +256,17 @@ void CoupledRun::check_blow_up(const std::map<std::string, double>& values, cons
 }
 
 // After every interval: a grain that moves more than a tenth of the smallest radius in
-// one DEM step, in a fluid a grain far faster than anything there could drive it, or
-// (native solver, explicit convection) a fluid Courant number above 1 means the run has
-// left the range where its methods hold; it stops there.
+// one DEM step, a porosity field that lost more than 5 % of the solid to its floor,
+// (native solver, explicit convection) a fluid Courant number above 1, or in a fluid a
+// grain far faster than anything there could drive it or slipping past the fluid far
+// faster than it settles, means the run has left the range where its methods hold; it
+// stops there.
 void CoupledRun::check_interval(const StageSpec& stage) const {
   const double speed = dem_.last.values.at("max_particle_speed");
   const double limit = 0.1 * 0.5 * case_.dem.smallest_diameter() / case_.dem.timestep;
   if (!std::isfinite(speed) || speed > limit)
     unstable(stage, fmt::format("a grain moves at {:.3g} m/s, more than a tenth of the smallest radius per DEM "
                                 "step ({:.3g} m/s)", speed, limit));
-  if (stage.fluid) {
-    // In a fluid no grain outruns, by far, its settling speed plus the fluid and the walls.
-    const double reach = settling_speed_ + cfd_.last.values.at("max_fluid_speed") +
-                         (stage.servo ? stage.servo->max_wall_speed : 0.0);
-    if (speed > 10 * reach)
-      unstable(stage, fmt::format("a grain moves at {:.3g} m/s, more than ten times its settling speed plus the "
-                                  "fluid's and the walls' ({:.3g} m/s)", speed, reach));
-  }
   // Cells much smaller than the grains: the porosity floor clips whole cells inside them,
   // and the drag and buoyancy the fluid applies no longer match the particles' volume.
   if (stage.fluid) {
@@ -287,6 +282,33 @@ void CoupledRun::check_interval(const StageSpec& stage) const {
       unstable(stage, fmt::format("the fluid's Courant number is {:.3g}, above 1 (its convection is explicit)",
                                   courant));
   }
+  if (stage.fluid) {
+    // In a fluid no grain outruns, by far, its settling speed plus the fluid and the walls;
+    // nor slips past the fluid around it much faster than it settles (explicit forces
+    // past their interval drag grain and fluid into a growing oscillation together).
+    const double reach = settling_speed_ + cfd_.last.values.at("max_fluid_speed") +
+                         (stage.servo ? stage.servo->max_wall_speed : 0.0);
+    if (speed > 10 * reach)
+      unstable(stage, fmt::format("a grain moves at {:.3g} m/s, more than ten times its settling speed plus the "
+                                  "fluid's and the walls' ({:.3g} m/s)", speed, reach));
+    const double slip = largest_slip();
+    if (slip > 10 * settling_speed_)
+      unstable(stage, fmt::format("a grain slips past the fluid at {:.3g} m/s, more than ten times the fastest "
+                                  "settling speed ({:.3g} m/s)", slip, settling_speed_));
+  }
+}
+
+// The fastest grain relative to the fluid at it [m/s], from the last exchange.
+double CoupledRun::largest_slip() const {
+  const auto& s = segment_.slots();
+  double largest = 0;
+  for (std::uint64_t k = 0; k < segment_.capacity(); ++k) {
+    if (!s.alive[k]) continue;
+    const double* v = s.velocity + 3 * k;
+    const double* u = s.fluid_velocity + 3 * k;
+    largest = std::max(largest, std::hypot(v[0] - u[0], v[1] - u[1], v[2] - u[2]));
+  }
+  return largest;
 }
 
 // Names the limits of `cfddem check` this case crosses, with what to change.
