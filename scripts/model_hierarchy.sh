@@ -5,8 +5,8 @@
 #   fluid model:  3-D native (6 x 6 x 13 cells), 1-D native (1 x 1 x 13: one cell per layer
 #                 along the flow), 3-D OpenFOAM, 1-D OpenFOAM;
 #   particles:    moving, or held fixed through the seepage (stages[2].integrate: false);
-#   stiffness:    Young's modulus 2e8, 5e7, 1.25e7 Pa with the DEM step it allows
-#                 (4e-6, 8e-6, 1.6e-5 s: the same fraction of the Rayleigh step).
+#   stiffness:    Young's modulus 8e8, 2e8, 5e7, 1.25e7 Pa with the DEM step it allows
+#                 (2e-6, 4e-6, 8e-6, 1.6e-5 s: the same fraction of the Rayleigh step).
 #   scripts/model_hierarchy.sh [OUT]     (default runs/model_hierarchy; about 10 min on 2 cores)
 set -uo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -23,3 +23,5 @@ seepage_only=(--set 'stages[2].duration=0.15' --set 'confining_pressures=[]'
 "$cfddem" sweep "$case_file" --together --vary dem.contact.youngs_modulus=2e8,5e7,1.25e7 \
   --vary dem.timestep=4e-6,8e-6,1.6e-5 --reference 'dem.contact.youngs_modulus=2e8,dem.timestep=4e-6' \
   --jobs 2 --out "$out/stiffness" --set 'stages[2].duration=0.15' --set 'confining_pressures=[100000]'
+"$cfddem" sweep "$case_file" --together --vary dem.contact.youngs_modulus=8e8 --vary dem.timestep=2e-6 \
+  --jobs 2 --out "$out/stiffer" --set 'stages[2].duration=0.15' --set 'confining_pressures=[100000]'

@@ -5,7 +5,8 @@ rows written until then stay readable. Four limits:
   explicit forces past their stable interval (a grain in a viscous fluid, interval 3.5
     relaxation times: the velocity overshoots and grows from interval to interval; with
     implicit forces the same interval settles steadily, slipping past the fluid at the
-    drag law's speed);
+    drag law's speed; and at 1.9 relaxation times in a narrow column of coarse cells,
+    where the fluid oscillates with the grain and only the grain's slip past it shows it);
   a DEM step past the Rayleigh step (the packed bed's pour at 1.1 Rayleigh steps);
   a fluid Courant number above 1 in the native solver (explicit convection);
   fluid cells much smaller than the particles (the packed bed's 2 mm grains in 0.5 mm
@@ -48,6 +49,12 @@ def attempt(label, case, overrides, limit_line, advice, detected_before):
 
 
 attempt("explicit_past_its_interval", "cases/validation/settling.yaml", ["fluid.force_treatment=explicit"] + settling,
+        "exchange interval / particle relaxation time", "fluid.force_treatment: implicit", 0.1)
+# The same grain in a narrow column of coarse cells: the fluid it drags along oscillates
+# with it, so only its slip past the fluid shows the blow-up (this ran to the end once).
+narrow = ["fluid.viscosity=0.1", "coupling.interval=1000", "fluid.cells=[3, 3, 15]", "stages[0].duration=0.3",
+          "dem.domain={min: [0, 0, 0], max: [0.012, 0.012, 0.06]}", "dem.particles[0].positions=[[0.006, 0.006, 0.055]]"]
+attempt("explicit_dragging_its_fluid", "cases/validation/settling.yaml", ["fluid.force_treatment=explicit"] + narrow,
         "exchange interval / particle relaxation time", "fluid.force_treatment: implicit", 0.1)
 attempt("dem_step_past_rayleigh", "cases/validation/packed_bed.yaml", ["dem.timestep=1e-4"],
         "DEM step / Rayleigh step", "lower dem.timestep", 0.1)
