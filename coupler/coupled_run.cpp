@@ -90,6 +90,7 @@ fs::path find_launcher(const std::string& word, const char* key) {
 void find_children(const Case& c) {
   find_executable("dem_proc");
   if (!c.dem_process.launcher.empty()) find_launcher(c.dem_process.launcher[0], "processes.dem.launcher");
+  if (c.dem_process.ranks > 1) find_launcher("mpirun", "processes.dem.ranks");
   if (!any_fluid_stage(c)) return;
   find_executable("cfd_" + c.fluid->solver);
   if (!c.fluid_process.launcher.empty()) find_launcher(c.fluid_process.launcher[0], "processes.fluid.launcher");
@@ -182,11 +183,17 @@ void CoupledRun::start_peer(Peer& peer, const std::string& name, const std::stri
   if (tcp()) args.push_back("--tcp");
   else args.insert(args.end(), {"--segment", segment_.name()});
   args.insert(args.end(), {"--workdir", folder_.workdir(work).string()});
+  // The command line: the launcher's words, mpirun for several ranks, the executable.
+  std::vector<std::string> words = how.launcher;
+  if (how.ranks > 1) {
+    words.insert(words.end(), {"mpirun", "-np", std::to_string(how.ranks), "--oversubscribe", "--bind-to", "none"});
+    if (::geteuid() == 0) words.push_back("--allow-run-as-root");
+  }
   fs::path program = find_executable(executable);
-  if (!how.launcher.empty()) {
+  if (!words.empty()) {
     args.insert(args.begin(), program.string());
-    args.insert(args.begin(), how.launcher.begin() + 1, how.launcher.end());
-    program = find_launcher(how.launcher[0], "launcher");
+    args.insert(args.begin(), words.begin() + 1, words.end());
+    program = find_launcher(words[0], "launcher");
   }
   peer.process = std::make_unique<ChildProcess>(name, program, args, folder_.logs() / (name + ".log"));
 }

@@ -1,7 +1,11 @@
 #include "contacts.hpp"
 
+#include "ranks.hpp"
+
 #include <algorithm>
 #include <cmath>
+#include <set>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -57,8 +61,28 @@ void write_contacts(const std::vector<Contact>& contacts, Segment& segment) {
 
 }  // namespace
 
+// Every rank's contacts on rank 0, each pair once (a pair across two ranks' domains is
+// listed by both).
+std::vector<Contact> gather_contacts(const std::vector<Contact>& local) {
+  std::vector<double> flat;
+  for (const auto& c : local)
+    flat.insert(flat.end(), {double(c.type_a), double(c.type_b), double(c.tag_a), double(c.tag_b), c.normal_force});
+  const std::vector<double> all = ranks::gather(flat);
+  std::vector<Contact> out;
+  std::set<std::pair<int, int>> seen;
+  for (std::size_t k = 0; k + 4 < all.size(); k += 5) {
+    const int a = static_cast<int>(all[k + 2]), b = static_cast<int>(all[k + 3]);
+    if (!seen.insert({std::min(a, b), std::max(a, b)}).second) continue;
+    out.push_back({static_cast<int>(all[k]), static_cast<int>(all[k + 1]), a, b, all[k + 4]});
+  }
+  return out;
+}
+
 std::map<std::string, double> read_contacts(LAMMPS_NS::LAMMPS* lmp, const DemSpec& dem, Segment& segment) {
-  const auto contacts = list_contacts(lmp);
+  const auto local = list_contacts(lmp);
+  const double particles = ranks::sum(lmp->atom->nlocal);
+  const auto contacts = ranks::count() > 1 ? gather_contacts(local) : local;
+  if (!ranks::root()) return {};
   write_contacts(contacts, segment);
   double mean = 0;
   for (const auto& c : contacts) mean += c.normal_force;
@@ -73,7 +97,7 @@ std::map<std::string, double> read_contacts(LAMMPS_NS::LAMMPS* lmp, const DemSpe
     out[fmt::format("contacts.{}.{}", label(c.type_a, c.type_b), c.normal_force > mean ? "strong" : "weak")] += 1;
   out["contacts.count"] = static_cast<double>(contacts.size());
   out["contacts.mean_normal_force"] = mean;
-  out["contacts.coordination_number"] = lmp->atom->nlocal > 0 ? 2.0 * contacts.size() / lmp->atom->nlocal : 0.0;
+  out["contacts.coordination_number"] = particles > 0 ? 2.0 * contacts.size() / particles : 0.0;
   return out;
 }
 

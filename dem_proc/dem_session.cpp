@@ -22,6 +22,7 @@
 
 #include "contacts.hpp"
 #include "liggghts_script.hpp"
+#include "ranks.hpp"
 
 namespace cfddem::dem {
 
@@ -57,10 +58,12 @@ DemSession::DemSession(const Case& c, Segment& segment, const std::filesystem::p
   lmp_ = static_cast<LAMMPS_NS::LAMMPS*>(handle);
   // LIGGGHTS calls MPI_Abort on an error: unbuffered streams get its own message out
   // before the process ends.
-  std::fclose(lmp_->screen);
-  cookie_io_functions_t io{nullptr, filter_screen<ScreenFilter>, nullptr, nullptr};
-  lmp_->screen = fopencookie(&screen_filter_, "w", io);
-  std::setvbuf(lmp_->screen, nullptr, _IONBF, 0);
+  if (lmp_->screen) {  // rank 0's; the other ranks have none
+    std::fclose(lmp_->screen);
+    cookie_io_functions_t io{nullptr, filter_screen<ScreenFilter>, nullptr, nullptr};
+    lmp_->screen = fopencookie(&screen_filter_, "w", io);
+    std::setvbuf(lmp_->screen, nullptr, _IONBF, 0);
+  }
   std::setvbuf(stdout, nullptr, _IONBF, 0);
 
   set_up("");
@@ -70,11 +73,14 @@ DemSession::DemSession(const Case& c, Segment& segment, const std::filesystem::p
 // and runs zero steps, which publishes the particles: the fluid sees them from the start.
 void DemSession::set_up(const std::string& restart) {
   screen_filter_.verbose = true;
-  std::ofstream script(workdir_ / (restart.empty() ? "setup.liggghts" : "restart.liggghts"));
-  for (const auto& cmd : setup_commands(case_.dem, workdir_, restart)) {
-    script << cmd << "\n";
-    command(cmd);
+  // Rank 0 writes the files every rank's LIGGGHTS then reads.
+  const auto commands = setup_commands(case_.dem, workdir_, restart, ranks::root());
+  if (ranks::root()) {
+    std::ofstream script(workdir_ / (restart.empty() ? "setup.liggghts" : "restart.liggghts"));
+    for (const auto& cmd : commands) script << cmd << "\n";
   }
+  ranks::barrier();
+  for (const auto& cmd : commands) command(cmd);
   auto* modify = lmp_->modify;
   auto* fix = static_cast<LAMMPS_NS::FixExternal*>(modify->fix[modify->find_fix(kFluidForceFix)]);
   fix->set_callback(fluid_force_callback, this);
@@ -94,6 +100,7 @@ void DemSession::set_up(const std::string& restart) {
 // under temporary names and renamed, the restart last: a restart file that exists is whole.
 void DemSession::write_checkpoint(const std::string& path) {
   command(fmt::format("write_restart {}.tmp", path));
+  if (!ranks::root()) return;  // LIGGGHTS's rank 0 writes the file
   const nlohmann::json tallies = {{"removed_count", removed_count_}, {"removed_mass", removed_mass_}};
   {
     std::ofstream out(path + ".json.tmp");
@@ -208,6 +215,8 @@ void DemSession::remove_passed_particles() {
   tally(1);
   command("delete_atoms region removal compress no");  // compress would renumber the tags, i.e. the slots
   tally(-1);
+  ranks::sum(count);
+  ranks::sum(mass);
   for (std::size_t g = 0; g < groups; ++g) {
     removed_count_[g] += count[g];
     removed_mass_[g] += mass[g];
@@ -219,7 +228,9 @@ void DemSession::publish_state() {
   const auto& s = segment_.slots();
   auto& h = segment_.header();
   const std::uint64_t cap = h.capacity;
-  std::memset(s.alive, 0, cap);
+  // Each rank writes its own atoms into their slots, once rank 0 has cleared them all.
+  if (ranks::root()) std::memset(s.alive, 0, cap);
+  ranks::barrier();
   const auto* atom = lmp_->atom;
   for (int i = 0; i < atom->nlocal; ++i) {
     const std::size_t k = static_cast<std::size_t>(atom->tag[i] - 1);
@@ -233,7 +244,9 @@ void DemSession::publish_state() {
       s.velocity[3 * k + a] = atom->v[i][a];
     }
   }
-  h.live_count = static_cast<std::uint64_t>(atom->nlocal);
+  const auto live = static_cast<std::uint64_t>(ranks::sum(atom->nlocal));  // every rank has written
+  if (!ranks::root()) return;
+  h.live_count = live;
   h.dem_step = static_cast<std::uint64_t>(lmp_->update->ntimestep);
   h.dem_time = static_cast<double>(h.dem_step) * case_.dem.timestep;
 }
@@ -252,12 +265,14 @@ void DemSession::set_wall_motion(const nlohmann::json& walls) {
 }
 
 // The level of a wall's plane along its axis (any node of its mesh).
+// (From whichever rank holds a piece of the mesh.)
 std::optional<double> DemSession::wall_position(Face f) const {
   auto* mesh = static_cast<LAMMPS_NS::FixMesh*>(lmp_->modify->fix[lmp_->modify->find_fix(face_name(f))])->mesh();
-  if (mesh->sizeLocal() == 0) return std::nullopt;
-  double node[3];
-  mesh->node_slow(0, 0, node);
-  return node[face_axis(f)];
+  double node[3] = {-INFINITY, -INFINITY, -INFINITY};
+  if (mesh->sizeLocal() > 0) mesh->node_slow(0, 0, node);
+  const double level = ranks::max(node[face_axis(f)]);
+  if (!std::isfinite(level)) return std::nullopt;
+  return level;
 }
 
 std::map<std::string, double> DemSession::observables() {
@@ -274,16 +289,18 @@ std::map<std::string, double> DemSession::observables() {
     max_speed = std::max(max_speed, std::sqrt(speed2));
     solid += 4.0 / 3.0 * M_PI * std::pow(atom->radius[i], 3);
   }
-  out["solid_volume"] = solid;
+  ranks::sum(per_group);
+  ranks::sum(group_mass);
+  out["solid_volume"] = ranks::sum(solid);
   for (std::size_t g = 0; g < case_.dem.particles.size(); ++g) {
     out[fmt::format("count.{}", case_.dem.particles[g].name)] = per_group[g];
     out[fmt::format("mass.{}", case_.dem.particles[g].name)] = group_mass[g];
     out[fmt::format("removed.{}.count", case_.dem.particles[g].name)] = removed_count_[g];
     out[fmt::format("removed.{}.mass", case_.dem.particles[g].name)] = removed_mass_[g];
   }
-  out["particles"] = atom->nlocal;
-  out["kinetic_energy"] = kinetic;
-  out["max_particle_speed"] = max_speed;
+  out["particles"] = ranks::sum(atom->nlocal);
+  out["kinetic_energy"] = ranks::sum(kinetic);
+  out["max_particle_speed"] = ranks::max(max_speed);
   out["time"] = segment_.header().dem_time;
   for (Face f : kFaces) {
     if (const auto position = wall_position(f)) out[fmt::format("wall_position.{}", face_name(f))] = *position;

@@ -113,11 +113,11 @@ std::vector<std::string> wall_contact_commands(const DemSpec& dem, std::optional
 
 namespace {
 
-std::vector<std::string> wall_commands(const DemSpec& dem, const std::filesystem::path& workdir) {
+std::vector<std::string> wall_commands(const DemSpec& dem, const std::filesystem::path& workdir, bool write_files) {
   std::vector<std::string> cmds, names;
   for (Face f : kFaces) {
     const auto stl = workdir / fmt::format("{}.stl", face_name(f));
-    write_face_stl(stl, dem.domain, f);
+    if (write_files) write_face_stl(stl, dem.domain, f);
     cmds.push_back(fmt::format("fix {} all mesh/surface/stress file {} type 1", face_name(f), stl.string()));
     names.push_back(face_name(f));
   }
@@ -139,7 +139,7 @@ std::vector<std::string> group_commands(const DemSpec& dem) {
 }  // namespace
 
 std::vector<std::string> setup_commands(const DemSpec& dem, const std::filesystem::path& workdir,
-                                        const std::string& restart) {
+                                        const std::string& restart, bool write_files) {
   const auto size = dem.domain.size();
   std::vector<std::string> cmds{"atom_modify map array sort 0 0"};
   if (restart.empty()) {
@@ -154,7 +154,7 @@ std::vector<std::string> setup_commands(const DemSpec& dem, const std::filesyste
       bounds[static_cast<int>(f)] = face_is_max(f) ? dem.domain.max[a] + margin : dem.domain.min[a] - margin;
     }
     const auto data = workdir / "initial_packing.data";
-    write_data_file(data, initial_packing(dem), dem.particles.size(), bounds);
+    if (write_files) write_data_file(data, initial_packing(dem), dem.particles.size(), bounds);
     cmds.push_back(fmt::format("read_data {}", data.string()));
   } else {
     cmds.push_back(fmt::format("read_restart {}", restart));
@@ -173,7 +173,7 @@ std::vector<std::string> setup_commands(const DemSpec& dem, const std::filesyste
   if (g > 0)
     cmds.push_back(fmt::format("fix gravity all gravity {:.9g} vector {:.9g} {:.9g} {:.9g}", g,
                                dem.gravity[0] / g, dem.gravity[1] / g, dem.gravity[2] / g));
-  for (auto& c : wall_commands(dem, workdir)) cmds.push_back(c);
+  for (auto& c : wall_commands(dem, workdir, write_files)) cmds.push_back(c);
   if (restart.empty())
     for (auto& c : group_commands(dem)) cmds.push_back(c);
   cmds.push_back(fmt::format("fix {} all nve/sphere", kIntegrationFix));

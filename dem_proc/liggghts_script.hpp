@@ -27,8 +27,9 @@ std::vector<std::string> wall_contact_commands(const DemSpec& dem, std::optional
 // Commands that build the box, materials, walls (one STL plane per face, written into
 // `workdir`, named after the face) and the particles of the case; or, given a restart
 // file, the box and particles of that file with the case's models around them.
+// `write_files`: false on all MPI ranks but the first, which writes the files they read.
 std::vector<std::string> setup_commands(const DemSpec& dem, const std::filesystem::path& workdir,
-                                        const std::string& restart = "");
+                                        const std::string& restart = "", bool write_files = true);
 
 // (Re)defines the sliding friction of every pair of grain types and of grains with the
 // walls; LIGGGHTS reads it at its next set-up.

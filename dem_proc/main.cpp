@@ -1,5 +1,6 @@
 // dem_proc: runs LIGGGHTS for the coupler. Started by the coupler, never by hand:
 //   dem_proc --case RUN/case.yaml --endpoint ipc://... (--segment NAME | --tcp) --workdir RUN/dem
+// Under mpirun every rank runs its part of LIGGGHTS's domain; rank 0 answers the coupler.
 #include <cstdio>
 #include <exception>
 
@@ -11,6 +12,7 @@
 #include "cfddem/child_options.hpp"
 #include "cfddem/segment.hpp"
 #include "dem_session.hpp"
+#include "ranks.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"cfddem DEM process (LIGGGHTS)"};
@@ -22,11 +24,29 @@ int main(int argc, char** argv) {
   int status = 0;
   try {
     const cfddem::Case c = cfddem::load_case(options.case_path);
+    if (options.tcp && cfddem::dem::ranks::count() > 1)
+      throw std::runtime_error("several ranks share the particle arrays through shared memory: not with --tcp");
     cfddem::Segment segment = cfddem::open_segment(options, c);
-    zmq::context_t ctx;
-    cfddem::Server server(ctx, options.endpoint, cfddem::protocol::Role::Dem, options.tcp ? &segment : nullptr);
     cfddem::dem::DemSession session(c, segment, options.workdir);
-    server.serve([&](const cfddem::protocol::Request& r) { return session.handle(r); });
+    if (cfddem::dem::ranks::root()) {
+      zmq::context_t ctx;
+      cfddem::Server server(ctx, options.endpoint, cfddem::protocol::Role::Dem, options.tcp ? &segment : nullptr);
+      // Every rank carries out every command; rank 0 hands each on before its own part.
+      server.serve([&](const cfddem::protocol::Request& r) {
+        cfddem::dem::ranks::broadcast(nlohmann::json(r).dump());
+        return session.handle(r);
+      });
+    } else {
+      for (bool running = true; running;) {
+        const auto r = nlohmann::json::parse(cfddem::dem::ranks::broadcast("")).get<cfddem::protocol::Request>();
+        try {
+          session.handle(r);
+        } catch (const std::exception&) {
+          // Rank 0 meets the same error and reports it.
+        }
+        running = r.command != cfddem::protocol::command::kShutdown;
+      }
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dem_proc: %s\n", e.what());
     status = 1;

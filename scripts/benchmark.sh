@@ -10,3 +10,7 @@ echo "== coupled packed bed against LIGGGHTS alone, exchange every 10 DEM steps 
 echo
 echo "== the same, exchange every 100 DEM steps (the paper's interval) =="
 /usr/bin/python3 "$root/scripts/bench_coupling_overhead.py" --set coupling.interval=100 --set fluid.timestep=1e-3
+
+echo
+echo "== dem_proc on one and two MPI ranks (the 20,000-grain column) =="
+/usr/bin/python3 "$root/scripts/bench_parallel.py"

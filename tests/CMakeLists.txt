@@ -56,6 +56,8 @@ integration_test(sweep sweep.py)
 integration_test(stability stability.py)
 integration_test(campaign campaign.py)
 integration_test(transport transport.py)
+integration_test(parallel parallel.py)
+set_tests_properties(parallel PROPERTIES PROCESSORS 2)
 # Without the rights to make network namespaces its two-host part reports itself skipped.
 set_tests_properties(transport PROPERTIES SKIP_RETURN_CODE 77)
 set_tests_properties(sweep PROPERTIES PROCESSORS 2)

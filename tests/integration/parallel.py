@@ -1,0 +1,108 @@
+"""dem_proc on two MPI ranks (`processes.dem.ranks: 2`: the coupler starts it under
+mpirun; LIGGGHTS splits the domain; each rank writes its own grains into the shared
+segment by tag; rank 0 answers the coupler with the ranks' sums).
+Known answers: the triaxial scene on two ranks lands within the scatter of different
+seeds on one rank (three seeds, peak friction angle and the void ratio after
+consolidation; the two runs of one seed differ only as chaos does, from the order of
+force sums); every grain is in the segment once (the counts and the fluid force agree);
+the fluidised bed on two ranks carries its buoyant weight as on one, so the fluid forces
+reach every rank's grains; a rank killed mid-run ends the run within 5 s with nothing of
+it left (mpirun, ranks, segment)."""
+import glob
+import os
+import signal
+import subprocess
+import time
+
+import numpy as np
+import harness
+
+args = harness.arguments()
+checks = harness.Checks()
+triaxial = "cases/validation/triaxial.yaml"
+seeds = [15485863, 32452843, 49979687]
+
+
+def shear_result(name, ranks, seed):
+    out = os.path.join(args.work, name)
+    rc, err, _ = harness.run(args, triaxial, out, f"processes.dem.ranks={ranks}", f"dem.particles[0].seed={seed}")
+    checks.true(f"{name}: completed", rc == 0, err[-800:])
+    if rc:
+        checks.finish()
+    s = harness.summary(out)["stages"]
+    return s["shear"]["triaxial"]["peak_friction_angle"], s["consolidate"]["final"]["specimen.void_ratio"], s, out
+
+
+serial = [shear_result(f"serial_{seed}", 1, seed) for seed in seeds]
+parallel = [shear_result(f"two_ranks_{seed}", 2, seed) for seed in seeds[:2]]
+with open(os.path.join(parallel[0][3], "logs", "dem_proc.log")) as f:
+    checks.true("two ranks: LIGGGHTS splits the domain in two", "1 by 1 by 2 MPI processor grid" in f.read())
+for label, index in (("peak friction angle [deg]", 0), ("void ratio after consolidation", 1)):
+    values = [r[index] for r in serial]
+    low, high = min(values), max(values)
+    margin = 0.25 * (high - low)
+    for seed, r in zip(seeds, parallel):
+        checks.true(f"two ranks, seed {seed}: {label} within the serial seeds' scatter",
+                    low - margin <= r[index] <= high + margin,
+                    f"({r[index]:.4g}; serial {', '.join(f'{v:.4g}' for v in values)})")
+for seed, r, one in zip(seeds, parallel, serial):
+    pour, pour_one = r[2]["pour"]["final"], one[2]["pour"]["final"]
+    checks.true(f"two ranks, seed {seed}: every grain once in the segment", pour["dem.particles"] == 450
+                and pour["particles.volume"] == pour_one["particles.volume"],
+                f"({pour['dem.particles']}, volume {pour['particles.volume']:.6g} vs {pour_one['particles.volume']:.6g})")
+    checks.near(f"two ranks, seed {seed}: mean height after the pour as on one rank [m]", pour["particles.mean_z"],
+                pour_one["particles.mean_z"], 0.01)
+
+# The fluidised bed: the fluid's force on every rank's grains carries their weight.
+fluidised = ["stages[1].duration=0.05"] + [f"stages[{i}].skip=true" for i in range(2, 6)]
+rho_p, g = 2720.0, 9.81
+carried = {}
+for ranks in (1, 2):
+    out = os.path.join(args.work, f"fluidised_{ranks}")
+    rc, err, _ = harness.run(args, "cases/validation/fluidisation.yaml", out, f"processes.dem.ranks={ranks}",
+                             *fluidised)
+    checks.true(f"fluidised bed on {ranks} rank(s): completed", rc == 0, err[-800:])
+    if rc == 0:
+        s = harness.series(out, "flow_80mm_s")
+        late = s["time"] > s["time"][0] + 0.15
+        # Model A: the fluid force includes buoyancy, so a suspended bed feels its full weight.
+        weight = rho_p * g * np.mean(s["particles.volume"][late])
+        carried[ranks] = np.mean(s["particles.fluid_force.z"][late])
+        checks.near(f"fluidised bed on {ranks} rank(s): the fluid carries the bed's weight [N]", carried[ranks],
+                    weight, 0.05)
+if len(carried) == 2:
+    checks.near("fluidised bed: two ranks carry what one does [N]", carried[2], carried[1], 0.03)
+
+
+# A rank killed mid-run.
+def ranks_of(folder):
+    found = subprocess.run(["pgrep", "-f", folder], capture_output=True, text=True).stdout.split()
+    names = {}
+    for pid in found:
+        try:
+            with open(f"/proc/{pid}/comm") as f:
+                names.setdefault(f.read().strip(), []).append(int(pid))
+        except OSError:
+            pass
+    return names
+
+
+out = os.path.join(args.work, "killed_rank")
+coupler = subprocess.Popen([args.cfddem, "run", os.path.join(args.root, triaxial), "--out", out,
+                            "--set", "processes.dem.ranks=2", "--set", "stages[2].duration=5",
+                            "--set", "supervision.reply_timeout=3"], stderr=subprocess.PIPE, text=True)
+deadline = time.time() + 60
+while len(ranks_of(out).get("dem_proc", [])) < 2 and time.time() < deadline:
+    time.sleep(0.2)
+time.sleep(2)
+victims = ranks_of(out).get("dem_proc", [])
+checks.true("killed rank: two dem_proc ranks were running", len(victims) == 2, f"({ranks_of(out)})")
+os.kill(max(victims), signal.SIGKILL)
+killed = time.time()
+_, err = coupler.communicate(timeout=60)
+checks.true("killed rank: the run fails within 5 s", coupler.returncode == 1 and time.time() - killed < 5,
+            f"({coupler.returncode}, {time.time() - killed:.1f} s: {err[-400:]})")
+time.sleep(1)
+checks.true("killed rank: no mpirun or rank left", not ranks_of(out), f"({ranks_of(out)})")
+checks.true("killed rank: no segment left", not glob.glob(f"/dev/shm/cfddem-*-{coupler.pid}"))
+checks.finish()
