@@ -34,10 +34,6 @@ Box shrunk(const Box& b, double inset) {
   return s;
 }
 
-bool held_by_screen(const DemSpec& dem, const std::string& group) {
-  return std::find(dem.screen->holds.begin(), dem.screen->holds.end(), group) != dem.screen->holds.end();
-}
-
 }  // namespace
 
 WallBox wall_box(const Observables& dem) {
@@ -55,7 +51,7 @@ void record_specimen(const WallBox& box, const protocol::SlotArrays& s, std::uin
                      Observables& row) {
   const Box inner = shrunk(box.bounds, dem.measurement_inset);
   std::vector<bool> passes_screen;  // per particle group
-  for (const auto& g : dem.particles) passes_screen.push_back(dem.screen && !held_by_screen(dem, g.name));
+  for (const auto& g : dem.particles) passes_screen.push_back(dem.screen && !dem.screen->holds_group(g.name));
   double solid = 0, solid_inner = 0, fines_mass = 0;
   for (std::uint64_t k = 0; k < capacity; ++k) {
     if (!s.alive[k]) continue;
@@ -76,7 +72,7 @@ void record_specimen(const WallBox& box, const protocol::SlotArrays& s, std::uin
 ErosionRecord::ErosionRecord(const DemSpec& dem) {
   if (!dem.screen) return;
   for (const auto& g : dem.particles)
-    if (!held_by_screen(dem, g.name)) fines_.push_back(g.name);
+    if (!dem.screen->holds_group(g.name)) fines_.push_back(g.name);
 }
 
 void ErosionRecord::record(Observables& row) {

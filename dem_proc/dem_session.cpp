@@ -152,6 +152,7 @@ void DemSession::begin_stage(int index) {
     throw std::runtime_error(fmt::format("no stage {} in the case", index));
   const StageSpec& stage = case_.stages[index];
   fluid_forces_ = stage.fluid;
+  if (case_.dem.screen && !stage.screen) remove_grains_in_transit();
   if (stage.screen != screen_open_) set_screen(stage.screen);
   if (stage.friction != friction_) {
     command(friction_command(case_.dem, stage.friction));
@@ -203,6 +204,37 @@ void DemSession::set_screen(bool open) {
 // Particles that went through the screen and beyond the removal distance leave the
 // simulation (their slots become holes); they are counted and weighed per group.
 void DemSession::remove_passed_particles() {
+  remove_and_count("delete_atoms region removal compress no");  // compress would renumber the tags, i.e. the slots
+}
+
+// When the screen has closed into a wall again (or a stage starts from a checkpoint
+// written while it was open), the grains it let through that are still in or past its
+// plane have left the specimen: they are removed and counted like the others, before the
+// wall could close on them. "In" is more than a tenth of the radius across the plane:
+// a grain resting on the wall overlaps it by far less, one halfway through would be
+// thrown out by the closing wall.
+void DemSession::remove_grains_in_transit() {
+  const ScreenSpec& screen = *case_.dem.screen;
+  const auto level = wall_position(screen.face);
+  if (!level) return;
+  const int axis = face_axis(screen.face);
+  const double inward = face_is_max(screen.face) ? -1.0 : 1.0;
+  const auto* atom = lmp_->atom;
+  std::vector<double> tags;
+  for (int i = 0; i < atom->nlocal; ++i)
+    if (!screen.holds_group(case_.dem.particles[atom->type[i] - 1].name) &&
+        inward * (atom->x[i][axis] - *level) < 0.9 * atom->radius[i])
+      tags.push_back(atom->tag[i]);
+  std::string ids;
+  for (double t : ranks::gather(tags)) ids += fmt::format(" {:.0f}", t);
+  ids = ranks::broadcast(ids);
+  if (ids.empty()) return;
+  command("group in_transit id" + ids);
+  remove_and_count("delete_atoms group in_transit compress no");
+  command("group in_transit delete");
+}
+
+void DemSession::remove_and_count(const std::string& delete_command) {
   const auto* atom = lmp_->atom;
   const std::size_t groups = case_.dem.particles.size();
   std::vector<double> count(groups, 0), mass(groups, 0);
@@ -213,7 +245,7 @@ void DemSession::remove_passed_particles() {
     }
   };
   tally(1);
-  command("delete_atoms region removal compress no");  // compress would renumber the tags, i.e. the slots
+  command(delete_command);
   tally(-1);
   ranks::sum(count);
   ranks::sum(mass);

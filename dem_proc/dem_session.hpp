@@ -35,6 +35,8 @@ class DemSession {
   void set_wall_motion(const nlohmann::json& walls);
   void set_screen(bool open);
   void remove_passed_particles();
+  void remove_grains_in_transit();
+  void remove_and_count(const std::string& delete_command);
   void write_checkpoint(const std::string& path);
   void read_checkpoint(const std::string& path);
   std::map<std::string, double> observables();

@@ -1,5 +1,6 @@
 """Screen: the open floor holds the coarse grains and lets the fines through; the fines
-that pass are removed and counted, by number and by mass, and none while it is closed."""
+that pass are removed and counted, by number and by mass, and none while it is closed (the
+fines still in its plane or past it when it closes are counted as it closes, once)."""
 import numpy as np
 import harness
 
@@ -19,8 +20,12 @@ checks.near("removed mass = removed count x grain mass", sieve["dem.removed.fine
 checks.true("the count only grows", np.all(np.diff(removed) >= 0))
 checks.true("most fines fall through an open floor of sparse coarse grains", removed[-1] > 0.5 * fine0,
             f"({removed[-1]:.0f} of {fine0:.0f})")
-checks.true("closed again: nothing more removed", np.ptp(closed["dem.removed.fine.count"]) == 0
-            and closed["dem.removed.fine.count"][0] == removed[-1])
+# The fines still in the screen's plane or past it when it closes have left the specimen:
+# counted as the stage begins (the wall would otherwise close on them), then nothing more.
+in_transit = closed["dem.removed.fine.count"][0] - removed[-1]
+checks.true("closed again: the fines in transit counted once, then nothing more removed",
+            np.ptp(closed["dem.removed.fine.count"]) == 0 and 0 <= in_transit < 0.05 * fine0,
+            f"({in_transit:.0f} in transit of {fine0:.0f})")
 checks.true("the shared memory holds only the particles left",
             closed["particles.volume"][-1] < pour["particles.volume"][-1] - 0.5 * fine0 * np.pi / 6 * 0.002 ** 3)
 checks.reference("screen", {"removed_fines": float(removed[-1])}, 0.1)

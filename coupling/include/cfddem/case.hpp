@@ -3,6 +3,7 @@
 // folder (`resolved_yaml`) is the complete, resolved case that every process reads.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -69,6 +70,9 @@ struct ScreenSpec {
   Face face;
   std::vector<std::string> holds;   // particle group names
   double removal_distance;          // [m]
+  bool holds_group(const std::string& group) const {
+    return std::find(holds.begin(), holds.end(), group) != holds.end();
+  }
 };
 
 struct DemSpec {
