@@ -35,7 +35,6 @@ import json
 import math
 import pathlib
 import shlex
-import subprocess
 import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
@@ -90,12 +89,9 @@ def overrides(specimen):
 def check_all(case, specimens):
     """Every specimen's case is read before any runs: a typo costs nothing."""
     for s in specimens:
-        command = [str(runs.CFDDEM), "check", str(case)]
-        for key, value in overrides(s):
-            command += ["--set", f"{key}={value}"]
-        p = subprocess.run(command, capture_output=True, text=True)
-        if p.returncode not in (0, 1):
-            fail(f"specimen {s['name']}: {p.stderr.strip()}")
+        error = runs.input_error(case, overrides(s))
+        if error:
+            fail(f"specimen {s['name']}: {error}")
 
 
 def table(out, specimens, statuses, specs):

@@ -23,6 +23,18 @@ def status_of(folder):
         return None
 
 
+def set_arguments(overrides):
+    """--set KEY=VALUE for each (key, value)."""
+    return [a for key, value in overrides for a in ("--set", f"{key}={value}")]
+
+
+def input_error(case, overrides):
+    """`cfddem check`'s message when the case with `overrides` is bad input (exit 2), else
+    None: a crossed stability limit (exit 1) is no reason not to run it."""
+    p = subprocess.run([str(CFDDEM), "check", str(case)] + set_arguments(overrides), capture_output=True, text=True)
+    return p.stderr.strip() if p.returncode not in (0, 1) else None
+
+
 def run_case(case, folder, overrides, label, resume=True):
     """Runs `case` into `folder` with `overrides` [(key, value)], its output in
     FOLDER.log beside the folder. A completed run is kept; an interrupted or failed one
@@ -42,9 +54,7 @@ def run_case(case, folder, overrides, label, resume=True):
         if resume and before is not None and (folder / "case.yaml").is_file():
             command, verb = [str(CFDDEM), "resume", str(folder)], "resumed"
         else:
-            command, verb = [str(CFDDEM), "run", str(case), "--out", str(folder)], "run"
-            for key, value in overrides:
-                command += ["--set", f"{key}={value}"]
+            command, verb = [str(CFDDEM), "run", str(case), "--out", str(folder)] + set_arguments(overrides), "run"
         if stopping.is_set():
             return before or "not started"
         started = time.monotonic()

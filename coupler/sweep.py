@@ -23,7 +23,6 @@ import itertools
 import json
 import math
 import pathlib
-import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
 
@@ -190,8 +189,6 @@ def main():
     varied = dict(parse_vary(v) for v in args.vary)
     keys = list(varied)
     extra = [tuple(s.split("=", 1)) for s in args.set]
-    # Every variant is checked before any runs: a typo costs nothing. (Exit 1, a stability
-    # limit crossed, is no reason to stop: finding where methods fail is what sweeps are for.)
     if args.together:
         counts = {k: len(v) for k, v in varied.items()}
         if len(set(counts.values())) != 1:
@@ -200,13 +197,12 @@ def main():
     else:
         combos = itertools.product(*varied.values())
     variants = [dict(zip(keys, combo)) for combo in combos]
+    # Every variant is checked before any runs: a typo costs nothing. (A stability limit
+    # crossed is no reason to stop: finding where methods fail is what sweeps are for.)
     for values in variants:
-        command = [str(runs.CFDDEM), "check", str(args.case)]
-        for k, v in list(values.items()) + extra:
-            command += ["--set", f"{k}={v}"]
-        p = subprocess.run(command, capture_output=True, text=True)
-        if p.returncode not in (0, 1):
-            fail(f"variant {variant_name(values)}: {p.stderr.strip()}")
+        error = runs.input_error(args.case, list(values.items()) + extra)
+        if error:
+            fail(f"variant {variant_name(values)}: {error}")
     out = args.out or pathlib.Path("runs") / f"sweep-{args.case.stem}"
     runs.stop_on_signals()
     with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:

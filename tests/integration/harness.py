@@ -48,6 +48,19 @@ def reference_name(args, scene):
     return f"{scene}_{args.solver}" if args.solver else scene
 
 
+def processes_of(folder):
+    """The running processes whose command line names `folder`, as {command name: [pids]}."""
+    found = subprocess.run(["pgrep", "-f", folder], capture_output=True, text=True).stdout.split()
+    names = {}
+    for pid in found:
+        try:
+            with open(f"/proc/{pid}/comm") as f:
+                names.setdefault(f.read().strip(), []).append(int(pid))
+        except OSError:
+            pass
+    return names
+
+
 def summary(folder):
     with open(os.path.join(folder, "summary.json")) as f:
         return json.load(f)

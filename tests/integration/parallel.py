@@ -75,34 +75,22 @@ if len(carried) == 2:
 
 
 # A rank killed mid-run.
-def ranks_of(folder):
-    found = subprocess.run(["pgrep", "-f", folder], capture_output=True, text=True).stdout.split()
-    names = {}
-    for pid in found:
-        try:
-            with open(f"/proc/{pid}/comm") as f:
-                names.setdefault(f.read().strip(), []).append(int(pid))
-        except OSError:
-            pass
-    return names
-
-
 out = os.path.join(args.work, "killed_rank")
 coupler = subprocess.Popen([args.cfddem, "run", os.path.join(args.root, triaxial), "--out", out,
                             "--set", "processes.dem.ranks=2", "--set", "stages[2].duration=5",
                             "--set", "supervision.reply_timeout=3"], stderr=subprocess.PIPE, text=True)
 deadline = time.time() + 60
-while len(ranks_of(out).get("dem_proc", [])) < 2 and time.time() < deadline:
+while len(harness.processes_of(out).get("dem_proc", [])) < 2 and time.time() < deadline:
     time.sleep(0.2)
 time.sleep(2)
-victims = ranks_of(out).get("dem_proc", [])
-checks.true("killed rank: two dem_proc ranks were running", len(victims) == 2, f"({ranks_of(out)})")
+victims = harness.processes_of(out).get("dem_proc", [])
+checks.true("killed rank: two dem_proc ranks were running", len(victims) == 2, f"({harness.processes_of(out)})")
 os.kill(max(victims), signal.SIGKILL)
 killed = time.time()
 _, err = coupler.communicate(timeout=60)
 checks.true("killed rank: the run fails within 5 s", coupler.returncode == 1 and time.time() - killed < 5,
             f"({coupler.returncode}, {time.time() - killed:.1f} s: {err[-400:]})")
 time.sleep(1)
-checks.true("killed rank: no mpirun or rank left", not ranks_of(out), f"({ranks_of(out)})")
+checks.true("killed rank: no mpirun or rank left", not harness.processes_of(out), f"({harness.processes_of(out)})")
 checks.true("killed rank: no segment left", not glob.glob(f"/dev/shm/cfddem-*-{coupler.pid}"))
 checks.finish()

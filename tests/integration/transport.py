@@ -97,18 +97,6 @@ def namespace_of(pid):
     return os.readlink(f"/proc/{pid}/ns/net")
 
 
-def children_of(out):
-    found = subprocess.run(["pgrep", "-f", out], capture_output=True, text=True).stdout.split()
-    names = {}
-    for pid in found:
-        try:
-            with open(f"/proc/{pid}/comm") as f:
-                names[f.read().strip()] = int(pid)
-        except OSError:
-            pass
-    return names
-
-
 reference = folder("shared_memory")
 rc, err, _ = harness.run(args, case, reference, *scene)
 checks.true("shared memory: run completed", rc == 0, err[-800:])
@@ -131,7 +119,7 @@ try:
     run = in_hosts(hosts, *tcp, "transport.interface=10.201.0.1")
     seen, deadline = {}, time.time() + 60
     while len(seen) < 3 and time.time() < deadline and run.poll() is None:
-        seen = {k: v for k, v in children_of(hosts).items() if k in ("cfddem", "dem_proc", "cfd_native")}
+        seen = {k: v[0] for k, v in harness.processes_of(hosts).items() if k in ("cfddem", "dem_proc", "cfd_native")}
         time.sleep(0.2)
     spaces_seen = {name: namespace_of(pid) for name, pid in seen.items()}
     _, err = run.communicate(timeout=280)
@@ -148,8 +136,8 @@ try:
     checks.true("loopback endpoint, children elsewhere: exit 1 naming the peer that never connected",
                 run.returncode == 1 and "dem_proc did not connect" in err, f"({run.returncode}: {err[-400:]})")
     time.sleep(0.5)
-    checks.true("loopback endpoint, children elsewhere: no process left", not children_of(unreachable),
-                f"({children_of(unreachable)})")
+    checks.true("loopback endpoint, children elsewhere: no process left", not harness.processes_of(unreachable),
+                f"({harness.processes_of(unreachable)})")
 finally:
     remove_hosts()
 checks.true("namespaces removed", not any(s in subprocess.run(["ip", "netns", "list"], capture_output=True,
