@@ -33,7 +33,8 @@ ChildProcess::ChildProcess(std::string name, const std::filesystem::path& execut
   pid_ = ::fork();
   if (pid_ < 0) throw std::runtime_error(fmt::format("cannot start {}: fork failed", name_));
   if (pid_ == 0) {
-    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    // SIGTERM, not SIGKILL: mpirun then ends its ranks and removes its shared-memory files.
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (::getppid() != parent) ::_exit(127);
     ::dup2(fd, STDOUT_FILENO);
     ::dup2(fd, STDERR_FILENO);
@@ -79,8 +80,17 @@ std::string ChildProcess::stop(double seconds) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  ::kill(pid_, SIGKILL);
-  ::waitpid(pid_, &status, 0);
+  // First a chance to clean up (mpirun ends its ranks and removes its files on SIGTERM).
+  ::kill(pid_, SIGTERM);
+  bool ended = false;
+  for (int waited = 0; waited < 200 && !ended; ++waited) {
+    ended = ::waitpid(pid_, &status, WNOHANG) == pid_;
+    if (!ended) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (!ended) {
+    ::kill(pid_, SIGKILL);
+    ::waitpid(pid_, &status, 0);
+  }
   pid_ = -1;
   return "was killed after not exiting in time";
 }

@@ -94,6 +94,7 @@ void find_children(const Case& c) {
   if (!any_fluid_stage(c)) return;
   find_executable("cfd_" + c.fluid->solver);
   if (!c.fluid_process.launcher.empty()) find_launcher(c.fluid_process.launcher[0], "processes.fluid.launcher");
+  if (c.fluid_process.ranks > 1) find_launcher("mpirun", "processes.fluid.ranks");
 }
 
 // Where a stage is: the loop's counters and the walls' start and last motion, which a
@@ -511,7 +512,7 @@ void CoupledRun::checkpoint_in_stage(const std::string& label, const StageSpec& 
 // The coupler's part of the newest whole checkpoint inside a stage, with its files'
 // paths (a crash between the two renames leaves it aside).
 std::optional<json> CoupledRun::stage_checkpoint_state() const {
-  for (const fs::path dir : {folder_.stage_checkpoint(), fs::path(folder_.stage_checkpoint().string() + ".old")}) {
+  for (const fs::path& dir : {folder_.stage_checkpoint(), fs::path(folder_.stage_checkpoint().string() + ".old")}) {
     if (!fs::is_regular_file(dir / "coupler.json") || !fs::is_regular_file(dir / "dem.restart")) continue;
     json state = json::parse(std::ifstream(dir / "coupler.json"));
     state["dem_restart"] = (dir / "dem.restart").string();
@@ -725,16 +726,23 @@ int run_case(const fs::path& case_path, const RunOptions& options) {
 int resume_run(const fs::path& run_folder) {
   std::optional<Case> c;
   std::optional<RunFolder> folder;
-  json done;
+  json done = json::object();
   try {
     const fs::path summary = run_folder / "summary.json";
-    if (!fs::is_regular_file(summary))
-      throw CaseError(fmt::format("{}: no summary.json here: not a run folder, or it stopped before its first stage "
-                                  "ended (run it again instead)", run_folder.string()));
-    done = json::parse(std::ifstream(summary));
-    if (done.value("status", "") == "completed")
-      throw CaseError(fmt::format("{}: the run completed; nothing to resume", run_folder.string()));
-    done = done.value("stages", json::object());
+    // A coupler killed outright inside its first stage wrote no summary, but maybe a
+    // checkpoint inside the stage.
+    const bool inside_first_stage = !fs::is_regular_file(summary) &&
+                                    (fs::is_directory(run_folder / "checkpoints/in_stage") ||
+                                     fs::is_directory(run_folder / "checkpoints/in_stage.old"));
+    if (!fs::is_regular_file(summary) && !inside_first_stage)
+      throw CaseError(fmt::format("{}: no summary.json and no checkpoint here: not a run folder, or it stopped "
+                                  "before its first checkpoint (run it again instead)", run_folder.string()));
+    if (!inside_first_stage) {
+      done = json::parse(std::ifstream(summary));
+      if (done.value("status", "") == "completed")
+        throw CaseError(fmt::format("{}: the run completed; nothing to resume", run_folder.string()));
+      done = done.value("stages", json::object());
+    }
     c = load_case(run_folder / "case.yaml");
     find_children(*c);
     folder.emplace(run_folder, RunFolder::Keep::Results);

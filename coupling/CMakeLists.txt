@@ -14,3 +14,8 @@ add_library(cfddem_coupling STATIC
 target_include_directories(cfddem_coupling PUBLIC include)
 target_link_libraries(cfddem_coupling PUBLIC
   CLI11::CLI11 Boost::boost PkgConfig::ZMQ yaml-cpp nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog rt pthread)
+
+# The MPI side of processes that run on several ranks; the coupler does not link it.
+add_library(cfddem_ranks STATIC src/ranks.cpp)
+target_include_directories(cfddem_ranks PUBLIC include)
+target_link_libraries(cfddem_ranks PUBLIC cfddem_coupling MPI::MPI_CXX)

@@ -1,6 +1,6 @@
 #include "contacts.hpp"
 
-#include "ranks.hpp"
+#include "cfddem/ranks.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -22,7 +22,7 @@
 
 #include "contacts.hpp"
 #include "liggghts_script.hpp"
-#include "ranks.hpp"
+#include "cfddem/ranks.hpp"
 
 namespace cfddem::dem {
 
@@ -130,7 +130,10 @@ DemSession::~DemSession() {
   lammps_close(lmp_);
 }
 
-void DemSession::command(const std::string& text) { lammps_command(lmp_, const_cast<char*>(text.c_str())); }
+void DemSession::command(const std::string& text) {
+  if (stage_log_.is_open()) stage_log_ << text << "\n";
+  lammps_command(lmp_, const_cast<char*>(text.c_str()));
+}
 
 void DemSession::fill_fluid_force(int nlocal, const int* tags, double** force) const {
   if (!fluid_forces_) {
@@ -151,6 +154,14 @@ void DemSession::begin_stage(int index) {
   if (index < 0 || index >= static_cast<int>(case_.stages.size()))
     throw std::runtime_error(fmt::format("no stage {} in the case", index));
   const StageSpec& stage = case_.stages[index];
+  struct Recording {
+    std::ofstream& log;
+    ~Recording() { log.close(); }
+  } recording{stage_log_};
+  if (ranks::root()) {
+    stage_log_.open(workdir_ / "stages.liggghts", std::ios::app);
+    stage_log_ << "# stage " << stage.name << "\n";
+  }
   fluid_forces_ = stage.fluid;
   if (case_.dem.screen && !stage.screen) remove_grains_in_transit();
   if (stage.screen != screen_open_) set_screen(stage.screen);

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <fstream>
 #include <optional>
 #include <string>
 
@@ -53,6 +54,9 @@ class DemSession {
   bool screen_open_ = false;
   double friction_ = 0;  // between grains now
   std::vector<double> removed_count_, removed_mass_;  // per particle group, cumulative
+  // dem/stages.liggghts: the commands each stage began with, under `# stage NAME`, so
+  // the DEM side of a stage can be rerun in LIGGGHTS alone (scripts/bench_dense_specimen.py).
+  std::ofstream stage_log_;
   struct ScreenFilter {
     bool verbose = true;   // during set-up everything is shown
     std::string pending;   // the part of a line not yet ended

@@ -12,7 +12,7 @@
 #include "cfddem/child_options.hpp"
 #include "cfddem/segment.hpp"
 #include "dem_session.hpp"
-#include "ranks.hpp"
+#include "cfddem/ranks.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"cfddem DEM process (LIGGGHTS)"};
@@ -24,28 +24,20 @@ int main(int argc, char** argv) {
   int status = 0;
   try {
     const cfddem::Case c = cfddem::load_case(options.case_path);
-    if (options.tcp && cfddem::dem::ranks::count() > 1)
+    if (options.tcp && cfddem::ranks::count() > 1)
       throw std::runtime_error("several ranks share the particle arrays through shared memory: not with --tcp");
     cfddem::Segment segment = cfddem::open_segment(options, c);
     cfddem::dem::DemSession session(c, segment, options.workdir);
-    if (cfddem::dem::ranks::root()) {
+    auto carry_out = [&](const cfddem::protocol::Request& r) { return session.handle(r); };
+    if (cfddem::ranks::root()) {
       zmq::context_t ctx;
       cfddem::Server server(ctx, options.endpoint, cfddem::protocol::Role::Dem, options.tcp ? &segment : nullptr);
-      // Every rank carries out every command; rank 0 hands each on before its own part.
       server.serve([&](const cfddem::protocol::Request& r) {
-        cfddem::dem::ranks::broadcast(nlohmann::json(r).dump());
-        return session.handle(r);
+        cfddem::ranks::hand_on(r);
+        return cfddem::ranks::together([&] { return carry_out(r); });
       });
     } else {
-      for (bool running = true; running;) {
-        const auto r = nlohmann::json::parse(cfddem::dem::ranks::broadcast("")).get<cfddem::protocol::Request>();
-        try {
-          session.handle(r);
-        } catch (const std::exception&) {
-          // Rank 0 meets the same error and reports it.
-        }
-        running = r.command != cfddem::protocol::command::kShutdown;
-      }
+      cfddem::ranks::follow(carry_out);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dem_proc: %s\n", e.what());

@@ -7,6 +7,7 @@
 
 #include "cfddem/channel.hpp"
 #include "cfddem/child_options.hpp"
+#include "cfddem/ranks.hpp"
 
 namespace cfddem::cfd {
 
@@ -51,9 +52,20 @@ int serve(int argc, char** argv, const std::string& solver_name, const SolverFac
     const Case c = load_case(options.case_path);
     Segment segment = open_segment(options, c);
     auto solver = make_solver(c, segment, options.workdir);
+    auto carry_out = [&](const protocol::Request& r) { return handle(*solver, c, r); };
+    // A decomposed solver (MPI started by it) answers the coupler from rank 0 alone.
+    const bool several = ranks::several();
+    if (several && !ranks::root()) {
+      ranks::follow(carry_out);
+      return 0;
+    }
     zmq::context_t ctx;
     Server server(ctx, options.endpoint, protocol::Role::Fluid, options.tcp ? &segment : nullptr);
-    server.serve([&](const protocol::Request& r) { return handle(*solver, c, r); });
+    server.serve([&](const protocol::Request& r) {
+      if (!several) return carry_out(r);
+      ranks::hand_on(r);
+      return ranks::together([&] { return carry_out(r); });
+    });
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cfd_%s: %s\n", solver_name.c_str(), e.what());
     return 1;

@@ -3,6 +3,9 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <array>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -73,9 +76,46 @@ std::string block_mesh_dict(const FluidSpec& f) {
       vertices, f.cells[0], f.cells[1], f.cells[2], boundary);
 }
 
+// Slabs across the axis with the most cells; OpenFOAM's `simple` method needs no library
+// beyond the one decomposePar always has.
+std::string decompose_dict(const FluidSpec& f, int ranks) {
+  const int axis = static_cast<int>(std::max_element(f.cells.begin(), f.cells.end()) - f.cells.begin());
+  std::array<int, 3> n{1, 1, 1};
+  n[axis] = ranks;
+  return fmt::format("numberOfSubdomains {};\nmethod simple;\nsimpleCoeffs\n{{\n    n ({} {} {});\n    delta 0.001;\n}}\n",
+                     ranks, n[0], n[1], n[2]);
+}
+
+void run_tool(const std::vector<std::string>& command, const std::string& folder) {
+  std::vector<std::string> words = command;
+  words.insert(words.begin() + 1, {"-case", folder});
+  std::vector<char*> argv;
+  for (auto& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  pid_t pid;
+  if (posix_spawnp(&pid, words[0].c_str(), nullptr, nullptr, argv.data(), environ) != 0)
+    throw std::runtime_error(fmt::format("cannot start OpenFOAM's {}: is it on PATH (Debian package openfoam)?", words[0]));
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error(
+        fmt::format("{} failed on {} (status {}); its output is in this log", words[0], folder, status));
+}
+
+int environment_number(std::initializer_list<const char*> names, int otherwise) {
+  for (const char* name : names)
+    if (const char* value = std::getenv(name)) return std::atoi(value);
+  return otherwise;
+}
+
 }  // namespace
 
-void write_openfoam_case(const Case& c, const std::string& folder) {
+LaunchRank launch_rank() {
+  return {environment_number({"OMPI_COMM_WORLD_RANK", "PMI_RANK"}, 0),
+          environment_number({"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"}, 1)};
+}
+
+void write_openfoam_case(const Case& c, const std::string& folder, int ranks) {
   const FluidSpec& f = *c.fluid;
   const fs::path root(folder);
   write_dictionary(root / "system/controlDict", "controlDict", control_dict(f));
@@ -85,20 +125,14 @@ void write_openfoam_case(const Case& c, const std::string& folder) {
   write_dictionary(root / "constant/transportProperties", "transportProperties",
                    fmt::format("rho [1 -3 0 0 0 0 0] {:.10g};\nnu [0 2 -1 0 0 0 0] {:.10g};\n", f.density,
                                f.viscosity / f.density));
+  if (ranks > 1) write_dictionary(root / "system/decomposeParDict", "decomposeParDict", decompose_dict(f, ranks));
 }
 
-void run_block_mesh(const std::string& folder) {
-  std::vector<std::string> words{"blockMesh", "-case", folder};
-  std::vector<char*> argv;
-  for (auto& w : words) argv.push_back(w.data());
-  argv.push_back(nullptr);
-  pid_t pid;
-  if (posix_spawnp(&pid, "blockMesh", nullptr, nullptr, argv.data(), environ) != 0)
-    throw std::runtime_error("cannot start OpenFOAM's blockMesh: is it on PATH (Debian package openfoam)?");
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw std::runtime_error(fmt::format("blockMesh failed on {} (status {}); its output is in this log", folder, status));
+void make_mesh(const std::string& folder, int ranks) {
+  run_tool({"blockMesh"}, folder);
+  // -force: a resumed run's old processor folders go; only the mesh is decomposed (the
+  // fields start in the solver).
+  if (ranks > 1) run_tool({"decomposePar", "-force", "-time", "none"}, folder);
 }
 
 }  // namespace cfddem::cfd

@@ -12,12 +12,21 @@ namespace cfddem::cfd {
 // PISO correctors per fluid step, written into system/fvSolution and read back.
 inline constexpr int kPisoCorrectors = 2;
 
-// Writes the dictionaries into `folder` (created if missing). The box's six faces are
-// patches named after the case's faces (x_min, ..., z_max).
-void write_openfoam_case(const Case& c, const std::string& folder);
+// This process's place among the ranks mpirun started, read from the environment
+// OpenMPI (or a PMI launcher) sets: known before MPI starts, which OpenFOAM does only
+// once the case, mesh and decomposition it reads are there.
+struct LaunchRank {
+  int rank = 0, count = 1;
+};
+LaunchRank launch_rank();
 
-// Runs OpenFOAM's blockMesh on the folder; its output goes to this process's log.
-// Throws with the exit status when it fails.
-void run_block_mesh(const std::string& folder);
+// Writes the dictionaries into `folder` (created if missing). The box's six faces are
+// patches named after the case's faces (x_min, ..., z_max); with several ranks,
+// system/decomposeParDict cuts the mesh into that many slabs along its longest axis.
+void write_openfoam_case(const Case& c, const std::string& folder, int ranks);
+
+// Runs OpenFOAM's blockMesh on the folder, and with several ranks decomposePar; their
+// output goes to this process's log. Throws with the exit status when one fails.
+void make_mesh(const std::string& folder, int ranks);
 
 }  // namespace cfddem::cfd

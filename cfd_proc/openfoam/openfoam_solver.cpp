@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "cfddem/ranks.hpp"
 #include "field_report.hpp"
 #include "foam_case.hpp"
 #include "state_file.hpp"
@@ -26,7 +27,11 @@ auto foam_call(Body&& body) -> decltype(body()) {
 }
 
 Foam::vector to_foam(const Vec3& v) { return Foam::vector(v[0], v[1], v[2]); }
-Vec3 from_foam(const Foam::vector& v) { return {v.x(), v.y(), v.z()}; }
+
+// Each rank keeps its own part of the state: rank 0 at `path`, rank K beside it.
+std::string rank_path(const std::string& path) {
+  return Foam::Pstream::master() ? path : fmt::format("{}.processor{}", path, Foam::Pstream::myProcNo());
+}
 
 }  // namespace
 
@@ -46,10 +51,12 @@ struct OpenFoamSolver::FoamState {
 
 namespace {
 
-std::unique_ptr<Foam::argList> foam_arguments(const std::string& folder) {
-  Foam::argList::noParallel();
+// With several ranks OpenFOAM starts MPI here and each rank reads its processor folder.
+std::unique_ptr<Foam::argList> foam_arguments(const std::string& folder, bool parallel) {
+  if (!parallel) Foam::argList::noParallel();
   Foam::argList::noFunctionObjects();
   static std::vector<std::string> words{"cfd_openfoam", "-case", folder};
+  if (parallel) words.push_back("-parallel");
   static std::vector<char*> pointers;
   for (auto& w : words) pointers.push_back(w.data());
   int argc = static_cast<int>(words.size());
@@ -120,9 +127,12 @@ OpenFoamSolver::OpenFoamSolver(const Case& c, Segment& segment, const std::strin
       particles_(c, segment, grid_),
       foam_(std::make_unique<FoamState>()) {
   const std::string folder = workdir + "/openfoam";
-  write_openfoam_case(c, folder);
-  run_block_mesh(folder);
-  foam_->args = foam_arguments(folder);
+  const LaunchRank launched = launch_rank();
+  if (launched.rank == 0) {  // the other ranks wait for it in OpenFOAM's start of MPI
+    write_openfoam_case(c, folder, launched.count);
+    make_mesh(folder, launched.count);
+  }
+  foam_->args = foam_arguments(folder, launched.count > 1);
   Foam::FatalError.throwExceptions();
   Foam::FatalIOError.throwExceptions();
   Foam::SolverPerformance<Foam::scalar>::debug = 0;  // no line per linear solve in the log
@@ -146,11 +156,12 @@ OpenFoamSolver::OpenFoamSolver(const Case& c, Segment& segment, const std::strin
     f.porosity->oldTime();  // keep their previous step: dn/dt, the old flux
     f.phi->oldTime();
   });
-  // Grid cell of every OpenFOAM cell, from its centre: independent of blockMesh's order.
+  // Grid cell of every OpenFOAM cell (of this rank's part), from its centre: independent
+  // of blockMesh's order and of the decomposition.
   const auto& centres = foam_->mesh->C();
-  if (foam_->mesh->nCells() != grid_.count())
-    throw std::runtime_error(fmt::format("the OpenFOAM mesh has {} cells, the case asks for {}",
-                                         foam_->mesh->nCells(), grid_.count()));
+  const Foam::label cells = Foam::returnReduce(foam_->mesh->nCells(), Foam::sumOp<Foam::label>());
+  if (cells != grid_.count())
+    throw std::runtime_error(fmt::format("the OpenFOAM mesh has {} cells, the case asks for {}", cells, grid_.count()));
   foam_cell_.assign(grid_.count(), -1);
   for (Foam::label cell = 0; cell < foam_->mesh->nCells(); ++cell) {
     std::array<int, 3> ijk;
@@ -159,6 +170,18 @@ OpenFoamSolver::OpenFoamSolver(const Case& c, Segment& segment, const std::strin
     foam_cell_.at(grid_.index(ijk[0], ijk[1], ijk[2])) = cell;
   }
   fluid_ = foam_call([&] { return cell_fields(); });
+}
+
+bool OpenFoamSolver::local(int c) const { return foam_cell_[c] >= 0; }
+
+void OpenFoamSolver::on_every_rank(const std::function<void()>& local_part) const {
+  if (Foam::Pstream::parRun()) ranks::all_or_none(local_part);
+  else local_part();
+}
+
+// The ranks' parts (zero where a rank has no cell) made whole on every rank.
+void OpenFoamSolver::complete(std::vector<double>& values) const {
+  if (Foam::Pstream::parRun()) ranks::sum(values);
 }
 
 OpenFoamSolver::~OpenFoamSolver() {
@@ -209,7 +232,8 @@ void OpenFoamSolver::update_inlets() {
 
 void OpenFoamSolver::set_porosity(const std::vector<double>& eps) {
   auto& field = foam_->porosity->primitiveFieldRef();
-  for (int c = 0; c < grid_.count(); ++c) field[foam_cell_[c]] = eps[c];
+  for (int c = 0; c < grid_.count(); ++c)
+    if (local(c)) field[foam_cell_[c]] = eps[c];
   foam_->porosity->correctBoundaryConditions();
 }
 
@@ -225,8 +249,7 @@ void OpenFoamSolver::begin_stage(const StageSpec& stage) {
     apply_boundaries();
     *foam_->phi = Foam::fvc::flux(*foam_->porosity * *foam_->U);
     write_fields();
-    fluid_ = cell_fields();
-    particles_.publish(fluid_, cell_pressure(), foam_->time->value());
+    publish();
   });
 }
 
@@ -235,6 +258,7 @@ void OpenFoamSolver::set_drag_sources() {
   auto& K = foam_->drag->primitiveFieldRef();
   auto& Kv = foam_->drag_velocity->primitiveFieldRef();
   for (int c = 0; c < grid_.count(); ++c) {
+    if (!local(c)) continue;
     K[foam_cell_[c]] = drag_.coefficient[c] / spec_.density;
     Kv[foam_cell_[c]] = to_foam(drag_.coefficient_velocity[c]) / spec_.density;
   }
@@ -245,7 +269,7 @@ void OpenFoamSolver::advance(double duration) {
     particles_.map_particles();
     std::vector<double> eps_start(grid_.count());
     const auto& now = foam_->porosity->primitiveField();
-    for (int c = 0; c < grid_.count(); ++c) eps_start[c] = now[foam_cell_[c]];
+    for (int c = 0; c < grid_.count(); ++c) eps_start[c] = local(c) ? now[foam_cell_[c]] : 1.0;
     const std::vector<double> eps_end = particles_.porosity();
     set_drag_sources();
     const int steps = std::max(1, static_cast<int>(std::ceil(duration / spec_.timestep - 1e-9)));
@@ -262,9 +286,15 @@ void OpenFoamSolver::advance(double duration) {
     }
     last_step_ = dt;
     check_finite();
-    fluid_ = cell_fields();
-    particles_.publish(fluid_, cell_pressure(), foam_->time->value());
+    publish();
   });
+}
+
+// The fluid as the particles see it, on every rank; rank 0 writes the forces and cells.
+void OpenFoamSolver::publish() {
+  fluid_ = cell_fields();
+  const auto pressure = cell_pressure();
+  if (Foam::Pstream::master()) particles_.publish(fluid_, pressure, foam_->time->value());
 }
 
 // PISO with the momentum balance taken at the faces, as the native solver's staggered
@@ -306,45 +336,58 @@ CellFields OpenFoamSolver::cell_fields() const {
   const auto& f = *foam_;
   // The pressure gradient as the fluid's momentum equation has it (piso_step).
   const Foam::volVectorField grad_p(Foam::fvc::grad(*f.p));
-  CellFields out{std::vector<Vec3>(grid_.count()), std::vector<Vec3>(grid_.count()),
-                 std::vector<double>(grid_.count())};
-  for (int c = 0; c < grid_.count(); ++c) {
+  const int n = grid_.count();
+  std::vector<double> values(7 * n, 0.0);  // velocity, pressure gradient, porosity
+  for (int c = 0; c < n; ++c) {
+    if (!local(c)) continue;
     const int cell = foam_cell_[c];
-    out.velocity[c] = from_foam(f.U->primitiveField()[cell]);
-    out.pressure_gradient[c] = from_foam(grad_p[cell] * spec_.density);
-    out.porosity[c] = f.porosity->primitiveField()[cell];
+    for (int a = 0; a < 3; ++a) {
+      values[3 * c + a] = f.U->primitiveField()[cell][a];
+      values[3 * (n + c) + a] = grad_p[cell][a] * spec_.density;
+    }
+    values[6 * n + c] = f.porosity->primitiveField()[cell];
   }
+  complete(values);
+  CellFields out{std::vector<Vec3>(n), std::vector<Vec3>(n), std::vector<double>(values.begin() + 6 * n, values.end())};
+  for (int c = 0; c < n; ++c)
+    for (int a = 0; a < 3; ++a) {
+      out.velocity[c][a] = values[3 * c + a];
+      out.pressure_gradient[c][a] = values[3 * (n + c) + a];
+    }
   return out;
 }
 
 std::vector<double> OpenFoamSolver::cell_pressure() const {
-  std::vector<double> out(grid_.count());
-  for (int c = 0; c < grid_.count(); ++c) out[c] = foam_->p->primitiveField()[foam_cell_[c]] * spec_.density;
+  std::vector<double> out(grid_.count(), 0.0);
+  for (int c = 0; c < grid_.count(); ++c)
+    if (local(c)) out[c] = foam_->p->primitiveField()[foam_cell_[c]] * spec_.density;
+  complete(out);
   return out;
 }
 
 void OpenFoamSolver::save(const std::string& path) const {
   foam_call([&] {
     const auto& f = *foam_;
-    write_state(path, {{"U", pack(*f.U)}, {"p", pack(*f.p)}, {"porosity", pack(*f.porosity)}, {"phi", pack(*f.phi)},
+    write_state(rank_path(path), {{"U", pack(*f.U)}, {"p", pack(*f.p)}, {"porosity", pack(*f.porosity)}, {"phi", pack(*f.phi)},
                        {"time", {f.time->value(), static_cast<double>(f.time->timeIndex()), last_step_}}});
   });
 }
 
 void OpenFoamSolver::load(const std::string& path) {
-  const SolverState state = read_state(path);
   foam_call([&] {
     auto& f = *foam_;
-    const auto& time = state_array(state, "time", 3);
-    f.time->setTime(time[0], static_cast<Foam::label>(time[1]));
-    last_step_ = time[2];
-    unpack(*f.U, state_array(state, "U", pack(*f.U).size()), "U");
-    unpack(*f.p, state_array(state, "p", pack(*f.p).size()), "p");
-    unpack(*f.porosity, state_array(state, "porosity", pack(*f.porosity).size()), "porosity");
-    unpack(*f.phi, state_array(state, "phi", pack(*f.phi).size()), "phi");
+    on_every_rank([&] {  // each rank's own file: one may fail where the others do not
+      const SolverState state = read_state(rank_path(path));
+      const auto& time = state_array(state, "time", 3);
+      f.time->setTime(time[0], static_cast<Foam::label>(time[1]));
+      last_step_ = time[2];
+      unpack(*f.U, state_array(state, "U", pack(*f.U).size()), "U");
+      unpack(*f.p, state_array(state, "p", pack(*f.p).size()), "p");
+      unpack(*f.porosity, state_array(state, "porosity", pack(*f.porosity).size()), "porosity");
+      unpack(*f.phi, state_array(state, "phi", pack(*f.phi).size()), "phi");
+    });
     particles_.map_particles();
-    fluid_ = cell_fields();
-    particles_.publish(fluid_, cell_pressure(), f.time->value());
+    publish();
   });
 }
 
@@ -354,8 +397,9 @@ void OpenFoamSolver::write_fields() const { foam_call([&] { foam_->time->writeNo
 void OpenFoamSolver::check_finite() const {
   const auto& U = foam_->U->primitiveField();
   const auto& p = foam_->p->primitiveField();
-  for (Foam::label c = 0; c < U.size(); ++c)
-    if (!std::isfinite(Foam::mag(U[c])) || !std::isfinite(p[c]))
+  bool finite = true;
+  for (Foam::label c = 0; c < U.size(); ++c) finite = finite && std::isfinite(Foam::mag(U[c])) && std::isfinite(p[c]);
+  if (!Foam::returnReduce(finite, Foam::andOp<bool>()))
       throw std::runtime_error(
           fmt::format("the fluid solution is no longer finite at t = {:.6g} s: check the Courant number and the "
                       "coupling interval with `cfddem check`",
@@ -371,13 +415,13 @@ void OpenFoamSolver::observe(protocol::Reply& reply) const {
     max_speed = std::max(max_speed, static_cast<double>(Foam::mag(u)));
     for (int a = 0; a < 3; ++a) courant = std::max(courant, std::abs(u[a]) * last_step_ / grid_.spacing[a]);
   }
-  v["max_fluid_speed"] = max_speed;
-  v["courant"] = courant;
-  v["min_porosity"] = Foam::min(f.porosity->primitiveField());
+  v["max_fluid_speed"] = Foam::returnReduce(max_speed, Foam::maxOp<double>());
+  v["courant"] = Foam::returnReduce(courant, Foam::maxOp<double>());
+  v["min_porosity"] = Foam::gMin(f.porosity->primitiveField());
   v["clipped_solid_share"] = particles_.clipped_solid_share();
   for (Face fc : kFaces) {
     const Foam::label patch = f.mesh->boundaryMesh().findPatchID(face_name(fc));
-    v[fmt::format("inflow.{}", face_name(fc))] = -Foam::sum(f.phi->boundaryField()[patch]);
+    v[fmt::format("inflow.{}", face_name(fc))] = -Foam::gSum(f.phi->boundaryField()[patch]);
   }
   report_cells(reply, grid_, cell_pressure(), fluid_);
 }

@@ -6,9 +6,11 @@
 // operators: porosity in the time derivative, the convecting flux and continuity, and
 // the particles' drag implicit in the momentum matrix. The particle side (porosity,
 // drag law, forces) is the shared ParticleCoupling, so the two solvers differ only in
-// the fluid.
+// the fluid. On several ranks (processes.fluid.ranks) the mesh is decomposed: every rank
+// solves its part, takes the particle side whole and keeps its cells' share of it.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -33,6 +35,11 @@ class OpenFoamSolver final : public FluidSolver {
  private:
   struct FoamState;  // OpenFOAM's objects, kept out of this header
 
+  bool local(int cell) const;  // a grid cell of this rank's part of the mesh
+  void complete(std::vector<double>& values) const;
+  // A part without MPI that may fail on one rank alone: then it fails on all.
+  void on_every_rank(const std::function<void()>& local_part) const;
+  void publish();
   void apply_boundaries();
   void set_porosity(const std::vector<double>& eps);
   void update_inlets();
@@ -50,7 +57,7 @@ class OpenFoamSolver final : public FluidSolver {
   DragSources drag_;
   CellFields fluid_;  // as the particles see it, since the last solve or stage start
   std::unique_ptr<FoamState> foam_;
-  std::vector<int> foam_cell_;  // OpenFOAM's cell label of each grid cell
+  std::vector<int> foam_cell_;  // OpenFOAM's cell label of each grid cell (-1: another rank's)
   double last_step_ = 0;
 };
 

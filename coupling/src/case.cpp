@@ -630,11 +630,10 @@ TransportSpec read_transport(Reader r) {
   return t;
 }
 
-ProcessSpec read_process(Reader r, bool parallel) {
+ProcessSpec read_process(Reader r) {
   ProcessSpec p;
   p.ranks = r.optional<int>("ranks", 1, "a whole number of MPI ranks, at least 1");
   if (p.ranks < 1) r.fail("ranks", "a whole number of MPI ranks, at least 1", fmt::format("{}", p.ranks));
-  if (p.ranks > 1 && !parallel) r.fail("ranks", "1 (the fluid solvers run on one process so far)", fmt::format("{}", p.ranks));
   if (!r.has("launcher")) {  // written as [] in the resolved case, which reads back the same
     YAML::Node none(YAML::NodeType::Sequence);
     none.SetStyle(YAML::EmitterStyle::Flow);
@@ -680,11 +679,15 @@ Case load_case(const std::filesystem::path& path, const std::vector<std::string>
   sup.done();
   c.transport = read_transport(top.child_or_empty("transport"));
   Reader processes = top.child_or_empty("processes");
-  c.dem_process = read_process(processes.child_or_empty("dem"), true);
-  c.fluid_process = read_process(processes.child_or_empty("fluid"), false);
-  if (c.dem_process.ranks > 1 && c.transport.kind == "tcp")
-    processes.fail("dem", "ranks: 1 with transport kind tcp (the ranks share the arrays through shared memory)",
-                   fmt::format("ranks: {}", c.dem_process.ranks));
+  c.dem_process = read_process(processes.child_or_empty("dem"));
+  c.fluid_process = read_process(processes.child_or_empty("fluid"));
+  for (const auto& [name, process] : {std::pair{"dem", &c.dem_process}, {"fluid", &c.fluid_process}})
+    if (process->ranks > 1 && c.transport.kind == "tcp")
+      processes.fail(name, "ranks: 1 with transport kind tcp (the ranks share the arrays through shared memory)",
+                     fmt::format("ranks: {}", process->ranks));
+  if (c.fluid_process.ranks > 1 && (!c.fluid || c.fluid->solver != "openfoam"))
+    processes.fail("fluid", "ranks: 1 unless fluid.solver is openfoam (its mesh is decomposed; the native solver "
+                   "runs on one process)", fmt::format("ranks: {}", c.fluid_process.ranks));
   processes.done();
   if (top.has("confining_pressures")) {
     c.confining_pressures = top.required<std::vector<double>>("confining_pressures", "a list of positive stresses [Pa]");

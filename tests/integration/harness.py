@@ -1,10 +1,13 @@
 """Shared helpers of the integration tests: run cfddem, read its results, compare
 with the reference summaries in tests/reference/."""
 import argparse
+import glob
 import json
 import os
+import signal
 import subprocess
 import sys
+import time
 
 import h5py
 import numpy as np
@@ -143,3 +146,34 @@ def bisect(f, lo, hi, iterations=200):
         else:
             hi = mid
     return 0.5 * (lo + hi)
+
+
+def kill_a_rank(args, checks, label, case, sets, process):
+    """Kills the last rank of `process` once the run has a checkpoint inside its stage: the run
+    must fail at once, leaving nothing. Returns the run folder."""
+    out = os.path.join(args.work, label)
+    shm_before = set(glob.glob("/dev/shm/*"))
+    coupler = subprocess.Popen([args.cfddem, "run", os.path.join(args.root, case), "--out", out,
+                                *[w for x in sets + ["supervision.reply_timeout=3"] for w in ("--set", x)]],
+                               stderr=subprocess.PIPE, text=True)
+
+    def ranks():
+        return [pid for name, pids in processes_of(out).items() if name.startswith(process) for pid in pids]
+
+    deadline = time.time() + 60
+    while not (len(ranks()) >= 2 and os.path.isdir(os.path.join(out, "checkpoints", "in_stage"))) \
+            and time.time() < deadline:
+        time.sleep(0.2)
+    time.sleep(1)
+    victims = ranks()
+    checks.true(f"{label}: two {process} ranks were running", len(victims) == 2, f"({processes_of(out)})")
+    os.kill(max(victims), signal.SIGKILL)
+    killed = time.time()
+    _, err = coupler.communicate(timeout=60)
+    checks.true(f"{label}: the run fails within 5 s", coupler.returncode == 1 and time.time() - killed < 5,
+                f"({coupler.returncode}, {time.time() - killed:.1f} s: {err[-400:]})")
+    time.sleep(1)
+    checks.true(f"{label}: no mpirun or rank left", not processes_of(out), f"({processes_of(out)})")
+    left = set(glob.glob("/dev/shm/*")) - shm_before
+    checks.true(f"{label}: no segment and no MPI shared-memory file left", not left, f"({sorted(left)})")
+    return out

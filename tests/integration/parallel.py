@@ -7,12 +7,9 @@ consolidation; the two runs of one seed differ only as chaos does, from the orde
 force sums); every grain is in the segment once (the counts and the fluid force agree);
 the fluidised bed on two ranks carries its buoyant weight as on one, so the fluid forces
 reach every rank's grains; a rank killed mid-run ends the run within 5 s with nothing of
-it left (mpirun, ranks, segment)."""
-import glob
+it left (mpirun, ranks, segment, MPI's shared-memory files).
+The decomposed OpenFOAM solver is tested in parallel_fluid.py."""
 import os
-import signal
-import subprocess
-import time
 
 import numpy as np
 import harness
@@ -75,22 +72,6 @@ if len(carried) == 2:
 
 
 # A rank killed mid-run.
-out = os.path.join(args.work, "killed_rank")
-coupler = subprocess.Popen([args.cfddem, "run", os.path.join(args.root, triaxial), "--out", out,
-                            "--set", "processes.dem.ranks=2", "--set", "stages[2].duration=5",
-                            "--set", "supervision.reply_timeout=3"], stderr=subprocess.PIPE, text=True)
-deadline = time.time() + 60
-while len(harness.processes_of(out).get("dem_proc", [])) < 2 and time.time() < deadline:
-    time.sleep(0.2)
-time.sleep(2)
-victims = harness.processes_of(out).get("dem_proc", [])
-checks.true("killed rank: two dem_proc ranks were running", len(victims) == 2, f"({harness.processes_of(out)})")
-os.kill(max(victims), signal.SIGKILL)
-killed = time.time()
-_, err = coupler.communicate(timeout=60)
-checks.true("killed rank: the run fails within 5 s", coupler.returncode == 1 and time.time() - killed < 5,
-            f"({coupler.returncode}, {time.time() - killed:.1f} s: {err[-400:]})")
-time.sleep(1)
-checks.true("killed rank: no mpirun or rank left", not harness.processes_of(out), f"({harness.processes_of(out)})")
-checks.true("killed rank: no segment left", not glob.glob(f"/dev/shm/cfddem-*-{coupler.pid}"))
+harness.kill_a_rank(args, checks, "killed_rank", triaxial,
+                    ["processes.dem.ranks=2", "stages[2].duration=5", "supervision.checkpoint_interval=1"], "dem_proc")
 checks.finish()

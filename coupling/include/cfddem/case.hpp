@@ -189,7 +189,7 @@ struct TransportSpec {
 // e.g. [ip, netns, exec, host_b] or [ssh, node2]; the run folder must be where it runs too.
 struct ProcessSpec {
   std::vector<std::string> launcher;
-  int ranks;  // MPI ranks (dem_proc: LIGGGHTS's domain decomposition under mpirun)
+  int ranks;  // MPI ranks under mpirun (dem_proc: LIGGGHTS's domain decomposition; cfd_openfoam: its mesh's)
 };
 
 struct Case {

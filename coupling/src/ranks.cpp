@@ -1,11 +1,19 @@
-#include "ranks.hpp"
+#include "cfddem/ranks.hpp"
 
 #include <mpi.h>
 
 #include <chrono>
+#include <climits>
+#include <stdexcept>
 #include <thread>
 
-namespace cfddem::dem::ranks {
+namespace cfddem::ranks {
+
+bool several() {
+  int running = 0;
+  MPI_Initialized(&running);
+  return running && count() > 1;
+}
 
 int rank() {
   int r = 0;
@@ -63,4 +71,51 @@ std::vector<double> gather(const std::vector<double>& local) {
   return out;
 }
 
-}  // namespace cfddem::dem::ranks
+void hand_on(const protocol::Request& request) { broadcast(nlohmann::json(request).dump()); }
+
+namespace {
+
+// The error of the lowest rank that has one ("" if none), on every rank.
+std::string first_error(const std::string& local) {
+  const int mine = local.empty() ? INT_MAX : rank();
+  int first = INT_MAX;
+  MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  if (first == INT_MAX) return "";
+  int size = static_cast<int>(local.size());
+  MPI_Bcast(&size, 1, MPI_INT, first, MPI_COMM_WORLD);
+  std::string text = rank() == first ? local : std::string(static_cast<std::size_t>(size), '\0');
+  MPI_Bcast(text.data(), size, MPI_CHAR, first, MPI_COMM_WORLD);
+  return first == 0 ? text : "rank " + std::to_string(first) + ": " + text;
+}
+
+std::string error_of(const std::function<void()>& body) {
+  try {
+    body();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+void all_or_none(const std::function<void()>& local_part) {
+  const std::string error = first_error(error_of(local_part));
+  if (!error.empty()) throw std::runtime_error(error);
+}
+
+protocol::Reply together(const std::function<protocol::Reply()>& carry_out) {
+  protocol::Reply reply;
+  all_or_none([&] { reply = carry_out(); });
+  return reply;
+}
+
+void follow(const std::function<protocol::Reply(const protocol::Request&)>& carry_out) {
+  for (bool running = true; running;) {
+    const auto request = nlohmann::json::parse(broadcast("")).get<protocol::Request>();
+    first_error(error_of([&] { carry_out(request); }));
+    running = request.command != protocol::command::kShutdown;
+  }
+}
+
+}  // namespace cfddem::ranks
