@@ -92,6 +92,15 @@ TEST(Case, ErrorsNameTheFileTheKeyAndTheExpectation) {
   EXPECT_NE(e.find("fluid.cells"), std::string::npos) << e;
 }
 
+TEST(Case, SeveralFluidRanksOnlyForADecomposableSolverOverSharedMemory) {
+  auto e = error_of(kSettling, {"processes.fluid.ranks=2"});
+  EXPECT_NE(e.find("processes.fluid"), std::string::npos) << e;
+  EXPECT_NE(e.find("unless fluid.solver is openfoam"), std::string::npos) << e;
+  e = error_of(kSettling, {"fluid.solver=openfoam", "processes.fluid.ranks=2", "transport.kind=tcp"});
+  EXPECT_NE(e.find("with transport kind tcp"), std::string::npos) << e;
+  EXPECT_EQ(error_of(kSettling, {"fluid.solver=openfoam", "processes.fluid.ranks=2"}), "");
+}
+
 TEST(Case, RejectsAPourRegionNarrowerThanItsGrains) {
   const auto e = error_of(fs::path(CFDDEM_SOURCE_DIR) / "cases/validation/packed_bed.yaml",
                           {"dem.particles[0].region.max[2]=0.0005"});
