@@ -100,7 +100,9 @@ def liggghts_alone_script(run_dir, summary, stages):
     if args.from_stage:
         before = names[names.index(args.from_stage) - 1]
         checkpoint = os.path.join(run_dir, "checkpoints", f"{before}.restart")
-    script = set_up_script(run_dir, checkpoint) + ["thermo 100000", "run 0"]
+    # Grains through an open screen leave the box instead of being removed at dem_proc's
+    # removal distance (twice as far) between runs.
+    script = set_up_script(run_dir, checkpoint) + ["thermo 100000", "thermo_modify lost ignore", "run 0"]
     begun = stage_commands(run_dir)
     forced = []
     with h5py.File(os.path.join(run_dir, "results.h5"), "r") as f:
@@ -153,9 +155,10 @@ with h5py.File(os.path.join(run_dir, "results.h5"), "r") as f:
     particles = int(f[f"stages/{stages[0]}/series/dem.particles"][0])
     particle_steps = sum(f[f"stages/{s}/series/dem.particles"][:].mean() * summary["stages"][s]["steps"]
                          for s in stages)
-scope = f"stages {', '.join(stages)} " if args.from_stage else ""
-print(f"scene: {os.path.relpath(args.case, root)} {' '.join(args.set)}, {scope}{particles} particles, "
-      f"{steps} DEM steps, exchange every {interval} steps; fastest of {len(alone)} alone, {len(coupled)} coupled")
+scene = " ".join([os.path.relpath(args.case, root)] + args.set)
+scope = f"stages {', '.join(stages)}, " if args.from_stage else ""
+print(f"scene: {scene}, {scope}{particles} particles, {steps} DEM steps, exchange every {interval} steps; "
+      f"fastest of {len(alone)} alone, {len(coupled)} coupled")
 print(f"LIGGGHTS alone (fixed fluid forces): {min(alone):8.2f} s   (all: {', '.join(f'{t:.2f}' for t in alone)}; "
       f"in its runs: {min(alone_loop):.2f} s)")
 if args.from_stage:

@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
 # Reproduces the performance numbers of the README (run after scripts/setup.sh).
+# With --dense also the paper-size dense specimen against LIGGGHTS alone (about an hour:
+# its generation and preparation run once into runs/bench_paper_dense and are kept).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 echo "== one exchange against memcpy =="
@@ -12,5 +14,12 @@ echo "== the same, exchange every 100 DEM steps (the paper's interval) =="
 /usr/bin/python3 "$root/scripts/bench_coupling_overhead.py" --set coupling.interval=100 --set fluid.timestep=1e-3
 
 echo
-echo "== dem_proc on one and two MPI ranks (the 20,000-grain column) =="
+echo "== dem_proc and the OpenFOAM solver on one and two MPI ranks (the 20,000-grain column) =="
 /usr/bin/python3 "$root/scripts/bench_parallel.py"
+
+if [ "${1:-}" = "--dense" ]; then
+  echo
+  echo "== the dense 90 x 90 x 135 mm specimen (FC 20 %): seepage and a held stage against LIGGGHTS alone =="
+  /usr/bin/python3 "$root/scripts/bench_coupling_overhead.py" --case "$root/cases/benchmark/paper_dense.yaml" \
+    --run "$root/runs/bench_paper_dense" --from-stage seepage --repeats 2
+fi
