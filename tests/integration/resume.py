@@ -39,6 +39,12 @@ def run_processes(folder):
     return [p for p in out if int(p) != os.getpid()]
 
 
+def stale_segments():
+    """cfddem segments in /dev/shm whose coupler no longer runs."""
+    return {n for n in os.listdir("/dev/shm") if n.startswith("cfddem-") and n.rsplit("-", 1)[-1].isdigit()
+            and not os.path.exists(f"/proc/{n.rsplit('-', 1)[-1]}")}
+
+
 def segments_of(pid):
     """Shared-memory segments named after the coupler process `pid`."""
     return [name for name in os.listdir("/dev/shm") if name.startswith("cfddem-") and name.endswith(f"-{pid}")]
@@ -89,6 +95,7 @@ def kill_and_resume(label, inside):
         checks.true(f"{label}: the file has shear rows beyond those the checkpoint saw", shear_rows > seen.get("rows", 0),
                     f"({shear_rows} rows, checkpoint {seen.get('rows')})")
 
+    stale_before = stale_segments()  # other runs' on this machine are not this test's business
     p = subprocess.run([args.cfddem, "resume", folder], capture_output=True, text=True, timeout=300)
     checks.true(f"{label}: resume completed", p.returncode == 0, p.stderr[-1500:] if p.returncode else "")
     expected = f"resuming inside stage shear at t = {seen['time']:.6g} s" if inside else "resuming after stage consolidate"
@@ -98,10 +105,9 @@ def kill_and_resume(label, inside):
     checks.true(f"{label}: resumed run: every stage, completed", summary["status"] == "completed"
                 and list(summary["stages"]) == ["pour", "consolidate", "shear"],
                 f"({summary['status']}, {list(summary['stages'])})")
+    left = stale_segments() - stale_before - set(segments_of(coupler.pid))
     checks.true(f"{label}: resume removed the killed coupler's segment, and left none of its own",
-                not segments_of(coupler.pid) and not any(n.startswith("cfddem-") and n.rsplit("-", 1)[-1].isdigit()
-                                                         and not os.path.exists(f"/proc/{n.rsplit('-', 1)[-1]}")
-                                                         for n in os.listdir("/dev/shm")))
+                not segments_of(coupler.pid) and not left, f"({sorted(left)})")
     checks.true(f"{label}: no checkpoint inside a stage left once it completed",
                 not os.path.exists(os.path.join(folder, "checkpoints", "in_stage")))
     a, b = (harness.summary(f)["stages"]["shear"]["triaxial"] for f in (whole, folder))
