@@ -141,7 +141,8 @@ std::vector<std::string> group_commands(const DemSpec& dem) {
 std::vector<std::string> setup_commands(const DemSpec& dem, const std::filesystem::path& workdir,
                                         const std::string& restart, bool write_files) {
   const auto size = dem.domain.size();
-  std::vector<std::string> cmds{"atom_modify map array sort 0 0"};
+  // Bin size 0: LIGGGHTS's own, half the neighbour cutoff.
+  std::vector<std::string> cmds{fmt::format("atom_modify map array sort {} 0", dem.sort_interval)};
   if (restart.empty()) {
     for (const char* c : {"atom_style granular", "boundary f f f", "newton off", "units si"}) cmds.push_back(c);
     // Beyond a screen the box reaches past the removal distance, so that a grain is

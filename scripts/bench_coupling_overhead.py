@@ -20,6 +20,7 @@ for scenes whose preparation takes long (cases/benchmark/paper_dense.yaml).
 
 usage: scripts/bench_coupling_overhead.py [--case cases/validation/packed_bed.yaml]
            [--set coupling.interval=100 ...] [--repeats 2] [--from-stage NAME] [--run DIR]
+           [--alone-command 'LIGGGHTS command' ...]
 """
 import argparse
 import json
@@ -41,6 +42,8 @@ p.add_argument("--set", action="append", default=[], help="case override for the
 p.add_argument("--repeats", type=int, default=2)
 p.add_argument("--from-stage", help="compare the stages from this one on (LIGGGHTS alone from the checkpoint before it)")
 p.add_argument("--run", help="the coupled run's folder: reused if it holds a completed run, else made once")
+p.add_argument("--alone-command", action="append", default=[],
+               help="a LIGGGHTS command for LIGGGHTS alone after the set-up, e.g. 'atom_modify sort 1000 0'")
 args = p.parse_args()
 work = tempfile.mkdtemp(prefix="cfddem-bench-")
 os.environ["HDF5_USE_FILE_LOCKING"] = "FALSE"
@@ -81,8 +84,7 @@ def set_up_script(run_dir, checkpoint):
     if checkpoint is None:
         return setup
     from_data = ("atom_modify", "atom_style", "boundary", "units", "read_data", "group ")
-    return ["atom_modify map array sort 0 0", f"read_restart {checkpoint}"] + \
-        [line for line in setup if not line.startswith(from_data)]
+    return [setup[0], f"read_restart {checkpoint}"] + [line for line in setup if not line.startswith(from_data)]
 
 
 def fixed_force_commands(case, series):
@@ -102,7 +104,8 @@ def liggghts_alone_script(run_dir, summary, stages):
         checkpoint = os.path.join(run_dir, "checkpoints", f"{before}.restart")
     # Grains through an open screen leave the box instead of being removed at dem_proc's
     # removal distance (twice as far) between runs.
-    script = set_up_script(run_dir, checkpoint) + ["thermo 100000", "thermo_modify lost ignore", "run 0"]
+    script = set_up_script(run_dir, checkpoint) + args.alone_command + \
+        ["thermo 100000", "thermo_modify lost ignore", "run 0"]
     begun = stage_commands(run_dir)
     forced = []
     with h5py.File(os.path.join(run_dir, "results.h5"), "r") as f:

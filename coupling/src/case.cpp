@@ -365,6 +365,12 @@ DemSpec read_dem(Reader r) {
         g.fail("name", "a particle group name used once", d.particles.back().name);
   }
   d.skin = r.positive("skin", 0.25 * d.smallest_diameter(), "a positive number [m]");
+  // Measured on the dense 38,000-grain specimen: 1.7-1.9 times faster sorted; below
+  // 10,000 grains the default keeps the order the particles were made in.
+  d.sort_interval = r.optional<int>("sort_interval", d.capacity() > 10000 ? 1000 : 0,
+                                    "a whole number of DEM steps, 0 for never");
+  if (d.sort_interval < 0)
+    r.fail("sort_interval", "a whole number of DEM steps, 0 for never", fmt::format("{}", d.sort_interval));
   if (r.has("screen")) d.screen = read_screen(r.child("screen"), d.particles);
   d.measurement_inset = r.optional<double>("measurement_inset", d.largest_diameter(), "a non-negative length [m]");
   const auto size = d.domain.size();

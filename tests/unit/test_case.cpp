@@ -101,6 +101,13 @@ TEST(Case, SeveralFluidRanksOnlyForADecomposableSolverOverSharedMemory) {
   EXPECT_EQ(error_of(kSettling, {"fluid.solver=openfoam", "processes.fluid.ranks=2"}), "");
 }
 
+TEST(Case, LargeSpecimensAreSortedInMemoryByDefault) {
+  EXPECT_EQ(load_case(kSettling).dem.sort_interval, 0);
+  EXPECT_EQ(load_case(fs::path(CFDDEM_SOURCE_DIR) / "cases/benchmark/paper_dense.yaml").dem.sort_interval, 1000);
+  EXPECT_EQ(load_case(kSettling, {"dem.sort_interval=50"}).dem.sort_interval, 50);
+  EXPECT_NE(error_of(kSettling, {"dem.sort_interval=-1"}).find("dem.sort_interval"), std::string::npos);
+}
+
 TEST(Case, RejectsAPourRegionNarrowerThanItsGrains) {
   const auto e = error_of(fs::path(CFDDEM_SOURCE_DIR) / "cases/validation/packed_bed.yaml",
                           {"dem.particles[0].region.max[2]=0.0005"});

@@ -80,6 +80,9 @@ struct DemSpec {
   Box domain;
   Vec3 gravity;              // [m/s2]
   double skin;               // neighbour list skin [m]
+  // DEM steps between LIGGGHTS's spatial sorts of the particles in memory (0: never).
+  // Large specimens run faster sorted (the neighbours' data stays close in the cache).
+  int sort_interval;
   ContactSpec contact;
   std::vector<ParticleGroup> particles;
   std::optional<ScreenSpec> screen;
