@@ -55,7 +55,7 @@ class DemSession {
   double friction_ = 0;  // between grains now
   std::vector<double> removed_count_, removed_mass_;  // per particle group, cumulative
   // dem/stages.liggghts: the commands each stage began with, under `# stage NAME`, so
-  // the DEM side of a stage can be rerun in LIGGGHTS alone (scripts/bench_dense_specimen.py).
+  // the DEM side of a stage can be rerun in LIGGGHTS alone (scripts/bench_coupling_overhead.py).
   std::ofstream stage_log_;
   struct ScreenFilter {
     bool verbose = true;   // during set-up everything is shown

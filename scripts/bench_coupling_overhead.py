@@ -115,9 +115,28 @@ def liggghts_alone_script(run_dir, summary, stages):
             forced = fixed_force_commands(case, series) if "fluid.fluid_time" in series else []
             script += forced + [f"run {summary['stages'][name]['steps']}"]
     path = os.path.join(work, "alone.liggghts")
+    script = without_undoing_the_unmade(script)
     with open(path, "w") as out:
         out.write("\n".join(script) + "\n")
     return path
+
+
+def without_undoing_the_unmade(script):
+    """Leaves out `unfix ID` and `region ID delete` of what the script never made: from a
+    checkpoint written with a screen open, dem_proc starts with every wall closed, so the
+    commands with which the continuous run closed the screen have nothing to undo."""
+    made, kept = set(), []
+    for line in script:
+        words = line.split()
+        if words[:1] == ["fix"] or words[:1] == ["region"] and words[2:3] != ["delete"]:
+            made.add(words[1])
+        undoes = words[:1] == ["unfix"] or words[:1] == ["region"] and words[2:3] == ["delete"]
+        if undoes and words[1] not in made:
+            continue
+        if undoes:
+            made.discard(words[1])
+        kept.append(line)
+    return kept
 
 
 def loop_times(log):

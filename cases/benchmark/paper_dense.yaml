@@ -1,11 +1,15 @@
-# DEM throughput scene (scripts/bench_dense_specimen.py): the paper's dense 90 x 90 x
+# DEM throughput scene (scripts/benchmark.sh --dense): the paper's dense 90 x 90 x
 # 135 mm specimen at 20 % fines (690 coarse grains of 12 mm, 37,260 fines of 2 mm; see
 # cases/paper/specimen.yaml), with the quick specimen's contact stiffness and DEM step
-# (E = 2e8 Pa, 4e-6 s) so that it is generated and prepared in about half an hour on one
+# (E = 2e8 Pa, 4e-6 s) so that it is generated and prepared in under two hours on one
 # core; the paper's E = 1e10 Pa at 5e-7 s would take 8 times as many steps for the same
-# packing. Then 0.05 s of seepage at the paper's gradient and interval, and 0.05 s held
-# without fluid: the stages whose cost per particle-step is measured, coupled and with
-# LIGGGHTS alone from the same prepared packing.
+# packing. The top wall, starting 0.4 m up at 0.4 m/s, does not reach the grains within
+# the 0.4 s of preparation: they settle under their own weight into a dense packing
+# (coordination number 4.4, mean height 50 mm), which is what a throughput needs; the
+# paper's 10 kPa preparation is cases/paper/specimen.yaml's. Then 0.05 s of seepage at
+# the paper's gradient and interval, and 0.05 s held without fluid: the stages whose
+# cost per particle-step is measured, coupled and with LIGGGHTS alone from the same
+# checkpoints (scripts/bench_coupling_overhead.py --from-stage, docs/cost.md).
 name: paper_dense
 dem:
   timestep: 4.0e-6
