@@ -8,6 +8,7 @@
 #include <deque>
 #include <fstream>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <fcntl.h>
@@ -69,29 +70,29 @@ void ChildProcess::check_alive() {
   }
 }
 
+namespace {
+// Reaps `pid` if it ends within `seconds`.
+bool ended_within(pid_t pid, double seconds, int& status) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (::waitpid(pid, &status, WNOHANG) == pid) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+}  // namespace
+
 std::string ChildProcess::stop(double seconds) {
   if (pid_ <= 0) return "already ended";
   int status = 0;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-      pid_ = -1;
-      return describe(status);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  const pid_t pid = std::exchange(pid_, -1);
+  if (ended_within(pid, seconds, status)) return describe(status);
   // First a chance to clean up (mpirun ends its ranks and removes its files on SIGTERM).
-  ::kill(pid_, SIGTERM);
-  bool ended = false;
-  for (int waited = 0; waited < 200 && !ended; ++waited) {
-    ended = ::waitpid(pid_, &status, WNOHANG) == pid_;
-    if (!ended) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ::kill(pid, SIGTERM);
+  if (!ended_within(pid, 2.0, status)) {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, &status, 0);
   }
-  if (!ended) {
-    ::kill(pid_, SIGKILL);
-    ::waitpid(pid_, &status, 0);
-  }
-  pid_ = -1;
   return "was killed after not exiting in time";
 }
 
