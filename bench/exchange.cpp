@@ -72,7 +72,7 @@ int serve_peer(const std::string& role, const std::string& segment_name, const s
   zmq::context_t ctx;
   cfddem::Server server(ctx, endpoint);
   server.serve([&](const protocol::Request& r) {
-    if (r.command == protocol::command::kAdvance) {
+    if (r.command == protocol::Command::Advance) {
       if (role == "dem") dem_share(seg, local);
       else fluid_share(seg, local);
     }
@@ -104,18 +104,18 @@ void measure(std::size_t particles, int repeats, const fs::path& self) {
   std::vector<double> exchange, sync;
   for (int i = 0; i < repeats + repeats / 10; ++i) {
     auto t0 = Clock::now();
-    dem.call({protocol::command::kAdvance, -1, 1}, timeout, alive);
-    fluid.call({protocol::command::kAdvance, -1, 1}, timeout, alive);
+    dem.call(protocol::Request::advance(1), timeout, alive);
+    fluid.call(protocol::Request::advance(1), timeout, alive);
     auto t1 = Clock::now();
-    dem.call({protocol::command::kReadState}, timeout, alive);
-    fluid.call({protocol::command::kReadState}, timeout, alive);
+    dem.call(protocol::Request::read_state(), timeout, alive);
+    fluid.call(protocol::Request::read_state(), timeout, alive);
     auto t2 = Clock::now();
     if (i < repeats / 10) continue;  // warm-up
     exchange.push_back(std::chrono::duration<double>(t1 - t0).count());
     sync.push_back(std::chrono::duration<double>(t2 - t1).count());
   }
-  dem.call({protocol::command::kShutdown}, timeout, alive);
-  fluid.call({protocol::command::kShutdown}, timeout, alive);
+  dem.call(protocol::Request::shutdown(), timeout, alive);
+  fluid.call(protocol::Request::shutdown(), timeout, alive);
   dem_proc.stop(5);
   fluid_proc.stop(5);
 

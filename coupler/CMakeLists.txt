@@ -1,5 +1,7 @@
 # coupler: the `cfddem` executable users run.
-add_library(cfddem_driver STATIC child_process.cpp results.cpp snapshots.cpp coupled_run.cpp run_folder.cpp wall_control.cpp specimen.cpp live_line.cpp)
+add_library(cfddem_driver STATIC commands.cpp coupled_run.cpp stage_plan.cpp stage_checkpoint.cpp peers.cpp
+            watchdog.cpp stop_signals.cpp child_process.cpp results.cpp snapshots.cpp run_folder.cpp wall_control.cpp
+            specimen.cpp live_line.cpp)
 target_include_directories(cfddem_driver PUBLIC .)
 target_link_libraries(cfddem_driver PUBLIC cfddem_coupling ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
 target_include_directories(cfddem_driver PUBLIC ${HDF5_INCLUDE_DIRS})

@@ -1,22 +1,21 @@
 #include "child_process.hpp"
 
-#include <chrono>
-#include <cstdio>
-#include <filesystem>
-#include <csignal>
-#include <cstring>
-#include <deque>
-#include <fstream>
-#include <thread>
-#include <utility>
-#include <vector>
-
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <fmt/format.h>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+#include <utility>
+#include <vector>
 
 namespace cfddem {
 
@@ -56,7 +55,8 @@ ChildProcess::~ChildProcess() {
 
 std::string ChildProcess::describe(int status) const {
   if (WIFEXITED(status)) return fmt::format("exited with status {}", WEXITSTATUS(status));
-  if (WIFSIGNALED(status)) return fmt::format("was killed by signal {} ({})", WTERMSIG(status), strsignal(WTERMSIG(status)));
+  if (WIFSIGNALED(status))
+    return fmt::format("was killed by signal {} ({})", WTERMSIG(status), strsignal(WTERMSIG(status)));
   return "ended";
 }
 
@@ -65,8 +65,7 @@ void ChildProcess::check_alive() {
   int status = 0;
   if (::waitpid(pid_, &status, WNOHANG) == pid_) {
     pid_ = -1;
-    throw ChildFailure(fmt::format("{} {}; last lines of {}:\n{}", name_, describe(status), log_.string(),
-                                   log_tail()));
+    throw ChildFailure(fmt::format("{} {}; last lines of {}:\n{}", name_, describe(status), log_.string(), log_tail()));
   }
 }
 
@@ -123,11 +122,13 @@ void end_orphans(double seconds) {
   for (pid_t p : own_children()) ::kill(p, SIGTERM);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   while (!own_children().empty() && std::chrono::steady_clock::now() < deadline) {
-    while (::waitpid(-1, nullptr, WNOHANG) > 0) {}
+    while (::waitpid(-1, nullptr, WNOHANG) > 0) {
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   for (pid_t p : own_children()) ::kill(p, SIGKILL);
-  while (::waitpid(-1, nullptr, 0) > 0) {}
+  while (::waitpid(-1, nullptr, 0) > 0) {
+  }
 }
 
 std::string ChildProcess::log_tail(std::size_t lines) const {

@@ -1,12 +1,12 @@
 // A child process of the run (dem_proc, cfd_<solver>), its log, and its end.
 #pragma once
 
+#include <sys/types.h>
+
 #include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <sys/types.h>
 
 namespace cfddem {
 
@@ -19,8 +19,8 @@ class ChildProcess {
  public:
   // Starts `executable` with `args`; stdout and stderr go to `log`. The child is killed
   // by the kernel if the coupler dies (PR_SET_PDEATHSIG).
-  ChildProcess(std::string name, const std::filesystem::path& executable,
-               const std::vector<std::string>& args, const std::filesystem::path& log);
+  ChildProcess(std::string name, const std::filesystem::path& executable, const std::vector<std::string>& args,
+               const std::filesystem::path& log);
   ~ChildProcess();  // terminates the child if it still runs
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;

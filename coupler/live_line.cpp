@@ -1,8 +1,8 @@
 #include "live_line.hpp"
 
-#include <cstdio>
-
 #include <unistd.h>
+
+#include <cstdio>
 
 namespace cfddem {
 

@@ -3,11 +3,11 @@
 // periodic log lines are the progress then.
 #pragma once
 
+#include <spdlog/sinks/base_sink.h>
+
 #include <memory>
 #include <mutex>
 #include <string>
-
-#include <spdlog/sinks/base_sink.h>
 
 namespace cfddem {
 

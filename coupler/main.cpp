@@ -1,10 +1,9 @@
 // cfddem: the coupled CFD-DEM driver.
 #include <CLI/CLI.hpp>
-
 #include <utility>
 #include <vector>
 
-#include "coupled_run.hpp"
+#include "commands.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"cfddem: coupled CFD-DEM simulations of suffusion and triaxial tests"};
@@ -16,7 +15,8 @@ int main(int argc, char** argv) {
   run->add_option("case", case_path, "case file (YAML)")->required();
   run->add_option("--out", options.out, "run folder (default runs/<case name>)");
   run->add_option("--set", options.overrides, "override a case key: key.sub=value (repeatable)")
-      ->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 
   std::string run_folder;
   auto* resume = app.add_subcommand("resume", "continue an interrupted or failed run from its last stage checkpoint");
@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
   auto* check = app.add_subcommand("check", "validate a case and print its stability figures");
   check->add_option("case", case_path, "case file (YAML)")->required();
   check->add_option("--set", options.overrides, "override a case key: key.sub=value (repeatable)")
-      ->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 
   auto* render = app.add_subcommand("render", "pictures of a run from its snapshots, into RUN_FOLDER/pictures");
   render->add_option("run_folder", run_folder, "the run's folder")->required();
@@ -33,8 +34,9 @@ int main(int argc, char** argv) {
   // Subcommands written in Python (coupler/<name>.py) parse their own arguments.
   const std::vector<std::pair<std::string, std::string>> scripts{
       {"sweep", "run a case over combinations of key values and chart cost against accuracy (cfddem sweep --help)"},
-      {"campaign", "run every specimen of a programme, resume interrupted ones, then figures and tables over all "
-                   "(cfddem campaign --help); --slurm writes a job array instead"},
+      {"campaign",
+       "run every specimen of a programme, resume interrupted ones, then figures and tables over all "
+       "(cfddem campaign --help); --slurm writes a job array instead"},
       {"analyse", "the paper's figures and table3.md from a run folder or a folder of runs"}};
   std::vector<CLI::App*> script_commands;
   for (const auto& [name, help] : scripts) {

@@ -1,10 +1,10 @@
 #include "results.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-
-#include <fmt/format.h>
 
 namespace cfddem {
 
@@ -39,8 +39,8 @@ std::map<std::string, double> Results::resume_stage(const std::string& name, std
     hsize_t size[1] = {0};
     datasets_.back().getSpace().getSimpleExtentDims(size);
     if (size[0] < rows)
-      throw std::runtime_error(fmt::format("{}: stage {} has {} rows of {}, the checkpoint saw {}",
-                                           file_.getFileName(), name, size[0], columns_.back(), rows));
+      throw std::runtime_error(fmt::format("{}: stage {} has {} rows of {}, the checkpoint saw {}", file_.getFileName(),
+                                           name, size[0], columns_.back(), rows));
     std::vector<double> values(size[0]);
     if (size[0] > 0) datasets_.back().read(values.data(), H5::PredType::NATIVE_DOUBLE);
     const hsize_t kept[1] = {rows};
@@ -61,8 +61,7 @@ void Results::append(const std::map<std::string, double>& row) {
     for (const auto& kv : row) {
       columns_.push_back(kv.first);
       H5::DataSpace space(1, initial, unlimited);
-      datasets_.push_back(stage_.createDataSet("series/" + kv.first, H5::PredType::NATIVE_DOUBLE,
-                                               space, props));
+      datasets_.push_back(stage_.createDataSet("series/" + kv.first, H5::PredType::NATIVE_DOUBLE, space, props));
     }
   }
   std::vector<double> values;
@@ -87,8 +86,7 @@ void Results::write_profiles(const std::map<std::string, std::vector<double>>& p
   for (const auto& [name, values] : profiles) {
     const hsize_t dims[1] = {values.size()};
     H5::DataSpace space(1, dims);
-    group.createDataSet(name, H5::PredType::NATIVE_DOUBLE, space)
-        .write(values.data(), H5::PredType::NATIVE_DOUBLE);
+    group.createDataSet(name, H5::PredType::NATIVE_DOUBLE, space).write(values.data(), H5::PredType::NATIVE_DOUBLE);
   }
   file_.flush(H5F_SCOPE_GLOBAL);
 }

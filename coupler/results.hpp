@@ -2,14 +2,14 @@
 // per column, flushed every row) and stage-end profiles; plus summary.json.
 #pragma once
 
+#include <H5Cpp.h>
+
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <H5Cpp.h>
-#include <nlohmann/json.hpp>
 
 namespace cfddem {
 

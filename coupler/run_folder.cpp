@@ -1,13 +1,13 @@
 #include "run_folder.hpp"
 
+#include <fmt/format.h>
+#include <signal.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstdlib>
 #include <fstream>
 #include <functional>
-
-#include <fmt/format.h>
-#include <signal.h>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -45,7 +45,9 @@ std::string RunFolder::endpoint(const std::string& process) const {
 
 namespace {
 
-std::string segment_prefix(const fs::path& root) { return fmt::format("cfddem-{:x}-", std::hash<std::string>{}(root.string())); }
+std::string segment_prefix(const fs::path& root) {
+  return fmt::format("cfddem-{:x}-", std::hash<std::string>{}(root.string()));
+}
 
 // A killed process stays a zombie until its parent reaps it: that is not running.
 bool running(pid_t pid) {

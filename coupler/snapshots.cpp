@@ -1,10 +1,10 @@
 #include "snapshots.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <fstream>
-
-#include <fmt/format.h>
 
 namespace cfddem {
 
@@ -15,11 +15,17 @@ namespace fs = std::filesystem;
 template <class T>
 const H5::PredType& h5_type();
 template <>
-const H5::PredType& h5_type<double>() { return H5::PredType::NATIVE_DOUBLE; }
+const H5::PredType& h5_type<double>() {
+  return H5::PredType::NATIVE_DOUBLE;
+}
 template <>
-const H5::PredType& h5_type<std::int32_t>() { return H5::PredType::NATIVE_INT32; }
+const H5::PredType& h5_type<std::int32_t>() {
+  return H5::PredType::NATIVE_INT32;
+}
 template <>
-const H5::PredType& h5_type<std::uint8_t>() { return H5::PredType::NATIVE_UINT8; }
+const H5::PredType& h5_type<std::uint8_t>() {
+  return H5::PredType::NATIVE_UINT8;
+}
 
 template <class T>
 void write_array(H5::Group& g, const std::string& name, const std::vector<hsize_t>& dims, const std::vector<T>& data) {
@@ -74,9 +80,7 @@ std::vector<std::int64_t> write_particles(H5::Group g, const Segment& segment, b
       const double v = s.velocity[3 * k + a];
       position.push_back(s.position[3 * k + a]);
       velocity.push_back(v);
-      // The force the DEM applies: explicit part plus the implicit drag K (u_f - v).
-      force.push_back(with_fluid ? s.force_explicit[3 * k + a] + s.drag_coefficient[k] * (s.fluid_velocity[3 * k + a] - v)
-                                 : 0.0);
+      force.push_back(with_fluid ? protocol::fluid_force(s, k, a, v) : 0.0);
     }
   }
   const hsize_t n = id.size();
@@ -183,10 +187,12 @@ std::string attribute(const std::string& name, const char* kind, const char* cen
 std::string particles_grid(const Entry& e, const std::string& h5) {
   const std::string p = e.path + "/particles/";
   const std::string n = std::to_string(e.particles), n3 = fmt::format("{} 3", e.particles);
-  return fmt::format("      <Grid Name=\"particles\" GridType=\"Uniform\">\n"
-                     "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" NodesPerElement=\"1\">{}</Topology>\n"
-                     "        <Geometry GeometryType=\"XYZ\">{}</Geometry>\n",
-                     n, data_item(h5, p + "vertices", n, "Int", 4), data_item(h5, p + "position", n3, "Float", 8)) +
+  return fmt::format(
+             "      <Grid Name=\"particles\" GridType=\"Uniform\">\n"
+             "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" "
+             "NodesPerElement=\"1\">{}</Topology>\n"
+             "        <Geometry GeometryType=\"XYZ\">{}</Geometry>\n",
+             n, data_item(h5, p + "vertices", n, "Int", 4), data_item(h5, p + "position", n3, "Float", 8)) +
          attribute("radius", "Scalar", "Node", data_item(h5, p + "radius", n, "Float", 8)) +
          attribute("type", "Scalar", "Node", data_item(h5, p + "type", n, "Int", 4)) +
          attribute("id", "Scalar", "Node", data_item(h5, p + "id", n, "Int", 4)) +
@@ -198,15 +204,15 @@ std::string particles_grid(const Entry& e, const std::string& h5) {
 std::string contacts_grid(const Entry& e, const std::string& h5) {
   const std::string c = e.path + "/contacts/";
   const std::string m = std::to_string(e.contacts), m2 = fmt::format("{} 2", e.contacts);
-  return fmt::format("      <Grid Name=\"contacts\" GridType=\"Uniform\">\n"
-                     "        <Topology TopologyType=\"Polyline\" NumberOfElements=\"{}\" NodesPerElement=\"2\">{}</Topology>\n"
-                     "        <Geometry GeometryType=\"XYZ\">{}</Geometry>\n",
-                     m, data_item(h5, c + "connectivity", m2, "Int", 4),
-                     data_item(h5, e.path + "/particles/position", fmt::format("{} 3", e.particles), "Float", 8)) +
+  return fmt::format(
+             "      <Grid Name=\"contacts\" GridType=\"Uniform\">\n"
+             "        <Topology TopologyType=\"Polyline\" NumberOfElements=\"{}\" NodesPerElement=\"2\">{}</Topology>\n"
+             "        <Geometry GeometryType=\"XYZ\">{}</Geometry>\n",
+             m, data_item(h5, c + "connectivity", m2, "Int", 4),
+             data_item(h5, e.path + "/particles/position", fmt::format("{} 3", e.particles), "Float", 8)) +
          attribute("normal_force", "Scalar", "Cell", data_item(h5, c + "normal_force", m, "Float", 8)) +
          attribute("class", "Scalar", "Cell", data_item(h5, c + "class", m, "Int", 4)) +
-         attribute("strong", "Scalar", "Cell", data_item(h5, c + "strong", m, "UChar", 1)) +
-         "      </Grid>\n";
+         attribute("strong", "Scalar", "Cell", data_item(h5, c + "strong", m, "UChar", 1)) + "      </Grid>\n";
 }
 
 std::string fluid_grid(const Entry& e, const std::string& h5, const FluidSpec& f) {
@@ -214,14 +220,16 @@ std::string fluid_grid(const Entry& e, const std::string& h5, const FluidSpec& f
   const auto& n = f.cells;
   const Vec3 lo = f.domain.min, size = f.domain.size();
   const std::string cells = fmt::format("{} {} {}", n[2], n[1], n[0]);
-  return fmt::format("      <Grid Name=\"fluid\" GridType=\"Uniform\">\n"
-                     "        <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"{} {} {}\"/>\n"
-                     "        <Geometry GeometryType=\"ORIGIN_DXDYDZ\">"
-                     "<DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">{:.12g} {:.12g} {:.12g}</DataItem>"
-                     "<DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">{:.12g} {:.12g} {:.12g}</DataItem>"
-                     "</Geometry>\n",
-                     n[2] + 1, n[1] + 1, n[0] + 1, lo[2], lo[1], lo[0], size[2] / n[2], size[1] / n[1],
-                     size[0] / n[0]) +
+  return fmt::format(
+             "      <Grid Name=\"fluid\" GridType=\"Uniform\">\n"
+             "        <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"{} {} {}\"/>\n"
+             "        <Geometry GeometryType=\"ORIGIN_DXDYDZ\">"
+             "<DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">{:.12g} {:.12g} "
+             "{:.12g}</DataItem>"
+             "<DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">{:.12g} {:.12g} "
+             "{:.12g}</DataItem>"
+             "</Geometry>\n",
+             n[2] + 1, n[1] + 1, n[0] + 1, lo[2], lo[1], lo[0], size[2] / n[2], size[1] / n[1], size[0] / n[0]) +
          attribute("porosity", "Scalar", "Cell", data_item(h5, d + "porosity", cells, "Float", 8)) +
          attribute("pressure", "Scalar", "Cell", data_item(h5, d + "pressure", cells, "Float", 8)) +
          attribute("velocity", "Vector", "Cell", data_item(h5, d + "velocity", cells + " 3", "Float", 8)) +
@@ -279,9 +287,10 @@ void Snapshots::write_index(H5::H5File& file) const {
       "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n  <Domain>\n"
       "  <Grid Name=\"run\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (const Entry& e : scan(file)) {
-    xml += fmt::format("    <Grid Name=\"{}\" GridType=\"Collection\" CollectionType=\"Spatial\">\n"
-                       "      <Time Value=\"{:.12g}\"/>\n",
-                       e.name, e.timeline);
+    xml += fmt::format(
+        "    <Grid Name=\"{}\" GridType=\"Collection\" CollectionType=\"Spatial\">\n"
+        "      <Time Value=\"{:.12g}\"/>\n",
+        e.name, e.timeline);
     xml += particles_grid(e, h5);
     if (e.contacts > 0) xml += contacts_grid(e, h5);
     if (e.fluid) xml += fluid_grid(e, h5, *case_.fluid);

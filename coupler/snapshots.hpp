@@ -10,12 +10,12 @@
 // from a state an earlier snapshot already shows.
 #pragma once
 
+#include <H5Cpp.h>
+
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <H5Cpp.h>
-#include <nlohmann/json.hpp>
 
 #include "cfddem/case.hpp"
 #include "cfddem/segment.hpp"
@@ -42,11 +42,11 @@ class Snapshots {
   const Case& case_;
   std::filesystem::path xdmf_;
   H5::H5File* file_ = nullptr;
-  H5::Group snapshots_;       // the current stage's
+  H5::Group snapshots_;  // the current stage's
   double start_time_ = 0;
-  double offset_ = 0;       // timeline at the stage's start
+  double offset_ = 0;  // timeline at the stage's start
   bool offset_known_ = false;
-  int count_ = 0;           // snapshots of this stage so far
+  int count_ = 0;  // snapshots of this stage so far
 };
 
 }  // namespace cfddem

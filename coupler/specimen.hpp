@@ -7,7 +7,8 @@
 #include <string>
 
 #include "cfddem/case.hpp"
-#include "cfddem/protocol.hpp"
+#include "cfddem/observables.hpp"
+#include "cfddem/segment.hpp"
 #include "cfddem/servo.hpp"
 
 namespace cfddem {
@@ -18,32 +19,35 @@ using Observables = std::map<std::string, double>;
 inline double inward_sign(Face f) { return face_is_max(f) ? -1.0 : 1.0; }
 
 struct WallBox {
-  Box bounds;                         // the walls' planes [m]
-  Vec3 size;                          // between opposite walls [m]
-  std::array<WallReading, 6> walls;   // indexed by Face
+  Box bounds;                        // the walls' planes [m]
+  Vec3 size;                         // between opposite walls [m]
+  std::array<WallReading, 6> walls;  // indexed by Face
   double volume() const { return size[0] * size[1] * size[2]; }
   double cross_section(int axis) const { return size[(axis + 1) % 3] * size[(axis + 2) % 3]; }
   double stress(Face f) const { return walls[static_cast<int>(f)].force / walls[static_cast<int>(f)].area; }
   double axis_stress(int axis) const { return 0.5 * (stress(kFaces[2 * axis]) + stress(kFaces[2 * axis + 1])); }
 };
 
-// The walls from dem_proc's `wall_force.*` and `wall_position.*`: for each, the
-// compressive force, the inward travel and the area between the four walls around it.
-WallBox wall_box(const Observables& dem);
+// The walls as dem_proc reports them: for each, the compressive force, the inward
+// travel and the area between the four walls around it.
+WallBox wall_box(const observables::DemState& dem);
+
+// What the particles in shared memory say as a whole: the fluid force on them, their
+// mean velocity and height, and their volume.
+void record_particles(const Segment& segment, Observables& row);
 
 // What the particles in shared memory say about the specimen inside the walls:
 // specimen.void_ratio (whole wall box), specimen.void_ratio_measured (the box shrunk
 // by dem.measurement_inset), the mean stress per axis, and with a screen the fines
 // still inside the walls (erosion.fines_in_specimen_mass).
-void record_specimen(const WallBox& box, const protocol::SlotArrays& slots, std::uint64_t capacity,
-                     const DemSpec& dem, Observables& row);
+void record_specimen(const WallBox& box, const Segment& segment, const DemSpec& dem, Observables& row);
 
 // Erosion of the groups a screen lets through, from dem_proc's tallies: eroded count
 // and mass, erosion ratio (eroded / initial fines mass) and its rate between rows [1/s].
 class ErosionRecord {
  public:
   explicit ErosionRecord(const DemSpec& dem);
-  void record(Observables& row);
+  void record(const observables::DemState& dem, Observables& row);
   // Takes up a stage again after `row`, the last row it kept (a checkpoint inside a stage).
   void resume_after(const Observables& row);
 
@@ -54,6 +58,11 @@ class ErosionRecord {
 
 // Seepage measures: the imposed gradient, the flow rate through the inlet and the
 // permeability k = Q / (A i) [cm/s], A the specimen's cross-section.
-void record_seepage(const SeepageSpec& seepage, const WallBox& box, Observables& row);
+void record_seepage(const SeepageSpec& seepage, const WallBox& box, const observables::FluidState& fluid,
+                    Observables& row);
+
+// The inlet's pressure above hydrostatic, i rho_f |g| L, with L the specimen's length
+// between its walls as the stage begins [Pa].
+double seepage_inlet_pressure(const SeepageSpec& seepage, const Case& c, const WallBox& start);
 
 }  // namespace cfddem

@@ -1,9 +1,9 @@
 #include "wall_control.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "results.hpp"
 
@@ -42,7 +42,8 @@ void WallServo::record(const WallBox& box, Observables& row) const {
 
 double WallServo::largest_error(const WallBox& box) const {
   double largest = 0;
-  for (Face f : spec_.walls) largest = std::max(largest, std::abs(box.stress(f) - spec_.target_stress) / spec_.target_stress);
+  for (Face f : spec_.walls)
+    largest = std::max(largest, std::abs(box.stress(f) - spec_.target_stress) / spec_.target_stress);
   return largest;
 }
 
@@ -54,8 +55,8 @@ nlohmann::json WallServo::state() const {
 
 void WallServo::restore(const nlohmann::json& state) {
   if (state.size() != controllers_.size())
-    throw std::runtime_error(fmt::format("checkpoint: {} servo controllers, the stage has {}", state.size(),
-                                         controllers_.size()));
+    throw std::runtime_error(
+        fmt::format("checkpoint: {} servo controllers, the stage has {}", state.size(), controllers_.size()));
   for (std::size_t i = 0; i < controllers_.size(); ++i) controllers_[i]->restore(state[i]);
 }
 
@@ -119,7 +120,8 @@ bool StageWalls::settled(const WallBox& box, double kinetic_energy, double solid
 }
 
 nlohmann::json StageWalls::state() const {
-  return {{"intervals", intervals_}, {"calm_intervals", calm_intervals_},
+  return {{"intervals", intervals_},
+          {"calm_intervals", calm_intervals_},
           {"servo", servo_ ? servo_->state() : nlohmann::json::array()}};
 }
 
@@ -127,10 +129,6 @@ void StageWalls::restore(const nlohmann::json& state) {
   intervals_ = state.at("intervals");
   calm_intervals_ = state.at("calm_intervals");
   if (servo_) servo_->restore(state.at("servo"));
-}
-
-std::string branch_label(const std::string& stage, double confining_pressure) {
-  return fmt::format("{}_{:g}kPa", stage, confining_pressure / 1000);
 }
 
 nlohmann::json triaxial_summary(const Results& results) {

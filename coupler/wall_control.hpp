@@ -5,11 +5,10 @@
 
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "cfddem/case.hpp"
 #include "cfddem/servo.hpp"
@@ -78,9 +77,6 @@ class StageWalls {
   std::optional<WallServo> servo_;
   std::optional<AxialLoading> loading_;
 };
-
-// The label of a per-pressure stage in one branch, e.g. shear_100kPa.
-std::string branch_label(const std::string& stage, double confining_pressure);
 
 // A shear stage's result from its time series: peak deviatoric stress and the axial
 // strain where it occurs, peak friction angle, residual friction angle and deviatoric

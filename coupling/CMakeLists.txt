@@ -1,6 +1,8 @@
 # The one library all three processes link: wire format, shared memory, transport,
 # the case model and the physics models selected by name.
 add_library(cfddem_coupling STATIC
+  src/protocol.cpp
+  src/observables.cpp
   src/segment.cpp
   src/channel.cpp
   src/case.cpp
@@ -13,7 +15,7 @@ add_library(cfddem_coupling STATIC
 )
 target_include_directories(cfddem_coupling PUBLIC include)
 target_link_libraries(cfddem_coupling PUBLIC
-  CLI11::CLI11 Boost::boost PkgConfig::ZMQ yaml-cpp nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog rt pthread)
+  CLI11::CLI11 Boost::boost zeromq yaml-cpp nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog rt pthread)
 
 # The MPI side of processes that run on several ranks; the coupler does not link it.
 add_library(cfddem_ranks STATIC src/ranks.cpp)

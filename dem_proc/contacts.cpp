@@ -1,6 +1,11 @@
 #include "contacts.hpp"
 
-#include "cfddem/ranks.hpp"
+#include <fmt/format.h>
+#include <liggghts/atom.h>
+#include <liggghts/compute.h>
+#include <liggghts/lammps.h>
+#include <liggghts/modify.h>
+#include <liggghts/update.h>
 
 #include <algorithm>
 #include <cmath>
@@ -8,13 +13,7 @@
 #include <utility>
 #include <vector>
 
-#include <fmt/format.h>
-
-#include <liggghts/atom.h>
-#include <liggghts/compute.h>
-#include <liggghts/lammps.h>
-#include <liggghts/modify.h>
-#include <liggghts/update.h>
+#include "cfddem/ranks.hpp"
 
 namespace cfddem::dem {
 
@@ -78,26 +77,27 @@ std::vector<Contact> gather_contacts(const std::vector<Contact>& local) {
   return out;
 }
 
-std::map<std::string, double> read_contacts(LAMMPS_NS::LAMMPS* lmp, const DemSpec& dem, Segment& segment) {
+observables::ContactStatistics read_contacts(LAMMPS_NS::LAMMPS* lmp, const DemSpec& dem, Segment& segment) {
   const auto local = list_contacts(lmp);
   const double particles = ranks::sum(lmp->atom->nlocal);
   const auto contacts = ranks::count() > 1 ? gather_contacts(local) : local;
-  if (!ranks::root()) return {};
+  observables::ContactStatistics out;
+  if (!ranks::root()) return out;
   write_contacts(contacts, segment);
   double mean = 0;
   for (const auto& c : contacts) mean += c.normal_force;
   if (!contacts.empty()) mean /= static_cast<double>(contacts.size());
-  std::map<std::string, double> out;
   const std::size_t groups = dem.particles.size();
   auto label = [&](int a, int b) { return fmt::format("{}-{}", dem.particles[a - 1].name, dem.particles[b - 1].name); };
   for (std::size_t a = 1; a <= groups; ++a)
-    for (std::size_t b = a; b <= groups; ++b)
-      for (const char* kind : {"strong", "weak"}) out[fmt::format("contacts.{}.{}", label(a, b), kind)] = 0;
-  for (const auto& c : contacts)
-    out[fmt::format("contacts.{}.{}", label(c.type_a, c.type_b), c.normal_force > mean ? "strong" : "weak")] += 1;
-  out["contacts.count"] = static_cast<double>(contacts.size());
-  out["contacts.mean_normal_force"] = mean;
-  out["contacts.coordination_number"] = particles > 0 ? 2.0 * contacts.size() / particles : 0.0;
+    for (std::size_t b = a; b <= groups; ++b) out.classes[label(a, b)] = {};
+  for (const auto& c : contacts) {
+    auto& classes = out.classes[label(c.type_a, c.type_b)];
+    (c.normal_force > mean ? classes.strong : classes.weak) += 1;
+  }
+  out.count = static_cast<double>(contacts.size());
+  out.mean_normal_force = mean;
+  out.coordination_number = particles > 0 ? 2.0 * contacts.size() / particles : 0.0;
   return out;
 }
 

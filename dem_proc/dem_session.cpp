@@ -1,28 +1,28 @@
 #include "dem_session.hpp"
 
-#include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <cstring>
-#include <array>
-#include <fstream>
-
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <mpi.h>
-
-#include <liggghts/atom.h>
 #include <liggghts/abstract_mesh.h>
+#include <liggghts/atom.h>
 #include <liggghts/fix_external.h>
 #include <liggghts/fix_mesh.h>
 #include <liggghts/lammps.h>
 #include <liggghts/library.h>
 #include <liggghts/modify.h>
 #include <liggghts/update.h>
+#include <mpi.h>
 
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+
+#include "cfddem/geometry.hpp"
+#include "cfddem/ranks.hpp"
 #include "contacts.hpp"
 #include "liggghts_script.hpp"
-#include "cfddem/ranks.hpp"
 
 namespace cfddem::dem {
 
@@ -126,9 +126,7 @@ void DemSession::read_checkpoint(const std::string& path) {
                                          removed_count_.size(), case_.dem.particles.size()));
 }
 
-DemSession::~DemSession() {
-  lammps_close(lmp_);
-}
+DemSession::~DemSession() { lammps_close(lmp_); }
 
 void DemSession::command(const std::string& text) {
   if (stage_log_.is_open()) stage_log_ << text << "\n";
@@ -143,10 +141,8 @@ void DemSession::fill_fluid_force(int nlocal, const int* tags, double** force) c
   const auto& s = segment_.slots();
   double** v = lmp_->atom->v;
   for (int i = 0; i < nlocal; ++i) {
-    const std::size_t k = static_cast<std::size_t>(tags[i] - 1);
-    const double drag = s.drag_coefficient[k];
-    for (int a = 0; a < 3; ++a)
-      force[i][a] = s.force_explicit[3 * k + a] + drag * (s.fluid_velocity[3 * k + a] - v[i][a]);
+    const auto k = static_cast<std::uint64_t>(tags[i] - 1);
+    for (int a = 0; a < 3; ++a) force[i][a] = protocol::fluid_force(s, k, a, v[i][a]);
   }
 }
 
@@ -200,7 +196,8 @@ void DemSession::set_screen(bool open) {
   std::optional<double> level;
   if (open) {
     level = wall_position(screen.face);
-    if (!level) throw std::runtime_error(fmt::format("the {} wall has no mesh on this process", face_name(screen.face)));
+    if (!level)
+      throw std::runtime_error(fmt::format("the {} wall has no mesh on this process", face_name(screen.face)));
     const int axis = face_axis(screen.face);
     const double beyond = *level + (face_is_max(screen.face) ? 1 : -1) * screen.removal_distance;
     std::array<std::string, 6> bounds{"INF", "INF", "INF", "INF", "INF", "INF"};
@@ -277,8 +274,8 @@ void DemSession::publish_state() {
   const auto* atom = lmp_->atom;
   for (int i = 0; i < atom->nlocal; ++i) {
     const std::size_t k = static_cast<std::size_t>(atom->tag[i] - 1);
-    if (k >= cap) throw std::runtime_error(fmt::format("particle tag {} exceeds the segment's {} slots",
-                                                       atom->tag[i], cap));
+    if (k >= cap)
+      throw std::runtime_error(fmt::format("particle tag {} exceeds the segment's {} slots", atom->tag[i], cap));
     s.alive[k] = 1;
     s.type[k] = atom->type[i];
     s.radius[k] = atom->radius[i];
@@ -318,8 +315,8 @@ std::optional<double> DemSession::wall_position(Face f) const {
   return level;
 }
 
-std::map<std::string, double> DemSession::observables() {
-  std::map<std::string, double> out;
+observables::DemState DemSession::observables() {
+  observables::DemState out;
   const auto* atom = lmp_->atom;
   double kinetic = 0, max_speed = 0, solid = 0;
   std::vector<double> per_group(case_.dem.particles.size(), 0.0), group_mass(per_group);
@@ -330,54 +327,61 @@ std::map<std::string, double> DemSession::observables() {
     const double speed2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
     kinetic += 0.5 * atom->rmass[i] * speed2;
     max_speed = std::max(max_speed, std::sqrt(speed2));
-    solid += 4.0 / 3.0 * M_PI * std::pow(atom->radius[i], 3);
+    solid += sphere_volume(atom->radius[i]);
   }
   ranks::sum(per_group);
   ranks::sum(group_mass);
-  out["solid_volume"] = ranks::sum(solid);
-  for (std::size_t g = 0; g < case_.dem.particles.size(); ++g) {
-    out[fmt::format("count.{}", case_.dem.particles[g].name)] = per_group[g];
-    out[fmt::format("mass.{}", case_.dem.particles[g].name)] = group_mass[g];
-    out[fmt::format("removed.{}.count", case_.dem.particles[g].name)] = removed_count_[g];
-    out[fmt::format("removed.{}.mass", case_.dem.particles[g].name)] = removed_mass_[g];
-  }
-  out["particles"] = ranks::sum(atom->nlocal);
-  out["kinetic_energy"] = ranks::sum(kinetic);
-  out["max_particle_speed"] = ranks::max(max_speed);
-  out["time"] = segment_.header().dem_time;
+  out.solid_volume = ranks::sum(solid);
+  for (std::size_t g = 0; g < case_.dem.particles.size(); ++g)
+    out.groups[case_.dem.particles[g].name] = {per_group[g], group_mass[g], removed_count_[g], removed_mass_[g]};
+  out.particles = ranks::sum(atom->nlocal);
+  out.kinetic_energy = ranks::sum(kinetic);
+  out.max_particle_speed = ranks::max(max_speed);
+  out.time = segment_.header().dem_time;
   for (Face f : kFaces) {
-    if (const auto position = wall_position(f)) out[fmt::format("wall_position.{}", face_name(f))] = *position;
+    const int i = static_cast<int>(f);
+    const auto position = wall_position(f);
+    if (!position) throw std::runtime_error(fmt::format("the {} wall has no mesh", face_name(f)));
+    out.wall_position[i] = *position;
     for (int a = 0; a < 3; ++a) {
       auto* value = static_cast<double*>(lammps_extract_fix(lmp_, const_cast<char*>(face_name(f)), 0, 1, a, 0));
-      if (!value) continue;
-      out[fmt::format("wall_force.{}.{}", face_name(f), "xyz"[a])] = *value;
+      if (!value) throw std::runtime_error(fmt::format("LIGGGHTS has no force on the {} wall", face_name(f)));
+      out.wall_force[i][a] = *value;
       std::free(value);
     }
   }
   return out;
 }
 
+// One table of what dem_proc does for each command; every command ends with the
+// observables.
 protocol::Reply DemSession::handle(const protocol::Request& r) {
-  namespace cmd = protocol::command;
+  using protocol::Command;
+  using Handler = void (*)(DemSession&, const protocol::Request&, protocol::Reply&);
+  static const std::map<Command, Handler> table{
+      {Command::BeginStage,
+       [](DemSession& d, const protocol::Request& r, protocol::Reply&) { d.begin_stage(r.stage); }},
+      {Command::Advance,
+       [](DemSession& d, const protocol::Request& r, protocol::Reply&) {
+         if (r.steps <= 0) throw std::runtime_error("advance needs a positive number of steps");
+         d.advance(r.steps);
+       }},
+      {Command::SetWallMotion,
+       [](DemSession& d, const protocol::Request& r, protocol::Reply&) { d.set_wall_motion(r.walls); }},
+      {Command::WriteRestart,
+       [](DemSession& d, const protocol::Request& r, protocol::Reply&) { d.write_checkpoint(r.path); }},
+      {Command::ReadRestart,
+       [](DemSession& d, const protocol::Request& r, protocol::Reply&) { d.read_checkpoint(r.path); }},
+      {Command::ReadContacts,
+       [](DemSession& d, const protocol::Request&, protocol::Reply& reply) {
+         observables::write(read_contacts(d.lmp_, d.case_.dem, d.segment_), reply.values);
+       }},
+      {Command::ReadState, [](DemSession&, const protocol::Request&, protocol::Reply&) {}},
+      {Command::Shutdown, [](DemSession&, const protocol::Request&, protocol::Reply&) {}},
+  };
   protocol::Reply reply;
-  if (r.command == cmd::kBeginStage) {
-    begin_stage(r.stage);
-  } else if (r.command == cmd::kAdvance) {
-    if (r.steps <= 0) throw std::runtime_error("advance needs a positive number of steps");
-    advance(r.steps);
-  } else if (r.command == cmd::kSetWallMotion) {
-    set_wall_motion(r.walls);
-  } else if (r.command == cmd::kWriteRestart) {
-    write_checkpoint(r.path);
-  } else if (r.command == cmd::kReadRestart) {
-    read_checkpoint(r.path);
-  } else if (r.command == cmd::kReadContacts) {
-    reply.values = read_contacts(lmp_, case_.dem, segment_);
-  } else if (r.command == cmd::kReadState || r.command == cmd::kShutdown) {
-  } else {
-    throw std::runtime_error(fmt::format("unknown command '{}'", r.command));
-  }
-  reply.values.merge(observables());
+  table.at(r.command)(*this, r, reply);
+  observables::write(observables(), reply.values);
   return reply;
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "cfddem/case.hpp"
+#include "cfddem/observables.hpp"
 #include "cfddem/protocol.hpp"
 #include "cfddem/segment.hpp"
 #include "liggghts_script.hpp"
@@ -40,7 +41,7 @@ class DemSession {
   void remove_and_count(const std::string& delete_command);
   void write_checkpoint(const std::string& path);
   void read_checkpoint(const std::string& path);
-  std::map<std::string, double> observables();
+  observables::DemState observables();
   std::optional<double> wall_position(Face f) const;
 
   const Case& case_;

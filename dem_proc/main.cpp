@@ -5,10 +5,8 @@
 #include <exception>
 
 #include <mpi.h>
-#include <zmq.hpp>
 
 #include "cfddem/case.hpp"
-#include "cfddem/channel.hpp"
 #include "cfddem/child_options.hpp"
 #include "cfddem/segment.hpp"
 #include "dem_session.hpp"
@@ -28,17 +26,8 @@ int main(int argc, char** argv) {
       throw std::runtime_error("several ranks share the particle arrays through shared memory: not with --tcp");
     cfddem::Segment segment = cfddem::open_segment(options, c);
     cfddem::dem::DemSession session(c, segment, options.workdir);
-    auto carry_out = [&](const cfddem::protocol::Request& r) { return session.handle(r); };
-    if (cfddem::ranks::root()) {
-      zmq::context_t ctx;
-      cfddem::Server server(ctx, options.endpoint, cfddem::protocol::Role::Dem, options.tcp ? &segment : nullptr);
-      server.serve([&](const cfddem::protocol::Request& r) {
-        cfddem::ranks::hand_on(r);
-        return cfddem::ranks::together([&] { return carry_out(r); });
-      });
-    } else {
-      cfddem::ranks::follow(carry_out);
-    }
+    cfddem::ranks::serve_coupler(options.endpoint, cfddem::protocol::Role::Dem, options.tcp ? &segment : nullptr,
+                                 [&](const cfddem::protocol::Request& r) { return session.handle(r); });
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dem_proc: %s\n", e.what());
     status = 1;

@@ -14,6 +14,12 @@ target_link_libraries(unit_tests PRIVATE cfddem_coupling cfd_common GTest::gtest
 target_compile_definitions(unit_tests PRIVATE CFDDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(unit_tests)
 
+# The coupler's own logic, without processes.
+add_executable(coupler_tests unit/test_coupler.cpp)
+target_link_libraries(coupler_tests PRIVATE cfddem_driver GTest::gtest_main)
+target_compile_definitions(coupler_tests PRIVATE CFDDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(coupler_tests)
+
 # dem_proc as a real process, driven through the protocol.
 add_executable(dem_proc_tests unit/test_dem_proc.cpp)
 target_link_libraries(dem_proc_tests PRIVATE cfddem_driver GTest::gtest_main)
@@ -70,3 +76,5 @@ set_tests_properties(packed_bed packed_bed_openfoam settling_implicit settling_i
 set_tests_properties(solver_swap PROPERTIES FIXTURES_REQUIRED solver_runs)
 # Four runs of the quick specimen, two at a time.
 set_tests_properties(programme PROPERTIES TIMEOUT 900 PROCESSORS 2)
+# The second README command right after the first rebuilds nothing.
+add_test(NAME build_once COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/build_once.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})

@@ -1,11 +1,9 @@
 #include "field_report.hpp"
 
-#include <fmt/format.h>
-
 namespace cfddem::cfd {
 
-void report_cells(protocol::Reply& reply, const StructuredGrid& grid, const std::vector<double>& pressure,
-                  const CellFields& fluid) {
+void report_cells(observables::FluidState& state, observables::FluidProfiles& profiles, const StructuredGrid& grid,
+                  const std::vector<double>& pressure, const CellFields& fluid) {
   const auto& n = grid.cells;
   for (Face fc : kFaces) {
     const int d = face_axis(fc);
@@ -15,7 +13,7 @@ void report_cells(protocol::Reply& reply, const StructuredGrid& grid, const std:
     double sum = 0;
     for (c[u] = 0; c[u] < n[u]; ++c[u])
       for (c[w] = 0; c[w] < n[w]; ++c[w]) sum += pressure[grid.index(c[0], c[1], c[2])];
-    reply.values[fmt::format("pressure.{}", face_name(fc))] = sum / (n[u] * n[w]);
+    state.face_pressure[static_cast<int>(fc)] = sum / (n[u] * n[w]);
   }
   std::vector<double> p(n[2], 0), eps(n[2], 0), flux(n[2], 0);
   const double layer = n[0] * n[1];
@@ -25,9 +23,7 @@ void report_cells(protocol::Reply& reply, const StructuredGrid& grid, const std:
     eps[k] += fluid.porosity[c] / layer;
     flux[k] += fluid.porosity[c] * fluid.velocity[c][2] / layer;
   }
-  reply.profiles["z.pressure"] = p;
-  reply.profiles["z.porosity"] = eps;
-  reply.profiles["z.superficial_velocity"] = flux;
+  profiles = {p, eps, flux};
 }
 
 }  // namespace cfddem::cfd

@@ -5,13 +5,13 @@
 
 #include <vector>
 
-#include "cfddem/protocol.hpp"
+#include "cfddem/observables.hpp"
 #include "particle_coupling.hpp"
 
 namespace cfddem::cfd {
 
 // `pressure` is above hydrostatic [Pa], per cell.
-void report_cells(protocol::Reply& reply, const StructuredGrid& grid, const std::vector<double>& pressure,
-                  const CellFields& fluid);
+void report_cells(observables::FluidState& state, observables::FluidProfiles& profiles, const StructuredGrid& grid,
+                  const std::vector<double>& pressure, const CellFields& fluid);
 
 }  // namespace cfddem::cfd

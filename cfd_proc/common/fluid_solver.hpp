@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "cfddem/case.hpp"
-#include "cfddem/protocol.hpp"
+#include "cfddem/observables.hpp"
 
 namespace cfddem::cfd {
 
@@ -18,7 +18,7 @@ class FluidSolver {
   // `duration` [s], then write the fluid force of every particle into the segment.
   virtual void advance(double duration) = 0;
   // Scalars and short profiles reported to the coupler after each command.
-  virtual void observe(protocol::Reply& reply) const = 0;
+  virtual void observe(observables::FluidState& state, observables::FluidProfiles& profiles) const = 0;
   // The fluid's state for a checkpoint inside a stage, and back: after `load` (in a stage
   // begun with `begin_stage`, the particles as they were at `save`) the next `advance`
   // continues as the saved run would have.

@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "cfddem/geometry.hpp"
+
 namespace cfddem::cfd {
 
 ParticleCoupling::ParticleCoupling(const Case& c, Segment& segment, const StructuredGrid& grid)
@@ -94,7 +96,7 @@ void ParticleCoupling::write_forces(const CellFields& fluid) const {
     const ParticleView pv = view(i, fluid);
     const double* vp = &s.velocity[3 * k];
     const double K = drag_coefficient(k, pv);
-    const double volume = 4.0 / 3.0 * M_PI * std::pow(s.radius[k], 3);
+    const double volume = sphere_volume(s.radius[k]);
     for (int a = 0; a < 3; ++a) {
       const double pressure_force = -volume * (pv.pressure_gradient[a] + spec_.density * g[a]);
       s.force_explicit[3 * k + a] = pressure_force + (implicit_forces_ ? 0.0 : K * (pv.fluid_velocity[a] - vp[a]));

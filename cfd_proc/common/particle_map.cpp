@@ -45,7 +45,7 @@ std::vector<double> ParticleMap::solid_volume(const protocol::SlotArrays& s, std
   std::vector<double> solid(cells, 0.0);
   for (std::size_t i = 0; i < particles_.size(); ++i) {
     const double r = s.radius[particles_[i]];
-    const double volume = 4.0 / 3.0 * M_PI * r * r * r;
+    const double volume = sphere_volume(r);
     for (auto* sh = begin(i); sh != end(i); ++sh) solid[sh->cell] += volume * sh->fraction;
   }
   return solid;

@@ -1,43 +1,59 @@
 #include "serve.hpp"
 
-#include <cstdio>
-
 #include <fmt/format.h>
-#include <zmq.hpp>
 
-#include "cfddem/channel.hpp"
+#include <cstdio>
+#include <map>
+
 #include "cfddem/child_options.hpp"
+#include "cfddem/observables.hpp"
 #include "cfddem/ranks.hpp"
 
 namespace cfddem::cfd {
 
 namespace {
 
-protocol::Reply handle(FluidSolver& solver, const Case& c, const protocol::Request& r) {
-  namespace cmd = protocol::command;
-  protocol::Reply reply;
-  if (r.command == cmd::kBeginStage) {
-    if (r.stage < 0 || r.stage >= static_cast<int>(c.stages.size()))
-      throw std::runtime_error(fmt::format("no stage {} in the case", r.stage));
-    StageSpec stage = c.stages[r.stage];
-    for (const auto& [name, value] : r.pressures) {
-      const auto face = face_from_name(name);
-      if (!face || stage.boundaries[static_cast<int>(*face)].kind != BoundaryKind::Pressure)
-        throw std::runtime_error(fmt::format("stage {}: '{}' is not a pressure face of the fluid", stage.name, name));
-      stage.boundaries[static_cast<int>(*face)].value = value;
-    }
-    solver.begin_stage(stage);
-  } else if (r.command == cmd::kAdvance) {
-    if (r.steps <= 0) throw std::runtime_error("advance needs a positive number of steps");
-    solver.advance(static_cast<double>(r.steps) * c.dem.timestep);
-  } else if (r.command == cmd::kWriteRestart) {
-    solver.save(r.path);
-  } else if (r.command == cmd::kReadRestart) {
-    solver.load(r.path);
-  } else if (r.command != cmd::kReadState && r.command != cmd::kShutdown) {
-    throw std::runtime_error(fmt::format("unknown command '{}'", r.command));
+void begin_stage(FluidSolver& solver, const Case& c, const protocol::Request& r) {
+  if (r.stage < 0 || r.stage >= static_cast<int>(c.stages.size()))
+    throw std::runtime_error(fmt::format("no stage {} in the case", r.stage));
+  StageSpec stage = c.stages[r.stage];
+  for (const auto& [name, value] : r.pressures) {
+    const auto face = face_from_name(name);
+    if (!face || stage.boundaries[static_cast<int>(*face)].kind != BoundaryKind::Pressure)
+      throw std::runtime_error(fmt::format("stage {}: '{}' is not a pressure face of the fluid", stage.name, name));
+    stage.boundaries[static_cast<int>(*face)].value = value;
   }
-  solver.observe(reply);
+  solver.begin_stage(stage);
+}
+
+// One table of what a fluid process does for each command; every command ends with
+// the observables.
+protocol::Reply handle(FluidSolver& solver, const Case& c, const protocol::Request& r) {
+  using protocol::Command;
+  using Handler = void (*)(FluidSolver&, const Case&, const protocol::Request&);
+  static const std::map<Command, Handler> table{
+      {Command::BeginStage, begin_stage},
+      {Command::Advance,
+       [](FluidSolver& solver, const Case& c, const protocol::Request& r) {
+         if (r.steps <= 0) throw std::runtime_error("advance needs a positive number of steps");
+         solver.advance(static_cast<double>(r.steps) * c.dem.timestep);
+       }},
+      {Command::WriteRestart,
+       [](FluidSolver& solver, const Case&, const protocol::Request& r) { solver.save(r.path); }},
+      {Command::ReadRestart, [](FluidSolver& solver, const Case&, const protocol::Request& r) { solver.load(r.path); }},
+      {Command::ReadState, [](FluidSolver&, const Case&, const protocol::Request&) {}},
+      {Command::Shutdown, [](FluidSolver&, const Case&, const protocol::Request&) {}},
+  };
+  const auto it = table.find(r.command);
+  if (it == table.end())
+    throw std::runtime_error(fmt::format("a fluid process does not take '{}'", protocol::command_name(r.command)));
+  it->second(solver, c, r);
+  protocol::Reply reply;
+  observables::FluidState state;
+  observables::FluidProfiles profiles;
+  solver.observe(state, profiles);
+  observables::write(state, reply.values);
+  observables::write(profiles, reply.profiles);
   return reply;
 }
 
@@ -52,20 +68,8 @@ int serve(int argc, char** argv, const std::string& solver_name, const SolverFac
     const Case c = load_case(options.case_path);
     Segment segment = open_segment(options, c);
     auto solver = make_solver(c, segment, options.workdir);
-    auto carry_out = [&](const protocol::Request& r) { return handle(*solver, c, r); };
-    // A decomposed solver (MPI started by it) answers the coupler from rank 0 alone.
-    const bool several = ranks::several();
-    if (several && !ranks::root()) {
-      ranks::follow(carry_out);
-      return 0;
-    }
-    zmq::context_t ctx;
-    Server server(ctx, options.endpoint, protocol::Role::Fluid, options.tcp ? &segment : nullptr);
-    server.serve([&](const protocol::Request& r) {
-      if (!several) return carry_out(r);
-      ranks::hand_on(r);
-      return ranks::together([&] { return carry_out(r); });
-    });
+    ranks::serve_coupler(options.endpoint, protocol::Role::Fluid, options.tcp ? &segment : nullptr,
+                         [&](const protocol::Request& r) { return handle(*solver, c, r); });
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cfd_%s: %s\n", solver_name.c_str(), e.what());
     return 1;

@@ -297,19 +297,18 @@ void NativeSolver::check_finite() const {
                     time_));
 }
 
-void NativeSolver::observe(protocol::Reply& reply) const {
-  auto& v = reply.values;
-  v["fluid_time"] = time_;
+void NativeSolver::observe(observables::FluidState& state, observables::FluidProfiles& profiles) const {
+  state.fluid_time = time_;
   double max_speed = 0, courant = 0;
   for (int d = 0; d < 3; ++d)
     for (double u : velocity_[d]) {
       max_speed = std::max(max_speed, std::abs(u));
       courant = std::max(courant, std::abs(u) * last_step_ / h_[d]);
     }
-  v["max_fluid_speed"] = max_speed;
-  v["courant"] = courant;
-  v["min_porosity"] = *std::min_element(porosity_.begin(), porosity_.end());
-  v["clipped_solid_share"] = particles_.clipped_solid_share();
+  state.max_fluid_speed = max_speed;
+  state.courant = courant;
+  state.min_porosity = *std::min_element(porosity_.begin(), porosity_.end());
+  state.clipped_solid_share = particles_.clipped_solid_share();
   // Flow into the domain through each face.
   for (Face fc : kFaces) {
     const int d = face_axis(fc);
@@ -324,9 +323,9 @@ void NativeSolver::observe(protocol::Reply& reply) const {
         if (max_side) f[d] += 1;
         inflow += (max_side ? -1 : 1) * porosity_[cell(c)] * velocity_[d][face(d, f)] * h_[u] * h_[w];
       }
-    v[fmt::format("inflow.{}", face_name(fc))] = inflow;
+    state.inflow[static_cast<int>(fc)] = inflow;
   }
-  report_cells(reply, grid_, pressure_, fluid_);
+  report_cells(state, profiles, grid_, pressure_, fluid_);
 }
 
 }  // namespace cfddem::cfd

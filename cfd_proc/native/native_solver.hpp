@@ -26,7 +26,7 @@ class NativeSolver final : public FluidSolver {
   NativeSolver(const Case& c, Segment& segment);
   void begin_stage(const StageSpec& stage) override;
   void advance(double duration) override;
-  void observe(protocol::Reply& reply) const override;
+  void observe(observables::FluidState& state, observables::FluidProfiles& profiles) const override;
   void save(const std::string& path) const override;
   void load(const std::string& path) override;
 

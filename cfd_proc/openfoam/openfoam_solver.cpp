@@ -406,24 +406,23 @@ void OpenFoamSolver::check_finite() const {
                       foam_->time->value()));
 }
 
-void OpenFoamSolver::observe(protocol::Reply& reply) const {
+void OpenFoamSolver::observe(observables::FluidState& state, observables::FluidProfiles& profiles) const {
   const auto& f = *foam_;
-  auto& v = reply.values;
-  v["fluid_time"] = f.time->value();
+  state.fluid_time = f.time->value();
   double max_speed = 0, courant = 0;
   for (const auto& u : f.U->primitiveField()) {
     max_speed = std::max(max_speed, static_cast<double>(Foam::mag(u)));
     for (int a = 0; a < 3; ++a) courant = std::max(courant, std::abs(u[a]) * last_step_ / grid_.spacing[a]);
   }
-  v["max_fluid_speed"] = Foam::returnReduce(max_speed, Foam::maxOp<double>());
-  v["courant"] = Foam::returnReduce(courant, Foam::maxOp<double>());
-  v["min_porosity"] = Foam::gMin(f.porosity->primitiveField());
-  v["clipped_solid_share"] = particles_.clipped_solid_share();
+  state.max_fluid_speed = Foam::returnReduce(max_speed, Foam::maxOp<double>());
+  state.courant = Foam::returnReduce(courant, Foam::maxOp<double>());
+  state.min_porosity = Foam::gMin(f.porosity->primitiveField());
+  state.clipped_solid_share = particles_.clipped_solid_share();
   for (Face fc : kFaces) {
     const Foam::label patch = f.mesh->boundaryMesh().findPatchID(face_name(fc));
-    v[fmt::format("inflow.{}", face_name(fc))] = -Foam::gSum(f.phi->boundaryField()[patch]);
+    state.inflow[static_cast<int>(fc)] = -Foam::gSum(f.phi->boundaryField()[patch]);
   }
-  report_cells(reply, grid_, cell_pressure(), fluid_);
+  report_cells(state, profiles, grid_, cell_pressure(), fluid_);
 }
 
 }  // namespace cfddem::cfd

@@ -28,7 +28,7 @@ class OpenFoamSolver final : public FluidSolver {
   ~OpenFoamSolver() override;
   void begin_stage(const StageSpec& stage) override;
   void advance(double duration) override;
-  void observe(protocol::Reply& reply) const override;
+  void observe(observables::FluidState& state, observables::FluidProfiles& profiles) const override;
   void save(const std::string& path) const override;
   void load(const std::string& path) override;
 

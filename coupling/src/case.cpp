@@ -12,6 +12,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "cfddem/drag.hpp"
+#include "cfddem/geometry.hpp"
 #include "cfddem/servo.hpp"
 
 namespace cfddem {
@@ -297,7 +298,7 @@ int skeleton_count(Reader r, const ParticleGroup& g, const Box& domain) {
     r.fail("void_ratio", fmt::format("a void ratio that a packing of equal spheres can reach (at least {:.3f}, "
                                      "random close packing)", kLoosestReachableLimit), fmt::format("{}", e));
   r.done();
-  const double grain = M_PI / 6 * std::pow(g.diameter, 3);
+  const double grain = sphere_volume(g.diameter / 2);
   return static_cast<int>(std::lround(size[0] * size[1] * size[2] / (1 + e) / grain));
 }
 

@@ -1,11 +1,10 @@
 #include "cfddem/channel.hpp"
 
+#include <fmt/format.h>
 #include <sys/stat.h>
 
 #include <cerrno>
 #include <stdexcept>
-
-#include <fmt/format.h>
 #include <zmq_addon.hpp>
 
 namespace cfddem {
@@ -39,8 +38,8 @@ nlohmann::json receive_message(zmq::socket_t& s, std::vector<zmq::message_t>& fr
 void unpack_parts(Segment& segment, std::vector<zmq::message_t>& frames, const std::vector<protocol::Part>& parts,
                   const std::string& command) {
   if (frames.size() != parts.size())
-    throw std::runtime_error(fmt::format("'{}' came with {} parts of the segment, {} expected", command,
-                                         frames.size(), parts.size()));
+    throw std::runtime_error(
+        fmt::format("'{}' came with {} parts of the segment, {} expected", command, frames.size(), parts.size()));
   for (std::size_t i = 0; i < parts.size(); ++i) segment.unpack(parts[i], frames[i].data(), frames[i].size());
 }
 
@@ -83,15 +82,17 @@ protocol::Reply Client::call(const protocol::Request& request, std::chrono::mill
                              const std::function<void()>& alive) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   // A request socket blocks on send until its peer has connected: wait for that too.
-  wait_for(ZMQ_POLLOUT, "connect to receive", request.command, deadline, alive);
+  wait_for(ZMQ_POLLOUT, "connect to receive", protocol::command_name(request.command), deadline, alive);
   send_message(socket_, request, carried_, protocol::parts_sent(role_, request.command));
-  wait_for(ZMQ_POLLIN, "answer", request.command, deadline, alive);
+  wait_for(ZMQ_POLLIN, "answer", protocol::command_name(request.command), deadline, alive);
   std::vector<zmq::message_t> frames;
   auto reply = receive_message(socket_, frames).get<protocol::Reply>();
   if (!reply.ok)
-    throw std::runtime_error(fmt::format("{} failed on '{}': {}", peer_name_, request.command,
-                                         reply.error));
-  if (carried_) unpack_parts(*carried_, frames, protocol::parts_returned(role_, request.command), request.command);
+    throw std::runtime_error(
+        fmt::format("{} failed on '{}': {}", peer_name_, protocol::command_name(request.command), reply.error));
+  if (carried_)
+    unpack_parts(*carried_, frames, protocol::parts_returned(role_, request.command),
+                 protocol::command_name(request.command));
   return reply;
 }
 
@@ -108,16 +109,18 @@ void Server::serve(const std::function<protocol::Reply(const protocol::Request&)
     std::vector<zmq::message_t> frames;
     try {
       request = receive_message(socket_, frames).get<protocol::Request>();
-      if (carried_) unpack_parts(*carried_, frames, protocol::parts_sent(role_, request.command), request.command);
+      if (carried_)
+        unpack_parts(*carried_, frames, protocol::parts_sent(role_, request.command),
+                     protocol::command_name(request.command));
       reply = handle(request);
     } catch (const std::exception& e) {
       reply.ok = false;
       reply.error = e.what();
     }
     // A failed command sends no parts back: the coupler stops at its error.
-    send_message(socket_, reply, carried_, reply.ok ? protocol::parts_returned(role_, request.command)
-                                                    : std::vector<protocol::Part>{});
-    running = request.command != protocol::command::kShutdown;
+    send_message(socket_, reply, carried_,
+                 reply.ok ? protocol::parts_returned(role_, request.command) : std::vector<protocol::Part>{});
+    running = request.command != protocol::Command::Shutdown;
   }
 }
 

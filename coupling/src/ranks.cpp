@@ -6,6 +6,9 @@
 #include <climits>
 #include <stdexcept>
 #include <thread>
+#include <zmq.hpp>
+
+#include "cfddem/channel.hpp"
 
 namespace cfddem::ranks {
 
@@ -114,8 +117,21 @@ void follow(const std::function<protocol::Reply(const protocol::Request&)>& carr
   for (bool running = true; running;) {
     const auto request = nlohmann::json::parse(broadcast("")).get<protocol::Request>();
     first_error(error_of([&] { carry_out(request); }));
-    running = request.command != protocol::command::kShutdown;
+    running = request.command != protocol::Command::Shutdown;
   }
+}
+
+void serve_coupler(const std::string& endpoint, protocol::Role role, Segment* carried,
+                   const std::function<protocol::Reply(const protocol::Request&)>& carry_out) {
+  const bool several_ranks = several();
+  if (several_ranks && !root()) return follow(carry_out);
+  zmq::context_t ctx;
+  Server server(ctx, endpoint, role, carried);
+  server.serve([&](const protocol::Request& r) {
+    if (!several_ranks) return carry_out(r);
+    hand_on(r);
+    return together([&] { return carry_out(r); });
+  });
 }
 
 }  // namespace cfddem::ranks

@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "cfddem/geometry.hpp"
+
 namespace cfddem {
 
 double rayleigh_step(double radius, double density, double youngs_modulus, double poisson_ratio) {
@@ -83,13 +85,13 @@ std::vector<Finding> fluid_findings(const Case& c) {
   double tau = INFINITY;
   for (const auto& g : c.dem.particles) {
     const double u_t = terminal_velocity(*law, g.diameter, g.density, f.density, f.viscosity, norm(c.dem.gravity));
-    const double mass = g.density * M_PI * std::pow(g.diameter, 3) / 6;
+    const double mass = g.density * sphere_volume(g.diameter / 2);
     tau = std::min(tau, mass / law->coefficient({g.diameter, 1.0, u_t, f.density, f.viscosity}));
   }
   const double interval_ratio = longest / tau;
   const bool explicit_forces = f.force_treatment == "explicit";
   const double volume_ratio =
-      cell_volume / (M_PI * std::pow(c.dem.largest_diameter(), 3) / 6);
+      cell_volume / sphere_volume(c.dem.largest_diameter() / 2);
 
   return {
       {"fluid Courant number", courant, 1.0, courant < 1.0,

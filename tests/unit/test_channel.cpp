@@ -31,10 +31,10 @@ TEST(Channel, RequestAndReplyCarryCommandsAndValues) {
       return reply;
     });
   });
-  const auto reply = client.call({protocol::command::kAdvance, -1, 77}, 5s, nothing);
+  const auto reply = client.call(protocol::Request::advance(77), 5s, nothing);
   EXPECT_DOUBLE_EQ(reply.values.at("steps_seen"), 77);
   EXPECT_EQ(reply.profiles.at("z").size(), 2u);
-  client.call({protocol::command::kShutdown}, 5s, nothing);
+  client.call(protocol::Request::shutdown(), 5s, nothing);
   server_thread.join();
 }
 
@@ -45,18 +45,18 @@ TEST(Channel, PeerErrorsArriveWithThePeersMessage) {
   std::thread server_thread([&] {
     cfddem::Server server(ctx, ep);
     server.serve([](const protocol::Request& r) -> protocol::Reply {
-      if (r.command == protocol::command::kShutdown) return {};
+      if (r.command == protocol::Command::Shutdown) return {};
       throw std::runtime_error("no wall named 'top'");
     });
   });
   try {
-    client.call({protocol::command::kSetWallMotion}, 5s, nothing);
+    client.call(protocol::Request::set_wall_motion(nlohmann::json::object()), 5s, nothing);
     FAIL() << "no exception";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("dem_proc failed on 'set_wall_motion': no wall named 'top'"),
               std::string::npos) << e.what();
   }
-  client.call({protocol::command::kShutdown}, 5s, nothing);
+  client.call(protocol::Request::shutdown(), 5s, nothing);
   server_thread.join();
 }
 
@@ -64,14 +64,14 @@ TEST(Channel, SilentPeerTimesOutAndSupervisionInterrupts) {
   zmq::context_t ctx;
   cfddem::Client silent(ctx, "cfd_native", endpoint("silent"));
   try {
-    silent.call({protocol::command::kReadState}, 200ms, nothing);
+    silent.call(protocol::Request::read_state(), 200ms, nothing);
     FAIL() << "no timeout";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("cfd_native did not connect to receive 'read_state'"), std::string::npos) << e.what();
   }
   cfddem::Client watched(ctx, "dem_proc", endpoint("watched"));
   int polls = 0;
-  EXPECT_THROW(watched.call({protocol::command::kReadState}, 10s,
+  EXPECT_THROW(watched.call(protocol::Request::read_state(), 10s,
                             [&] { if (++polls == 3) throw std::runtime_error("dem_proc died"); }),
                std::runtime_error);
   EXPECT_EQ(polls, 3);

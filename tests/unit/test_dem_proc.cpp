@@ -44,13 +44,13 @@ class DemProc : public ::testing::Test {
         std::vector<std::string>{"--case", (dir_ / "case.yaml").string(), "--endpoint", endpoint, "--segment",
                                  segment_name_, "--workdir", (dir_ / "dem").string()},
         dir_ / "dem_proc.log");
-    call({protocol::command::kBeginStage, 0});
+    call(protocol::Request::begin_stage(0));
   }
 
   void TearDown() override {
     if (process_) {
       try {
-        call({protocol::command::kShutdown});
+        call(protocol::Request::shutdown());
       } catch (...) {
       }
       process_->stop(5);
@@ -95,7 +95,7 @@ TEST_F(DemProc, PublishesTheParticleBeforeTheFirstInterval) {
 
 TEST_F(DemProc, ExplicitForceActsAtEveryStep) {
   fluid_force(2 * kMass * kG, 0, 0);  // twice the weight upwards: net acceleration +g
-  call({protocol::command::kAdvance, -1, 1000});
+  call(protocol::Request::advance(1000));
   // Velocity Verlet: the first half-kick of an interval still uses the force of the
   // step before it (here the weight alone), so the new force acts for N - 1/2 steps.
   EXPECT_NEAR(vz(), kG * 999 * kDt, 1e-6 * kG * 1000 * kDt);
@@ -104,9 +104,9 @@ TEST_F(DemProc, ExplicitForceActsAtEveryStep) {
 TEST_F(DemProc, ImplicitDragRelaxesTowardsTheFluidVelocity) {
   const double tau = 2e-3, fluid_vz = 0.1;
   fluid_force(kMass * kG, kMass / tau, fluid_vz);  // weight balanced, drag K (u_f - v)
-  call({protocol::command::kAdvance, -1, 200});
+  call(protocol::Request::advance(200));
   EXPECT_NEAR(vz(), fluid_vz * (1 - std::exp(-1.0)), 5e-3 * fluid_vz);
-  call({protocol::command::kAdvance, -1, 2000});
+  call(protocol::Request::advance(2000));
   EXPECT_NEAR(vz(), fluid_vz, 1e-4 * fluid_vz);
 }
 
@@ -118,35 +118,35 @@ class DemProcOnFloor : public DemProc {
 };
 
 TEST_F(DemProcOnFloor, MovingFloorCarriesTheGrainAndFeelsItsWeight) {
-  call({protocol::command::kAdvance, -1, 5000});
+  call(protocol::Request::advance(5000));
   EXPECT_NEAR(z(), 0.001, 2e-5);
   // The roof moves too, and is then changed alone: each wall keeps its own velocity.
-  call({protocol::command::kSetWallMotion, -1, 0, "", {{"z_min", {0.0, 0.0, 0.1}}, {"z_max", {0.0, 0.0, -0.3}}}});
-  call({protocol::command::kSetWallMotion, -1, 0, "", {{"z_max", {0.0, 0.0, -0.2}}}});
-  const auto reply = call({protocol::command::kAdvance, -1, 5000});
+  call(protocol::Request::set_wall_motion({{"z_min", {0.0, 0.0, 0.1}}, {"z_max", {0.0, 0.0, -0.3}}}));
+  call(protocol::Request::set_wall_motion({{"z_max", {0.0, 0.0, -0.2}}}));
+  const auto reply = call(protocol::Request::advance(5000));
   EXPECT_NEAR(reply.values.at("wall_position.z_max"), 0.15 - 0.2 * 5000 * kDt, 1e-9);
   EXPECT_NEAR(reply.values.at("wall_position.x_min"), 0.0, 1e-12);
   EXPECT_NEAR(vz(), 0.1, 0.01);
   EXPECT_NEAR(z(), 0.001 + 0.1 * 5000 * kDt, 2e-4);
   EXPECT_NEAR(std::abs(reply.values.at("wall_force.z_min.z")), kMass * kG, 0.1 * kMass * kG);
   EXPECT_NEAR(reply.values.at("wall_position.z_min"), 0.1 * 5000 * kDt, 1e-9);
-  call({protocol::command::kSetWallMotion, -1, 0, "", {{"z_min", {0.0, 0.0, 0.0}}}});
-  call({protocol::command::kAdvance, -1, 20000});  // thrown up at 0.1 m/s, it lands on the stopped floor
+  call(protocol::Request::set_wall_motion({{"z_min", {0.0, 0.0, 0.0}}}));
+  call(protocol::Request::advance(20000));  // thrown up at 0.1 m/s, it lands on the stopped floor
   EXPECT_NEAR(z(), 0.001 + 0.1 * 5000 * kDt, 2e-5);
   EXPECT_NEAR(vz(), 0.0, 1e-3);
-  EXPECT_THROW(call({protocol::command::kSetWallMotion, -1, 0, "", {{"roof", {0.0, 0.0, 1.0}}}}), std::runtime_error);
+  EXPECT_THROW(call(protocol::Request::set_wall_motion({{"roof", {0.0, 0.0, 1.0}}})), std::runtime_error);
 }
 
 TEST_F(DemProc, RestartContinuesWhereTheRunWas) {
-  call({protocol::command::kAdvance, -1, 500});
+  call(protocol::Request::advance(500));
   const std::string restart = (dir_ / "dem" / "state.restart").string();
-  call({protocol::command::kWriteRestart, -1, 0, restart});
-  call({protocol::command::kAdvance, -1, 500});
+  call(protocol::Request::write_restart(restart));
+  call(protocol::Request::advance(500));
   const double z_continued = z(), v_continued = vz();
-  call({protocol::command::kReadRestart, -1, 0, restart});
+  call(protocol::Request::read_restart(restart));
   EXPECT_EQ(segment_->header().dem_step, 500u);
-  call({protocol::command::kBeginStage, 0});
-  call({protocol::command::kAdvance, -1, 500});
+  call(protocol::Request::begin_stage(0));
+  call(protocol::Request::advance(500));
   EXPECT_NEAR(z(), z_continued, 1e-9);
   EXPECT_NEAR(vz(), v_continued, 1e-9);
 }
@@ -155,7 +155,7 @@ TEST_F(DemProc, LiggghtsErrorReachesTheCouplerWithItsOwnMessage) {
   const auto garbage = dir_ / "garbage.restart";
   std::ofstream(garbage) << "this is not a restart file";
   try {
-    call({protocol::command::kReadRestart, -1, 0, garbage.string()});
+    call(protocol::Request::read_restart(garbage.string()));
     FAIL() << "dem_proc survived a corrupt restart file";
   } catch (const cfddem::ChildFailure& e) {
     // LIGGGHTS aborts; its own "ERROR ..." line is in the tail the coupler shows.
@@ -166,13 +166,13 @@ TEST_F(DemProc, LiggghtsErrorReachesTheCouplerWithItsOwnMessage) {
 }
 
 TEST_F(DemProcOnFloor, RestartKeepsTheWallsWhereTheyWere) {
-  call({protocol::command::kSetWallMotion, -1, 0, "", {{"z_max", {0.0, 0.0, -0.2}}, {"x_min", {0.05, 0.0, 0.0}}}});
-  call({protocol::command::kAdvance, -1, 5000});
-  call({protocol::command::kSetWallMotion, -1, 0, "", {{"z_max", {0.0, 0.0, 0.0}}, {"x_min", {0.0, 0.0, 0.0}}}});
-  const auto before = call({protocol::command::kAdvance, -1, 100});
+  call(protocol::Request::set_wall_motion({{"z_max", {0.0, 0.0, -0.2}}, {"x_min", {0.05, 0.0, 0.0}}}));
+  call(protocol::Request::advance(5000));
+  call(protocol::Request::set_wall_motion({{"z_max", {0.0, 0.0, 0.0}}, {"x_min", {0.0, 0.0, 0.0}}}));
+  const auto before = call(protocol::Request::advance(100));
   const std::string restart = (dir_ / "dem" / "walls.restart").string();
-  call({protocol::command::kWriteRestart, -1, 0, restart});
-  const auto after = call({protocol::command::kReadRestart, -1, 0, restart});
+  call(protocol::Request::write_restart(restart));
+  const auto after = call(protocol::Request::read_restart(restart));
   for (const char* f : {"x_min", "x_max", "z_min", "z_max"})
     EXPECT_NEAR(after.values.at(fmt::format("wall_position.{}", f)), before.values.at(fmt::format("wall_position.{}", f)), 1e-12) << f;
   EXPECT_NEAR(after.values.at("wall_position.z_max"), 0.15 - 0.2 * 5000 * kDt, 1e-9);

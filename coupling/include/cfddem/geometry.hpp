@@ -2,9 +2,13 @@
 // particles onto fluid cells and measures solid volume in a region.
 #pragma once
 
+#include <cmath>
+
 #include "cfddem/case.hpp"
 
 namespace cfddem {
+
+inline double sphere_volume(double radius) { return 4.0 / 3.0 * M_PI * radius * radius * radius; }
 
 // Fraction of a sphere's volume (centre c, radius r) between the planes lo < hi of one
 // axis. Smooth in c, exact for a slab.

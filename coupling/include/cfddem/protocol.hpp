@@ -5,10 +5,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace cfddem::protocol {
 
@@ -22,12 +21,12 @@ struct SegmentHeader {
   std::uint64_t magic;
   std::uint32_t layout_version;
   std::uint32_t reserved;
-  std::uint64_t capacity;        // number of particle slots (slot = LIGGGHTS tag - 1)
-  std::uint64_t live_count;      // particles written by the DEM side at its last advance
-  std::uint64_t dem_step;        // DEM step of the particle state in the arrays
-  double dem_time;               // simulated time of that state [s]
-  std::uint64_t force_step;      // DEM step at which the fluid wrote the forces
-  std::uint64_t cell_count;      // fluid grid cells (0 without a fluid)
+  std::uint64_t capacity;    // number of particle slots (slot = LIGGGHTS tag - 1)
+  std::uint64_t live_count;  // particles written by the DEM side at its last advance
+  std::uint64_t dem_step;    // DEM step of the particle state in the arrays
+  double dem_time;           // simulated time of that state [s]
+  std::uint64_t force_step;  // DEM step at which the fluid wrote the forces
+  std::uint64_t cell_count;  // fluid grid cells (0 without a fluid)
   std::uint64_t contact_capacity;
   std::uint64_t contact_count;   // contacts the DEM side wrote at its last read_contacts
   std::uint64_t contacts_found;  // contacts it found (more than the capacity: the rest is cut)
@@ -42,28 +41,34 @@ static_assert(sizeof(SegmentHeader) == 128, "header must stay 128 bytes");
 // so explicit coupling sends drag_coefficient = 0 and implicit coupling sends the
 // pressure-gradient force in force_explicit and the drag as (K, u_f).
 struct SlotArrays {
-  double* radius;          // [m]
-  double* position;        // [m], 3 per slot
-  double* velocity;        // [m/s], 3 per slot
-  double* force_explicit;  // [N], 3 per slot, written by the fluid side
-  double* drag_coefficient;// [kg/s], written by the fluid side
-  double* fluid_velocity;  // [m/s], 3 per slot, interstitial fluid velocity at the particle
-  std::int32_t* type;      // LIGGGHTS atom type
-  std::uint8_t* alive;     // 1 if the slot holds a particle, 0 for a hole
+  double* radius;            // [m]
+  double* position;          // [m], 3 per slot
+  double* velocity;          // [m/s], 3 per slot
+  double* force_explicit;    // [N], 3 per slot, written by the fluid side
+  double* drag_coefficient;  // [kg/s], written by the fluid side
+  double* fluid_velocity;    // [m/s], 3 per slot, interstitial fluid velocity at the particle
+  std::int32_t* type;        // LIGGGHTS atom type
+  std::uint8_t* alive;       // 1 if the slot holds a particle, 0 for a hole
 };
+
+// The fluid force on the particle in slot k along `axis` when it moves at `velocity`
+// along it: the one place the force law above is written.
+inline double fluid_force(const SlotArrays& s, std::uint64_t k, int axis, double velocity) {
+  return s.force_explicit[3 * k + axis] + s.drag_coefficient[k] * (s.fluid_velocity[3 * k + axis] - velocity);
+}
 
 // The fluid grid's cell fields, written by the fluid side after every solve, in grid
 // order (x fastest, then y, then z).
 struct CellArrays {
-  double* porosity;        // [-]
-  double* pressure;        // [Pa] above hydrostatic
-  double* velocity;        // [m/s], 3 per cell, interstitial
+  double* porosity;  // [-]
+  double* pressure;  // [Pa] above hydrostatic
+  double* velocity;  // [m/s], 3 per cell, interstitial
 };
 
 // Particle-particle contacts, written by the DEM side on read_contacts.
 struct ContactArrays {
-  std::int32_t* tags;      // the two particles' LIGGGHTS tags, 2 per contact
-  double* normal_force;    // [N], magnitude
+  std::int32_t* tags;    // the two particles' LIGGGHTS tags, 2 per contact
+  double* normal_force;  // [N], magnitude
 };
 
 struct Layout {
@@ -81,7 +86,11 @@ inline std::size_t segment_bytes(std::uint64_t capacity, std::uint64_t cells, st
 
 inline Layout map_segment(void* base, const SegmentHeader& h) {
   auto* d = reinterpret_cast<double*>(static_cast<char*>(base) + sizeof(SegmentHeader));
-  auto take = [&d](std::uint64_t n) { double* p = d; d += n; return p; };
+  auto take = [&d](std::uint64_t n) {
+    double* p = d;
+    d += n;
+    return p;
+  };
   Layout l{};
   l.slots.radius = take(h.capacity);
   l.slots.position = take(3 * h.capacity);
@@ -113,62 +122,72 @@ enum class Part : std::uint8_t {
 enum class Role { Dem, Fluid };
 
 // Commands the coupler sends (ZeroMQ request/reply; arrays only with the TCP transport).
-namespace command {
-inline constexpr const char* kBeginStage = "begin_stage";   // stage: index into case stages;
-                                                            // pressures: {face: Pa} for the fluid
-inline constexpr const char* kReadContacts = "read_contacts";  // returns contact statistics and
-                                                               // writes the contacts' arrays
-inline constexpr const char* kAdvance = "advance";          // steps: DEM steps of this interval
-inline constexpr const char* kReadState = "read_state";     // returns observables only
-inline constexpr const char* kSetWallMotion = "set_wall_motion";  // walls: {name: [vx,vy,vz]}
-inline constexpr const char* kWriteRestart = "write_restart";     // path
-inline constexpr const char* kReadRestart = "read_restart";       // path: replaces the scene
-inline constexpr const char* kShutdown = "shutdown";
-}  // namespace command
+enum class Command {
+  BeginStage,     // stage: index into the case's stages; pressures: {face: Pa} for the fluid
+  ReadContacts,   // returns contact statistics and writes the contacts' arrays
+  Advance,        // steps: DEM steps of this interval
+  ReadState,      // returns observables only
+  SetWallMotion,  // walls: {name: [vx, vy, vz]}
+  WriteRestart,   // path
+  ReadRestart,    // path: replaces the scene
+  Shutdown,
+};
+// The name of a command on the wire, and back (throws naming the valid ones).
+const char* command_name(Command c);
+Command command_from_name(const std::string& name);
 
 // What a command reads from the coupler's copy (TCP transport): the DEM integrates with
 // the fluid's forces, the fluid maps the particles.
-inline std::vector<Part> parts_sent(Role role, const std::string& cmd) {
-  if (role == Role::Dem) return cmd == command::kAdvance ? std::vector<Part>{Part::Forces} : std::vector<Part>{};
-  const bool maps = cmd == command::kBeginStage || cmd == command::kAdvance || cmd == command::kReadRestart;
-  return maps ? std::vector<Part>{Part::Particles} : std::vector<Part>{};
-}
-
+std::vector<Part> parts_sent(Role role, Command cmd);
 // What a command writes, sent back with its reply.
-inline std::vector<Part> parts_returned(Role role, const std::string& cmd) {
-  if (role == Role::Dem) {
-    if (cmd == command::kReadContacts) return {Part::Contacts};
-    const bool moves = cmd == command::kAdvance || cmd == command::kReadRestart || cmd == command::kReadState;
-    return moves ? std::vector<Part>{Part::Particles} : std::vector<Part>{};
-  }
-  const bool solves = cmd == command::kBeginStage || cmd == command::kAdvance || cmd == command::kReadRestart;
-  return solves ? std::vector<Part>{Part::Forces, Part::Cells} : std::vector<Part>{};
-}
+std::vector<Part> parts_returned(Role role, Command cmd);
 
+// One command and its arguments; built by the named constructors, which say which
+// arguments each command takes.
 struct Request {
-  std::string command;
+  Command command = Command::ReadState;
   int stage = -1;
   std::int64_t steps = 0;
   std::string path;
   nlohmann::json walls = nlohmann::json::object();
   // Pressure faces whose value the coupler sets for this stage (a seepage's inlet).
   std::map<std::string, double> pressures;
+
+  static Request begin_stage(int stage, std::map<std::string, double> pressures = {});
+  static Request advance(std::int64_t steps);
+  static Request read_state() { return {}; }
+  static Request read_contacts() { return of(Command::ReadContacts); }
+  static Request set_wall_motion(nlohmann::json walls);
+  static Request write_restart(std::string path);
+  static Request read_restart(std::string path);
+  static Request shutdown() { return of(Command::Shutdown); }
+
+ private:
+  static Request of(Command c) {
+    Request r;
+    r.command = c;
+    return r;
+  }
 };
 
 struct Reply {
   bool ok = true;
-  std::string error;             // the peer's own message when ok == false
-  std::map<std::string, double> values;  // observables of the peer after the command
+  std::string error;                     // the peer's own message when ok == false
+  std::map<std::string, double> values;  // observables of the peer after the command (observables.hpp)
   // Short profiles (e.g. layer averages along the flow axis), keyed by name.
   std::map<std::string, std::vector<double>> profiles;
 };
 
 inline void to_json(nlohmann::json& j, const Request& r) {
-  j = {{"command", r.command}, {"stage", r.stage}, {"steps", r.steps}, {"path", r.path},
-       {"walls", r.walls}, {"pressures", r.pressures}};
+  j = {{"command", command_name(r.command)},
+       {"stage", r.stage},
+       {"steps", r.steps},
+       {"path", r.path},
+       {"walls", r.walls},
+       {"pressures", r.pressures}};
 }
 inline void from_json(const nlohmann::json& j, Request& r) {
-  r.command = j.at("command").get<std::string>();
+  r.command = command_from_name(j.at("command").get<std::string>());
   r.stage = j.value("stage", -1);
   r.steps = j.value("steps", std::int64_t{0});
   r.path = j.value("path", std::string{});

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cfddem/protocol.hpp"
+#include "cfddem/segment.hpp"
 
 namespace cfddem::ranks {
 
@@ -35,5 +36,12 @@ void hand_on(const protocol::Request& request);
 void all_or_none(const std::function<void()>& local_part);
 protocol::Reply together(const std::function<protocol::Reply()>& carry_out);
 void follow(const std::function<protocol::Reply(const protocol::Request&)>& carry_out);
+
+// A child process's whole command loop: answers the coupler at `endpoint` until it says
+// shutdown, carrying out each request on every rank when there are several (rank 0
+// answers and hands it on) and directly on one. `carried`: the process's own copy of the
+// segment with the TCP transport, nullptr with shared memory.
+void serve_coupler(const std::string& endpoint, protocol::Role role, Segment* carried,
+                   const std::function<protocol::Reply(const protocol::Request&)>& carry_out);
 
 }  // namespace cfddem::ranks

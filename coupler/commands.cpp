@@ -1,0 +1,187 @@
+#include "commands.hpp"
+
+#include <spdlog/sinks/basic_file_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <optional>
+
+#include "cfddem/case.hpp"
+#include "cfddem/stability.hpp"
+#include "child_process.hpp"
+#include "coupled_run.hpp"
+#include "live_line.hpp"
+#include "peers.hpp"
+#include "results.hpp"
+#include "run_folder.hpp"
+#include "stop_signals.hpp"
+
+namespace fs = std::filesystem;
+// Ordered, so that summary.json lists the stages in the order they ran.
+using json = nlohmann::ordered_json;
+
+namespace cfddem {
+
+namespace {
+
+std::shared_ptr<spdlog::logger> make_logger(const fs::path& file, bool truncate, std::shared_ptr<LiveLine> live) {
+  auto console = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
+  console->set_pattern("[%H:%M:%S] %^%l%$ %v");
+  auto above_live_line = std::make_shared<ConsoleAboveLiveLine>(console, std::move(live));
+  auto to_file = std::make_shared<spdlog::sinks::basic_file_sink_mt>(file.string(), truncate);
+  auto log = std::make_shared<spdlog::logger>("cfddem", spdlog::sinks_init_list{above_live_line, to_file});
+  log->set_pattern("[%H:%M:%S] %^%l%$ %v");
+  log->flush_on(spdlog::level::info);
+  return log;
+}
+
+json findings_json(const std::vector<Finding>& findings) {
+  json out = json::array();
+  for (const auto& f : findings)
+    out.push_back({{"name", f.name},
+                   {"value", f.value},
+                   {"limit", std::isinf(f.limit) ? json() : json(f.limit)},
+                   {"ok", f.ok},
+                   {"explanation", f.explanation}});
+  return out;
+}
+
+void print_findings(const std::vector<Finding>& findings, spdlog::logger& log) {
+  for (const auto& f : findings) {
+    const auto limit = std::isinf(f.limit) ? std::string("no limit") : fmt::format("limit {:.3g}", f.limit);
+    if (f.ok)
+      log.info("{}: {:.3g} ({}) ok; {}", f.name, f.value, limit, f.explanation);
+    else
+      log.warn("{}: {:.3g} ({}) NOT OK; {}", f.name, f.value, limit, f.explanation);
+  }
+}
+
+// Runs (or resumes) the case in its folder; summary.json is rewritten after every
+// stage, so a run that dies keeps what it finished.
+int execute_run(const Case& c, RunFolder& folder, const json& done, bool resuming) {
+  auto live = std::make_shared<LiveLine>();
+  auto log = make_logger(folder.logs() / "coupler.log", !resuming, live);
+  log->info("{} {} in {}", resuming ? "resume" : "run", c.name, folder.root.string());
+  const auto findings = stability_report(c);
+  print_findings(findings, *log);
+
+  stop_signals::install();
+  adopt_orphans();
+  json summary = {{"case", c.name}, {"stability", findings_json(findings)}, {"status", "running"}};
+  const auto started = std::chrono::steady_clock::now();
+  auto write_summary = [&](const json& stages) {
+    summary["stages"] = stages;
+    summary["wall_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    write_json_atomically(folder.summary(), summary);
+  };
+  auto fail = [&](const std::string& what) {
+    log->error("{}", what);
+    summary["status"] = stop_signals::last() ? "interrupted" : "failed";
+    summary["error"] = what;
+    write_summary(summary.value("stages", json::object()));
+    return 1;
+  };
+  int status = 0;
+  try {
+    CoupledRun run(c, folder, log, live, resuming, write_summary);
+    const json stages = run.execute(done);
+    summary["status"] = "completed";
+    write_summary(stages);
+  } catch (const std::exception& e) {
+    status = fail(e.what());
+  } catch (const H5::Exception& e) {  // HDF5's exceptions are not std::exceptions
+    status = fail(fmt::format("{}: {}", folder.results().string(), e.getDetailMsg()));
+  }
+  live->clear();
+  end_orphans(2.0);
+  folder.remove_endpoints();
+  log->info("{}: {} in {:.1f} s; results in {}", c.name, summary["status"].get<std::string>(),
+            summary["wall_time"].get<double>(), folder.root.string());
+  return status;
+}
+
+}  // namespace
+
+int exec_script(const std::string& name, const std::vector<std::string>& arguments) {
+  try {
+    const std::string script = find_executable("cfddem_" + name + ".py").string();
+    std::vector<char*> argv{const_cast<char*>(script.c_str())};
+    for (const auto& a : arguments) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(script.c_str(), argv.data());
+    std::fprintf(stderr, "error: could not start %s: %s\n", script.c_str(), std::strerror(errno));
+  } catch (const CaseError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+  }
+  return 2;
+}
+
+int check_case(const fs::path& case_path, const std::vector<std::string>& overrides) {
+  try {
+    const Case c = load_case(case_path, overrides);
+    auto log = spdlog::stderr_color_mt("check");
+    log->set_pattern("%^%l%$ %v");
+    const auto findings = stability_report(c);
+    print_findings(findings, *log);
+    return std::all_of(findings.begin(), findings.end(), [](const Finding& f) { return f.ok; }) ? 0 : 1;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  }
+}
+
+int run_case(const fs::path& case_path, const RunOptions& options) {
+  std::optional<Case> c;
+  std::optional<RunFolder> folder;
+  try {
+    c = load_case(case_path, options.overrides);
+    find_children(*c);
+    folder.emplace(options.out.empty() ? fs::path("runs") / c->name : options.out);
+    std::ofstream(folder->resolved_case()) << c->resolved_yaml;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  }
+  return execute_run(*c, *folder, json::object(), false);
+}
+
+int resume_run(const fs::path& run_folder) {
+  std::optional<Case> c;
+  std::optional<RunFolder> folder;
+  json done = json::object();
+  try {
+    const fs::path summary = run_folder / "summary.json";
+    // A coupler killed outright inside its first stage wrote no summary, but maybe a
+    // checkpoint inside the stage.
+    const bool inside_first_stage =
+        !fs::is_regular_file(summary) && (fs::is_directory(run_folder / "checkpoints/in_stage") ||
+                                          fs::is_directory(run_folder / "checkpoints/in_stage.old"));
+    if (!fs::is_regular_file(summary) && !inside_first_stage)
+      throw CaseError(
+          fmt::format("{}: no summary.json and no checkpoint here: not a run folder, or it stopped "
+                      "before its first checkpoint (run it again instead)",
+                      run_folder.string()));
+    if (!inside_first_stage) {
+      done = json::parse(std::ifstream(summary));
+      if (done.value("status", "") == "completed")
+        throw CaseError(fmt::format("{}: the run completed; nothing to resume", run_folder.string()));
+      done = done.value("stages", json::object());
+    }
+    c = load_case(run_folder / "case.yaml");
+    find_children(*c);
+    folder.emplace(run_folder, RunFolder::Keep::Results);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  }
+  return execute_run(*c, *folder, done, true);
+}
+
+}  // namespace cfddem

@@ -1,0 +1,25 @@
+// `cfddem run`, `cfddem resume` and `cfddem check`.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace cfddem {
+
+struct RunOptions {
+  std::filesystem::path out;           // empty: runs/<case name>
+  std::vector<std::string> overrides;  // key=value
+};
+
+// Exit codes: 0 done, 1 the run failed or was interrupted, 2 bad input (nothing started).
+int run_case(const std::filesystem::path& case_path, const RunOptions& options);
+// `cfddem resume RUN_DIR`: continues an interrupted or failed run after the last stage
+// that completed and left its checkpoint, with the folder's resolved case.
+int resume_run(const std::filesystem::path& run_folder);
+// Subcommands written in Python (coupler/<name>.py, installed beside cfddem as
+// cfddem_<name>.py): `render` and `sweep`. Replaces this process with the script.
+int exec_script(const std::string& name, const std::vector<std::string>& arguments);
+int check_case(const std::filesystem::path& case_path, const std::vector<std::string>& overrides);
+
+}  // namespace cfddem

@@ -1,0 +1,44 @@
+// The stages in the order they run: the shared ones, then the per-pressure ones once per
+// confining pressure, each branch starting from the last shared stage's checkpoint; and
+// where a resumed run takes the plan up again.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cfddem/case.hpp"
+
+namespace cfddem {
+
+struct PlannedStage {
+  int index;                       // into the case's stages
+  std::string label;               // its name in the results
+  std::optional<double> pressure;  // the branch's confining pressure
+  bool starts_branch = false;
+};
+
+std::vector<PlannedStage> plan(const Case& c);
+
+// The stage's spec as it runs in its branch (the servo's target is the branch's pressure).
+StageSpec planned_spec(const Case& c, const PlannedStage& planned);
+
+// The first planned stage to run: the one after the last that both completed (its
+// summary is in `done`) and left its stage-end checkpoint.
+std::size_t first_to_run(const std::vector<PlannedStage>& stages, const nlohmann::json& done,
+                         const std::function<bool(const std::string& label)>& has_checkpoint);
+
+// The stage-end checkpoint (by stage label) that planned stage `i` starts from when no
+// checkpoint inside it is taken up: a branch's first stage starts from the last shared
+// stage's, the first stage of a resumed run from the one before it; none otherwise (the
+// DEM goes on from where it is).
+std::optional<std::string> starts_from(const Case& c, const std::vector<PlannedStage>& stages, std::size_t i,
+                                       std::size_t first);
+
+// The label of a per-pressure stage in one branch, e.g. shear_100kPa.
+std::string branch_label(const std::string& stage, double confining_pressure);
+
+}  // namespace cfddem

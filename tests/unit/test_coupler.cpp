@@ -1,0 +1,208 @@
+// The coupler's own logic, without processes: the stage plan and where a resumed run
+// takes it up, the resume cursor, the `until` rule, the erosion record, the triaxial
+// summary and the watchdog's limits.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "cfddem/case.hpp"
+#include "results.hpp"
+#include "specimen.hpp"
+#include "stage_checkpoint.hpp"
+#include "stage_plan.hpp"
+#include "wall_control.hpp"
+#include "watchdog.hpp"
+
+namespace fs = std::filesystem;
+using namespace cfddem;
+
+namespace {
+
+const fs::path kQuick = fs::path(CFDDEM_SOURCE_DIR) / "cases/quick/specimen.yaml";
+const fs::path kSettling = fs::path(CFDDEM_SOURCE_DIR) / "cases/validation/settling.yaml";
+
+// A cube of side `side` whose six walls all carry `stress` (compression positive).
+observables::DemState cube(double side, double stress) {
+  observables::DemState s;
+  for (Face f : kFaces) {
+    const int i = static_cast<int>(f), a = face_axis(f);
+    s.wall_position[i] = face_is_max(f) ? side : 0.0;
+    // The grains push each wall outwards.
+    s.wall_force[i][a] = (face_is_max(f) ? 1.0 : -1.0) * stress * side * side;
+  }
+  return s;
+}
+
+StageSpec servo_stage(double target, UntilSpec until) {
+  StageSpec s{};
+  s.name = "consolidate";
+  s.servo = ServoSpec{"adaptive", {kFaces.begin(), kFaces.end()}, target, 0.1, 0.5};
+  s.until = until;
+  return s;
+}
+
+}  // namespace
+
+TEST(StagePlan, BranchesRunOncePerConfiningPressureFromTheLastSharedStage) {
+  const Case c = load_case(kQuick);
+  const auto stages = plan(c);
+  const std::size_t shared = c.branch_point(), per_pressure = c.stages.size() - shared;
+  ASSERT_EQ(stages.size(), shared + per_pressure * c.confining_pressures.size());
+  EXPECT_EQ(stages[shared].label, "consolidate_100kPa");
+  EXPECT_TRUE(stages[shared].starts_branch);
+  EXPECT_FALSE(stages[shared + 1].starts_branch);
+  EXPECT_EQ(stages.back().label, "shear_400kPa");
+  EXPECT_DOUBLE_EQ(planned_spec(c, stages.back()).servo->target_stress, 400e3);
+  // Every branch starts from the last shared stage's checkpoint; the stages inside one
+  // go on from where the DEM is.
+  EXPECT_EQ(starts_from(c, stages, shared + per_pressure, 0).value_or(""), c.stages[shared - 1].name);
+  EXPECT_FALSE(starts_from(c, stages, shared + 1, 0).has_value());
+}
+
+TEST(StagePlan, AResumedRunStartsAfterTheLastStageThatCompletedWithItsCheckpoint) {
+  const Case c = load_case(kQuick);
+  const auto stages = plan(c);
+  const nlohmann::json done = {{"generate", {}}, {"prepare", {}}, {"seepage", {}}};
+  EXPECT_EQ(first_to_run(stages, done, [](const std::string&) { return true; }), 3u);
+  // A stage whose checkpoint is missing runs again.
+  EXPECT_EQ(first_to_run(stages, done, [](const std::string& l) { return l != "prepare"; }), 1u);
+  EXPECT_EQ(first_to_run(stages, nlohmann::json::object(), [](const std::string&) { return true; }), 0u);
+  // It takes up from the checkpoint of the stage before the first it runs.
+  EXPECT_EQ(starts_from(c, stages, 2, 2).value_or(""), "prepare");
+}
+
+TEST(StageCursor, ACheckpointsCursorReadsBackTheSame) {
+  StageCursor c;
+  c.done = 1200;
+  c.next_output = 1300;
+  c.next_snapshot = 5000;
+  c.next_progress = 1500;
+  c.start = {{"time", 0.25}, {"solid_volume", 1e-4}};
+  c.wall_motion = {{"z_max", {0.0, 0.0, -0.1}}};
+  c.elapsed = 12.5;
+  nlohmann::ordered_json saved;
+  c.save(saved);
+  const auto back = StageCursor::load(nlohmann::json::parse(saved.dump()));
+  EXPECT_EQ(back.done, 1200);
+  EXPECT_EQ(back.next_output, 1300);
+  EXPECT_EQ(back.next_snapshot, 5000);
+  EXPECT_EQ(back.next_progress, 1500);
+  EXPECT_EQ(back.start, c.start);
+  EXPECT_EQ(back.wall_motion, nlohmann::json(c.wall_motion));
+  EXPECT_DOUBLE_EQ(back.elapsed, 12.5);
+}
+
+TEST(UntilRule, EndsAStageOnlyAfterTheSpecimenStaysCalmLongEnough) {
+  const StageSpec stage = servo_stage(1e5, {0.01, 1e-5});
+  const WallBox start = wall_box(cube(0.1, 1e5));
+  StageWalls walls(stage, start);
+  const double solid = 6e-4, calm_energy = 1e-6 * 1e5 * solid;
+  // Nine calm intervals are not enough (at least ten are needed).
+  for (int i = 0; i < 9; ++i) EXPECT_FALSE(walls.settled(start, calm_energy, solid));
+  // A moment off the target starts the count again.
+  EXPECT_FALSE(walls.settled(wall_box(cube(0.1, 1.05e5)), calm_energy, solid));
+  for (int i = 0; i < 9; ++i) EXPECT_FALSE(walls.settled(start, calm_energy, solid));
+  EXPECT_TRUE(walls.settled(start, calm_energy, solid));
+  // Too much kinetic energy is not calm, whatever the stresses.
+  StageWalls restless(stage, start);
+  for (int i = 0; i < 20; ++i) EXPECT_FALSE(restless.settled(start, 100 * calm_energy, solid));
+}
+
+TEST(UntilRule, ItsCountSurvivesACheckpoint) {
+  const StageSpec stage = servo_stage(1e5, {0.01, 1e-5});
+  const WallBox start = wall_box(cube(0.1, 1e5));
+  StageWalls walls(stage, start);
+  for (int i = 0; i < 9; ++i) walls.settled(start, 0, 6e-4);
+  StageWalls taken_up(stage, start);
+  taken_up.restore(walls.state());
+  EXPECT_TRUE(taken_up.settled(start, 0, 6e-4));
+}
+
+TEST(WallBox, StressesAndSizeFromTheWallsReadings) {
+  const WallBox box = wall_box(cube(0.2, 5e4));
+  for (Face f : kFaces) EXPECT_NEAR(box.stress(f), 5e4, 1e-9);
+  EXPECT_NEAR(box.volume(), 0.008, 1e-15);
+}
+
+TEST(ErosionRecord, RatioOfTheInitialFinesAndItsRate) {
+  Case c = load_case(kQuick);
+  ErosionRecord record(c.dem);
+  ASSERT_TRUE(c.dem.screen.has_value());
+  const std::string fines = "fine";
+  observables::DemState dem;
+  dem.groups["coarse"] = {100, 10, 0, 0};
+  dem.groups[fines] = {900, 0.9, 0, 0};
+  Observables first{{"time", 1.0}};
+  record.record(dem, first);
+  EXPECT_DOUBLE_EQ(first.at("erosion.ratio"), 0);
+  EXPECT_DOUBLE_EQ(first.at("erosion.rate"), 0);
+  // A tenth of the fines gone half a second later; the coarse grains do not count.
+  dem.groups[fines] = {810, 0.81, 90, 0.09};
+  dem.groups["coarse"].removed_mass = 5;
+  Observables second{{"time", 1.5}};
+  record.record(dem, second);
+  EXPECT_NEAR(second.at("erosion.ratio"), 0.1, 1e-12);
+  EXPECT_NEAR(second.at("erosion.initial_fines_mass"), 0.9, 1e-12);
+  EXPECT_NEAR(second.at("erosion.rate"), 0.2, 1e-12);
+  EXPECT_DOUBLE_EQ(second.at("erosion.eroded_count"), 90);
+}
+
+TEST(TriaxialSummary, PeakResidualAndDilationFromTheRows) {
+  const fs::path file = fs::temp_directory_path() / fmt::format("cfddem-triaxial-{}.h5", ::getpid());
+  {
+    Results results(file, false);
+    results.begin_stage("shear");
+    // q rises to a peak of 300 at 3 % strain and falls to 200 from 6 % on.
+    for (int i = 0; i <= 100; ++i) {
+      const double strain = 0.001 * i;
+      const double q = strain <= 0.03 ? 1e4 * strain : std::max(200.0, 300 - 100 * (strain - 0.03) / 0.03);
+      const double phi = 10 + q / 10, volumetric = strain <= 0.02 ? strain : 0.04 - strain;
+      results.append({{"triaxial.axial_strain", strain},
+                      {"triaxial.deviatoric_stress", q},
+                      {"triaxial.friction_angle", phi},
+                      {"triaxial.volumetric_strain", volumetric}});
+    }
+    const auto summary = triaxial_summary(results);
+    EXPECT_NEAR(summary.at("peak_deviatoric_stress").get<double>(), 300, 1e-9);
+    EXPECT_NEAR(summary.at("axial_strain_at_peak").get<double>(), 0.03, 1e-12);
+    EXPECT_NEAR(summary.at("peak_friction_angle").get<double>(), 40, 1e-9);
+    EXPECT_NEAR(summary.at("residual_deviatoric_stress").get<double>(), 200, 1e-9);
+    EXPECT_NEAR(summary.at("residual_friction_angle").get<double>(), 30, 1e-9);
+    EXPECT_NEAR(summary.at("largest_contraction").get<double>(), 0.02, 1e-12);
+    EXPECT_NEAR(summary.at("final_volumetric_strain").get<double>(), -0.06, 1e-12);
+  }
+  fs::remove(file);
+}
+
+TEST(Watchdog, StopsAGrainThatCrossesATenthOfTheSmallestRadiusInOneStep) {
+  const Case c = load_case(kSettling);
+  const Watchdog watchdog(c);
+  const Segment segment = Segment::create_private(c.segment_slots(), c.segment_cells());
+  const double limit = 0.1 * 0.5 * c.dem.smallest_diameter() / c.dem.timestep;
+  observables::DemState dem;
+  dem.max_particle_speed = 0.9 * limit;
+  EXPECT_NO_THROW(watchdog.check_interval(c.stages[0], dem, nullptr, segment));
+  dem.max_particle_speed = 1.1 * limit;
+  try {
+    watchdog.check_interval(c.stages[0], dem, nullptr, segment);
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("more than a tenth of the smallest radius"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Watchdog, StopsAPorosityFieldThatLostTheSolidAndAValueNoLongerFinite) {
+  const Case c = load_case(kSettling);
+  const Watchdog watchdog(c);
+  const Segment segment = Segment::create_private(c.segment_slots(), c.segment_cells());
+  observables::FluidState fluid;
+  fluid.clipped_solid_share = 0.5 * kMostClippedSolid;
+  EXPECT_NO_THROW(watchdog.check_interval(c.stages[0], {}, &fluid, segment));
+  fluid.clipped_solid_share = 2 * kMostClippedSolid;
+  EXPECT_THROW(watchdog.check_interval(c.stages[0], {}, &fluid, segment), std::runtime_error);
+  EXPECT_NO_THROW(watchdog.check_row({{"time", 1.0}}, c.stages[0], 1.0));
+  EXPECT_THROW(watchdog.check_row({{"specimen.void_ratio", NAN}}, c.stages[0], 1.0), std::runtime_error);
+}
