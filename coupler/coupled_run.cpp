@@ -25,7 +25,7 @@ struct CoupledRun::Stage {
   const StageSpec& spec;
   std::string label;
   StageCursor cursor;
-  StageWalls walls;
+  StageActionList actions;
   std::int64_t total, output_every, snapshot_every;
   std::int64_t chunk;  // DEM steps per call: the coupling interval, or one output row to the next
   Clock::time_point started = Clock::now(), next_live = Clock::now();
@@ -117,8 +117,9 @@ CoupledRun::Stage CoupledRun::begin_stage(const StageSpec& spec, int index, cons
   StageCursor cursor = resume ? StageCursor::load(*resume) : StageCursor{};
   if (!resume) cursor.start = peers_.dem.last.values;
   const WallBox start = wall_box(observables::read_dem_state(cursor.start, case_.dem.particles));
+  StageActionList actions({case_, spec, start, *log_});
   if (spec.fluid) {
-    peers_.call(peers_.fluid, protocol::Request::begin_stage(index, seepage_pressures(spec, start)));
+    peers_.call(peers_.fluid, protocol::Request::begin_stage(index, actions.fluid_pressures()));
     if (resume)
       peers_.call(peers_.fluid, protocol::Request::read_restart(resume->at("fluid_state").get<std::string>()));
   } else {
@@ -128,13 +129,13 @@ CoupledRun::Stage CoupledRun::begin_stage(const StageSpec& spec, int index, cons
   Stage stage{spec,
               label,
               cursor,
-              StageWalls(spec, start),
+              std::move(actions),
               std::llround(spec.duration / case_.dem.timestep),
               steps_of(spec.output_interval),
               steps_of(spec.snapshot_interval),
               0};
   // With nothing to exchange or control, the DEM runs from one output row to the next.
-  stage.chunk = spec.fluid || stage.walls.active() ? spec.coupling_interval : stage.output_every;
+  stage.chunk = spec.fluid || stage.actions.moves_walls() ? spec.coupling_interval : stage.output_every;
   if (resume) {
     take_up(stage, *resume);
     return stage;
@@ -154,9 +155,9 @@ CoupledRun::Stage CoupledRun::begin_stage(const StageSpec& spec, int index, cons
 // Back where a checkpoint inside the stage left it: its rows and snapshots so far (later
 // ones dropped), the erosion rate's last point, the servo's learnt state, the walls' motion.
 void CoupledRun::take_up(Stage& stage, const nlohmann::json& resume) {
-  erosion_.resume_after(results_.resume_stage(stage.label, resume.at("rows")));
+  const Observables last_row = results_.resume_stage(stage.label, resume.at("rows"));
   snapshots_.resume_stage(results_.file(), results_.stage_group(), resume.at("snapshots"));
-  stage.walls.restore(resume.at("walls"));
+  stage.actions.restore(resume.at("actions"), last_row);
   if (!stage.cursor.wall_motion.empty())
     peers_.call(peers_.dem, protocol::Request::set_wall_motion(stage.cursor.wall_motion));
   peers_.dem.busy_seconds = resume.at("dem_wall_time");
@@ -176,22 +177,21 @@ bool CoupledRun::run_interval(Stage& stage) {
   peers_.call(peers_.dem, protocol::Request::advance(steps));
   const auto dem = peers_.dem_state();
   const WallBox box = wall_box(dem);  // the walls as this interval left them
-  const bool settled = stage.walls.active() && stage.walls.settled(box, dem.kinetic_energy, dem.solid_volume);
+  std::string why;
+  const bool settled = stage.actions.ends_stage({box, dem, nullptr}, why);
   std::optional<observables::FluidState> fluid;
   if (stage.spec.fluid) {
     peers_.call(peers_.fluid, protocol::Request::advance(steps));
     fluid = peers_.fluid_state();
   }
-  watchdog_.check_interval(stage.spec, dem, fluid ? &*fluid : nullptr, segment_);
-  if (stage.walls.active()) {
-    cursor.wall_motion = stage.walls.update(box, case_.exchange_time(stage.spec));
+  watchdog_.check_interval(stage.spec, stage.actions.wall_speed(), dem, fluid ? &*fluid : nullptr, segment_);
+  if (stage.actions.moves_walls()) {
+    cursor.wall_motion = stage.actions.move_walls(box, case_.exchange_time(stage.spec));
     peers_.call(peers_.dem, protocol::Request::set_wall_motion(cursor.wall_motion));
   }
   cursor.done += steps;
   if (output_row || settled) output(stage, box, settled);
-  if (settled)
-    log_->info("  {} settled at t = {:.4g} s (stress within {:.2g}, kinetic energy ratio below {:.2g})", stage.label,
-               segment_.header().dem_time, stage.spec.until->stress_tolerance, stage.spec.until->kinetic_energy_ratio);
+  if (settled) log_->info("  {} settled at t = {:.4g} s ({})", stage.label, segment_.header().dem_time, why);
   return settled;
 }
 
@@ -229,7 +229,8 @@ std::string CoupledRun::progress(const Stage& stage) const {
 }
 
 json CoupledRun::finish(const Stage& stage) {
-  if (stage.walls.active()) peers_.call(peers_.dem, protocol::Request::set_wall_motion(stage.walls.halt()));
+  if (stage.actions.moves_walls())
+    peers_.call(peers_.dem, protocol::Request::set_wall_motion(stage.actions.halt_walls()));
   if (stage.spec.fluid) results_.write_profiles(peers_.fluid.last.profiles);
   json summary = results_.stage_summary();
   summary["wall_time"] = wall_seconds_since(stage.started);
@@ -237,12 +238,12 @@ json CoupledRun::finish(const Stage& stage) {
   summary["fluid_wall_time"] = peers_.fluid.busy_seconds;
   summary["steps"] = stage.cursor.done;
   summary["ended_by"] = stage.cursor.done < stage.total ? "until" : "duration";
-  if (stage.spec.loading) summary["triaxial"] = triaxial_summary(results_);
+  stage.actions.summarise(results_, summary);
   return summary;
 }
 
 // The peers' values, what the segment and the walls say, each stage feature's columns.
-void CoupledRun::append_row(const Stage& stage, const WallBox& box) {
+void CoupledRun::append_row(Stage& stage, const WallBox& box) {
   Observables row;
   for (const auto& [k, v] : peers_.dem.last.values) row[observables::dem_column(k)] = v;
   for (const auto& [k, v] : peers_.fluid.last.values) row[observables::fluid_column(k)] = v;
@@ -250,9 +251,10 @@ void CoupledRun::append_row(const Stage& stage, const WallBox& box) {
   row["time"] = segment_.header().dem_time;
   row["wall_time"] = wall_seconds_since(started_);
   record_specimen(box, segment_, case_.dem, row);
-  erosion_.record(peers_.dem_state(), row);
-  if (stage.spec.seepage) record_seepage(*stage.spec.seepage, box, peers_.fluid_state(), row);
-  stage.walls.record(box, row);
+  const auto dem = peers_.dem_state();
+  std::optional<observables::FluidState> fluid;
+  if (stage.spec.fluid) fluid = peers_.fluid_state();
+  stage.actions.record({box, dem, fluid ? &*fluid : nullptr}, row);
   watchdog_.check_row(row, stage.spec, segment_.header().dem_time);
   results_.append(row);
 }
@@ -262,7 +264,7 @@ void CoupledRun::append_row(const Stage& stage, const WallBox& box) {
 void CoupledRun::checkpoint_in_stage(const Stage& stage) {
   json coupler = {{"stage", stage.label}, {"time", segment_.header().dem_time}};
   stage.cursor.save(coupler);
-  coupler["walls"] = stage.walls.state();
+  coupler["actions"] = stage.actions.state();
   coupler["rows"] = results_.rows();
   coupler["snapshots"] = snapshots_.state();
   coupler["dem_wall_time"] = peers_.dem.busy_seconds;
@@ -277,24 +279,6 @@ void CoupledRun::checkpoint_in_stage(const Stage& stage) {
       coupler);
   last_checkpoint_ = Clock::now();
   log_->info("  checkpoint inside {} at t = {:.6g} s", stage.label, segment_.header().dem_time);
-}
-
-// A seepage stage's inlet pressure above hydrostatic, from the specimen as the stage begins.
-std::map<std::string, double> CoupledRun::seepage_pressures(const StageSpec& spec, const WallBox& start) const {
-  if (!spec.seepage) return {};
-  const auto& seepage = *spec.seepage;
-  const double pressure = seepage_inlet_pressure(seepage, case_, start);
-  log_->info("  seepage: i = {:g} over L = {:.4g} m: {} at {:.5g} Pa above hydrostatic, {} at 0",
-             seepage.hydraulic_gradient, start.size[face_axis(seepage.inlet)], face_name(seepage.inlet), pressure,
-             face_name(seepage.outlet));
-  const int a = face_axis(seepage.inlet);
-  const double fluid_section = case_.fluid->domain.volume() / case_.fluid->domain.size()[a];
-  if (std::abs(start.cross_section(a) / fluid_section - 1) > 0.01)
-    log_->warn(
-        "  seepage: the specimen's cross-section ({:.4g} m2) differs from the fluid domain's ({:.4g} m2): "
-        "the fluid does not see the DEM walls, so part of the flow bypasses the specimen",
-        start.cross_section(a), fluid_section);
-  return {{face_name(seepage.inlet), pressure}};
 }
 
 }  // namespace cfddem

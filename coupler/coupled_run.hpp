@@ -18,8 +18,8 @@
 #include "run_folder.hpp"
 #include "snapshots.hpp"
 #include "specimen.hpp"
+#include "stage_action.hpp"
 #include "stage_checkpoint.hpp"
-#include "wall_control.hpp"
 #include "watchdog.hpp"
 
 namespace cfddem {
@@ -45,10 +45,9 @@ class CoupledRun {
   void output(Stage& stage, const WallBox& box, bool settled);
   void report_progress(Stage& stage);
   json finish(const Stage& stage);
-  void append_row(const Stage& stage, const WallBox& box);
+  void append_row(Stage& stage, const WallBox& box);
   void checkpoint_in_stage(const Stage& stage);
   void stop_if_signalled() const;
-  std::map<std::string, double> seepage_pressures(const StageSpec& spec, const WallBox& start) const;
   std::string progress(const Stage& stage) const;
   double wall_seconds_since(std::chrono::steady_clock::time_point t) const;
 
@@ -63,7 +62,6 @@ class CoupledRun {
   Peers peers_;
   Watchdog watchdog_{case_};
   StageCheckpoint stage_checkpoint_{folder_};
-  ErosionRecord erosion_{case_.dem};
   std::function<void(const json&)> stage_done_;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point last_checkpoint_ = started_;

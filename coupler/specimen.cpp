@@ -11,12 +11,6 @@ namespace cfddem {
 
 namespace {
 
-double value(const Observables& v, const std::string& key) {
-  const auto it = v.find(key);
-  if (it == v.end()) throw std::runtime_error(fmt::format("a peer did not report {}", key));
-  return it->second;
-}
-
 WallReading wall_reading(Face f, const WallBox& box, const observables::DemState& dem) {
   const int i = static_cast<int>(f), a = face_axis(f);
   // The grains push the wall outwards: the compressive force is minus its inward component.
@@ -85,52 +79,6 @@ void record_specimen(const WallBox& box, const Segment& segment, const DemSpec& 
   if (solid_inner > 0) row["specimen.void_ratio_measured"] = inner.volume() / solid_inner - 1;
   if (dem.screen) row["erosion.fines_in_specimen_mass"] = fines_mass;
   for (int a = 0; a < 3; ++a) row[fmt::format("specimen.stress.{}", "xyz"[a])] = box.axis_stress(a);
-}
-
-ErosionRecord::ErosionRecord(const DemSpec& dem) {
-  if (!dem.screen) return;
-  for (const auto& g : dem.particles)
-    if (!dem.screen->holds_group(g.name)) fines_.push_back(g.name);
-}
-
-void ErosionRecord::record(const observables::DemState& dem, Observables& row) {
-  if (fines_.empty()) return;
-  double count = 0, mass = 0, remaining = 0;
-  for (const auto& g : fines_) {
-    const auto& tally = dem.groups.at(g);
-    count += tally.removed_count;
-    mass += tally.removed_mass;
-    remaining += tally.mass;
-  }
-  const double ratio = mass + remaining > 0 ? mass / (mass + remaining) : 0.0;
-  const double time = value(row, "time");
-  row["erosion.eroded_count"] = count;
-  row["erosion.eroded_mass"] = mass;
-  row["erosion.initial_fines_mass"] = mass + remaining;
-  row["erosion.ratio"] = ratio;
-  // The first row, and the first after a branch went back in time, have no rate yet.
-  const bool later = previous_ && time > previous_->first;
-  row["erosion.rate"] = later ? (ratio - previous_->second) / (time - previous_->first) : 0.0;
-  previous_ = {time, ratio};
-}
-
-void ErosionRecord::resume_after(const Observables& row) {
-  if (fines_.empty()) return;
-  previous_ = {value(row, "time"), value(row, "erosion.ratio")};
-}
-
-void record_seepage(const SeepageSpec& seepage, const WallBox& box, const observables::FluidState& fluid,
-                    Observables& row) {
-  const double flow = fluid.inflow[static_cast<int>(seepage.inlet)];
-  const double area = box.cross_section(face_axis(seepage.inlet));
-  row["seepage.hydraulic_gradient"] = seepage.hydraulic_gradient;
-  row["seepage.flow_rate"] = flow;
-  row["seepage.superficial_velocity"] = flow / area;
-  row["seepage.permeability_cm_per_s"] = 100 * flow / (area * seepage.hydraulic_gradient);
-}
-
-double seepage_inlet_pressure(const SeepageSpec& seepage, const Case& c, const WallBox& start) {
-  return seepage.hydraulic_gradient * c.fluid->density * norm(c.dem.gravity) * start.size[face_axis(seepage.inlet)];
 }
 
 }  // namespace cfddem

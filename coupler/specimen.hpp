@@ -42,27 +42,4 @@ void record_particles(const Segment& segment, Observables& row);
 // still inside the walls (erosion.fines_in_specimen_mass).
 void record_specimen(const WallBox& box, const Segment& segment, const DemSpec& dem, Observables& row);
 
-// Erosion of the groups a screen lets through, from dem_proc's tallies: eroded count
-// and mass, erosion ratio (eroded / initial fines mass) and its rate between rows [1/s].
-class ErosionRecord {
- public:
-  explicit ErosionRecord(const DemSpec& dem);
-  void record(const observables::DemState& dem, Observables& row);
-  // Takes up a stage again after `row`, the last row it kept (a checkpoint inside a stage).
-  void resume_after(const Observables& row);
-
- private:
-  std::vector<std::string> fines_;
-  std::optional<std::pair<double, double>> previous_;  // time, erosion ratio
-};
-
-// Seepage measures: the imposed gradient, the flow rate through the inlet and the
-// permeability k = Q / (A i) [cm/s], A the specimen's cross-section.
-void record_seepage(const SeepageSpec& seepage, const WallBox& box, const observables::FluidState& fluid,
-                    Observables& row);
-
-// The inlet's pressure above hydrostatic, i rho_f |g| L, with L the specimen's length
-// between its walls as the stage begins [Pa].
-double seepage_inlet_pressure(const SeepageSpec& seepage, const Case& c, const WallBox& start);
-
 }  // namespace cfddem

@@ -41,7 +41,7 @@ double largest_slip(const Segment& segment) {
 
 // A grain that moves more than a tenth of the smallest radius in one DEM step; then the
 // fluid's own limits.
-void Watchdog::check_interval(const StageSpec& stage, const observables::DemState& dem,
+void Watchdog::check_interval(const StageSpec& stage, double wall_speed, const observables::DemState& dem,
                               const observables::FluidState* fluid, const Segment& segment) const {
   const double speed = dem.max_particle_speed;
   const double limit = 0.1 * 0.5 * case_.dem.smallest_diameter() / case_.dem.timestep;
@@ -50,15 +50,15 @@ void Watchdog::check_interval(const StageSpec& stage, const observables::DemStat
              fmt::format("a grain moves at {:.3g} m/s, more than a tenth of the smallest radius "
                          "per DEM step ({:.3g} m/s)",
                          speed, limit));
-  if (fluid) check_fluid(stage, speed, *fluid, segment);
+  if (fluid) check_fluid(stage, speed, wall_speed, *fluid, segment);
 }
 
 // A porosity field that lost more than 5 % of the solid to its floor, (native solver,
 // explicit convection) a fluid Courant number above 1, or a grain far faster than
 // anything in the fluid could drive it or slipping past the fluid far faster than it
 // settles.
-void Watchdog::check_fluid(const StageSpec& stage, double speed, const observables::FluidState& fluid,
-                           const Segment& segment) const {
+void Watchdog::check_fluid(const StageSpec& stage, double speed, double wall_speed,
+                           const observables::FluidState& fluid, const Segment& segment) const {
   const double time = segment.header().dem_time;
   // Cells much smaller than the grains: the porosity floor clips whole cells inside them,
   // and the drag and buoyancy the fluid applies no longer match the particles' volume.
@@ -73,7 +73,7 @@ void Watchdog::check_fluid(const StageSpec& stage, double speed, const observabl
   // In a fluid no grain outruns, by far, its settling speed plus the fluid and the walls;
   // nor slips past the fluid around it much faster than it settles (explicit forces
   // past their interval drag grain and fluid into a growing oscillation together).
-  const double reach = settling_speed_ + fluid.max_fluid_speed + (stage.servo ? stage.servo->max_wall_speed : 0.0);
+  const double reach = settling_speed_ + fluid.max_fluid_speed + wall_speed;
   if (speed > 10 * reach)
     unstable(stage, time,
              fmt::format("a grain moves at {:.3g} m/s, more than ten times its settling speed plus the "

@@ -18,14 +18,15 @@ inline constexpr double kMostClippedSolid = 0.05;
 class Watchdog {
  public:
   explicit Watchdog(const Case& c);
-  // `fluid`: the fluid's state after the interval, nullptr in a stage without fluid.
-  void check_interval(const StageSpec& stage, const observables::DemState& dem, const observables::FluidState* fluid,
-                      const Segment& segment) const;
+  // `wall_speed`: the fastest the stage moves a wall [m/s]; `fluid`: the fluid's state
+  // after the interval, nullptr in a stage without fluid.
+  void check_interval(const StageSpec& stage, double wall_speed, const observables::DemState& dem,
+                      const observables::FluidState* fluid, const Segment& segment) const;
   // Every value of a row must be finite.
   void check_row(const std::map<std::string, double>& row, const StageSpec& stage, double time) const;
 
  private:
-  void check_fluid(const StageSpec& stage, double speed, const observables::FluidState& fluid,
+  void check_fluid(const StageSpec& stage, double speed, double wall_speed, const observables::FluidState& fluid,
                    const Segment& segment) const;
   [[noreturn]] void unstable(const StageSpec& stage, double time, const std::string& what) const;
 

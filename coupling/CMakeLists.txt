@@ -1,20 +1,28 @@
 # The one library all three processes link: wire format, shared memory, transport,
 # the case model and the physics models selected by name.
+# The models chosen by name (drag laws, servo controllers) register themselves from their
+# own files, which nothing refers to: every program takes the whole archive, or the
+# linker would leave them out.
+add_library(cfddem_models STATIC
+  src/drag_laws.cpp
+  src/drag/di_felice.cpp
+  src/servo_laws.cpp
+  src/servo/adaptive.cpp
+)
+target_include_directories(cfddem_models PUBLIC include)
+target_link_libraries(cfddem_models PUBLIC nlohmann_json::nlohmann_json fmt::fmt)
+
 add_library(cfddem_coupling STATIC
   src/protocol.cpp
   src/observables.cpp
   src/segment.cpp
   src/channel.cpp
   src/case.cpp
-  src/drag_laws.cpp
-  src/drag/di_felice.cpp
   src/stability.cpp
   src/geometry.cpp
-  src/servo_laws.cpp
-  src/servo/adaptive.cpp
 )
 target_include_directories(cfddem_coupling PUBLIC include)
-target_link_libraries(cfddem_coupling PUBLIC
+target_link_libraries(cfddem_coupling PUBLIC "$<LINK_LIBRARY:WHOLE_ARCHIVE,cfddem_models>"
   CLI11::CLI11 Boost::boost zeromq yaml-cpp nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog rt pthread)
 
 # The MPI side of processes that run on several ranks; the coupler does not link it.

@@ -1,19 +1,13 @@
-#include "cfddem/registry.hpp"
-#include "drag/drag_laws.hpp"
+#include "cfddem/drag.hpp"
 
 namespace cfddem {
 
-namespace {
-// One line per drag law.
-const Registry<DragLaw>& registry() {
-  static const Registry<DragLaw> laws{"drag law", {
-      {"di_felice", [] { return std::make_unique<DiFeliceDrag>(); }},
-  }};
+DragLaws& drag_laws() {
+  static DragLaws laws{"drag law"};
   return laws;
 }
-}  // namespace
 
-std::vector<std::string> drag_law_names() { return registry().names(); }
-std::unique_ptr<DragLaw> make_drag_law(const std::string& name) { return registry().make(name); }
+std::vector<std::string> drag_law_names() { return drag_laws().names(); }
+std::unique_ptr<DragLaw> make_drag_law(const std::string& name) { return drag_laws().make(name); }
 
 }  // namespace cfddem

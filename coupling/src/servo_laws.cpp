@@ -1,21 +1,15 @@
-#include "cfddem/registry.hpp"
-#include "servo/servo_laws.hpp"
+#include "cfddem/servo.hpp"
 
 namespace cfddem {
 
-namespace {
-// One line per servo controller.
-const Registry<ServoController, const ServoSettings&>& registry() {
-  static const Registry<ServoController, const ServoSettings&> laws{"servo controller", {
-      {"adaptive", [](const ServoSettings& s) { return std::make_unique<AdaptiveServo>(s); }},
-  }};
-  return laws;
+ServoControllers& servo_controllers() {
+  static ServoControllers controllers{"servo controller"};
+  return controllers;
 }
-}  // namespace
 
-std::vector<std::string> servo_names() { return registry().names(); }
+std::vector<std::string> servo_names() { return servo_controllers().names(); }
 std::unique_ptr<ServoController> make_servo(const std::string& name, const ServoSettings& settings) {
-  return registry().make(name, settings);
+  return servo_controllers().make(name, settings);
 }
 
 }  // namespace cfddem

@@ -1,6 +1,6 @@
 // The coupler's own logic, without processes: the stage plan and where a resumed run
-// takes it up, the resume cursor, the `until` rule, the erosion record, the triaxial
-// summary and the watchdog's limits.
+// takes it up, the resume cursor, the stage actions (the `until` rule, the erosion
+// record, the triaxial summary) and the watchdog's limits.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -11,9 +11,9 @@
 #include "cfddem/case.hpp"
 #include "results.hpp"
 #include "specimen.hpp"
+#include "stage_action.hpp"
 #include "stage_checkpoint.hpp"
 #include "stage_plan.hpp"
-#include "wall_control.hpp"
 #include "watchdog.hpp"
 
 namespace fs = std::filesystem;
@@ -34,6 +34,13 @@ observables::DemState cube(double side, double stress) {
     s.wall_force[i][a] = (face_is_max(f) ? 1.0 : -1.0) * stress * side * side;
   }
   return s;
+}
+
+spdlog::logger g_log{"test"};
+
+std::unique_ptr<StageAction> action(const std::string& name, const Case& c, const StageSpec& stage,
+                                    const WallBox& start) {
+  return stage_actions().make(name, {c, stage, start, g_log});
 }
 
 StageSpec servo_stage(double target, UntilSpec until) {
@@ -96,29 +103,56 @@ TEST(StageCursor, ACheckpointsCursorReadsBackTheSame) {
 }
 
 TEST(UntilRule, EndsAStageOnlyAfterTheSpecimenStaysCalmLongEnough) {
+  const Case c = load_case(kQuick);
   const StageSpec stage = servo_stage(1e5, {0.01, 1e-5});
-  const WallBox start = wall_box(cube(0.1, 1e5));
-  StageWalls walls(stage, start);
-  const double solid = 6e-4, calm_energy = 1e-6 * 1e5 * solid;
+  const WallBox start = wall_box(cube(0.1, 1e5)), off = wall_box(cube(0.1, 1.05e5));
+  observables::DemState calm, restless;
+  calm.solid_volume = restless.solid_volume = 6e-4;
+  calm.kinetic_energy = 1e-6 * 1e5 * calm.solid_volume;
+  restless.kinetic_energy = 100 * calm.kinetic_energy;
+  const auto until = action("until", c, stage, start);
+  std::string why;
   // Nine calm intervals are not enough (at least ten are needed).
-  for (int i = 0; i < 9; ++i) EXPECT_FALSE(walls.settled(start, calm_energy, solid));
+  for (int i = 0; i < 9; ++i) EXPECT_FALSE(until->ends_stage({start, calm, nullptr}, why));
   // A moment off the target starts the count again.
-  EXPECT_FALSE(walls.settled(wall_box(cube(0.1, 1.05e5)), calm_energy, solid));
-  for (int i = 0; i < 9; ++i) EXPECT_FALSE(walls.settled(start, calm_energy, solid));
-  EXPECT_TRUE(walls.settled(start, calm_energy, solid));
+  EXPECT_FALSE(until->ends_stage({off, calm, nullptr}, why));
+  for (int i = 0; i < 9; ++i) EXPECT_FALSE(until->ends_stage({start, calm, nullptr}, why));
+  EXPECT_TRUE(until->ends_stage({start, calm, nullptr}, why));
+  EXPECT_NE(why.find("kinetic energy ratio below"), std::string::npos) << why;
   // Too much kinetic energy is not calm, whatever the stresses.
-  StageWalls restless(stage, start);
-  for (int i = 0; i < 20; ++i) EXPECT_FALSE(restless.settled(start, 100 * calm_energy, solid));
+  const auto busy = action("until", c, stage, start);
+  for (int i = 0; i < 20; ++i) EXPECT_FALSE(busy->ends_stage({start, restless, nullptr}, why));
 }
 
 TEST(UntilRule, ItsCountSurvivesACheckpoint) {
+  const Case c = load_case(kQuick);
   const StageSpec stage = servo_stage(1e5, {0.01, 1e-5});
   const WallBox start = wall_box(cube(0.1, 1e5));
-  StageWalls walls(stage, start);
-  for (int i = 0; i < 9; ++i) walls.settled(start, 0, 6e-4);
-  StageWalls taken_up(stage, start);
-  taken_up.restore(walls.state());
-  EXPECT_TRUE(taken_up.settled(start, 0, 6e-4));
+  observables::DemState still;
+  still.solid_volume = 6e-4;
+  std::string why;
+  const auto until = action("until", c, stage, start);
+  for (int i = 0; i < 9; ++i) until->ends_stage({start, still, nullptr}, why);
+  const auto taken_up = action("until", c, stage, start);
+  taken_up->restore(until->state(), {});
+  EXPECT_TRUE(taken_up->ends_stage({start, still, nullptr}, why));
+}
+
+TEST(StageActions, EachStageGetsTheActionsItsKeysAskFor) {
+  const Case c = load_case(kQuick);
+  const WallBox start = wall_box(cube(0.1, 1e5));
+  StageSpec plain{};
+  plain.name = "settle";
+  EXPECT_FALSE(StageActionList({c, plain, start, g_log}).moves_walls());
+  const StageSpec servo = servo_stage(1e5, {0.01, 1e-5});
+  const StageActionList with_servo({c, servo, start, g_log});
+  EXPECT_TRUE(with_servo.moves_walls());
+  EXPECT_DOUBLE_EQ(with_servo.wall_speed(), 0.1);
+  // The quick specimen has a screen: every stage records erosion, the servo its walls.
+  const auto state = with_servo.state();
+  EXPECT_TRUE(state.contains("erosion") && state.contains("servo") && state.contains("until")) << state.dump();
+  EXPECT_FALSE(state.contains("loading") || state.contains("seepage")) << state.dump();
+  EXPECT_THROW(stage_actions().make("shake", {c, plain, start, g_log}), std::invalid_argument);
 }
 
 TEST(WallBox, StressesAndSizeFromTheWallsReadings) {
@@ -128,29 +162,37 @@ TEST(WallBox, StressesAndSizeFromTheWallsReadings) {
 }
 
 TEST(ErosionRecord, RatioOfTheInitialFinesAndItsRate) {
-  Case c = load_case(kQuick);
-  ErosionRecord record(c.dem);
+  const Case c = load_case(kQuick);
   ASSERT_TRUE(c.dem.screen.has_value());
+  const WallBox box = wall_box(cube(0.1, 1e5));
+  const auto record = action("erosion", c, c.stages[0], box);
   const std::string fines = "fine";
   observables::DemState dem;
   dem.groups["coarse"] = {100, 10, 0, 0};
   dem.groups[fines] = {900, 0.9, 0, 0};
   Observables first{{"time", 1.0}};
-  record.record(dem, first);
+  record->record({box, dem, nullptr}, first);
   EXPECT_DOUBLE_EQ(first.at("erosion.ratio"), 0);
   EXPECT_DOUBLE_EQ(first.at("erosion.rate"), 0);
   // A tenth of the fines gone half a second later; the coarse grains do not count.
   dem.groups[fines] = {810, 0.81, 90, 0.09};
   dem.groups["coarse"].removed_mass = 5;
   Observables second{{"time", 1.5}};
-  record.record(dem, second);
+  record->record({box, dem, nullptr}, second);
   EXPECT_NEAR(second.at("erosion.ratio"), 0.1, 1e-12);
   EXPECT_NEAR(second.at("erosion.initial_fines_mass"), 0.9, 1e-12);
   EXPECT_NEAR(second.at("erosion.rate"), 0.2, 1e-12);
   EXPECT_DOUBLE_EQ(second.at("erosion.eroded_count"), 90);
+  // Taken up after the first row, the rate is the same.
+  const auto taken_up = action("erosion", c, c.stages[0], box);
+  taken_up->restore(nullptr, first);
+  Observables again{{"time", 1.5}};
+  taken_up->record({box, dem, nullptr}, again);
+  EXPECT_NEAR(again.at("erosion.rate"), 0.2, 1e-12);
 }
 
 TEST(TriaxialSummary, PeakResidualAndDilationFromTheRows) {
+  const Case c = load_case(kQuick);
   const fs::path file = fs::temp_directory_path() / fmt::format("cfddem-triaxial-{}.h5", ::getpid());
   {
     Results results(file, false);
@@ -165,7 +207,11 @@ TEST(TriaxialSummary, PeakResidualAndDilationFromTheRows) {
                       {"triaxial.friction_angle", phi},
                       {"triaxial.volumetric_strain", volumetric}});
     }
-    const auto summary = triaxial_summary(results);
+    StageSpec shear{};
+    shear.loading = LoadingSpec{2, 0.1};
+    nlohmann::ordered_json stage_summary;
+    action("loading", c, shear, wall_box(cube(0.1, 1e5)))->summarise(results, stage_summary);
+    const auto summary = stage_summary.at("triaxial");
     EXPECT_NEAR(summary.at("peak_deviatoric_stress").get<double>(), 300, 1e-9);
     EXPECT_NEAR(summary.at("axial_strain_at_peak").get<double>(), 0.03, 1e-12);
     EXPECT_NEAR(summary.at("peak_friction_angle").get<double>(), 40, 1e-9);
@@ -184,10 +230,10 @@ TEST(Watchdog, StopsAGrainThatCrossesATenthOfTheSmallestRadiusInOneStep) {
   const double limit = 0.1 * 0.5 * c.dem.smallest_diameter() / c.dem.timestep;
   observables::DemState dem;
   dem.max_particle_speed = 0.9 * limit;
-  EXPECT_NO_THROW(watchdog.check_interval(c.stages[0], dem, nullptr, segment));
+  EXPECT_NO_THROW(watchdog.check_interval(c.stages[0], 0.0, dem, nullptr, segment));
   dem.max_particle_speed = 1.1 * limit;
   try {
-    watchdog.check_interval(c.stages[0], dem, nullptr, segment);
+    watchdog.check_interval(c.stages[0], 0.0, dem, nullptr, segment);
     FAIL() << "no exception";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("more than a tenth of the smallest radius"), std::string::npos) << e.what();
@@ -200,9 +246,9 @@ TEST(Watchdog, StopsAPorosityFieldThatLostTheSolidAndAValueNoLongerFinite) {
   const Segment segment = Segment::create_private(c.segment_slots(), c.segment_cells());
   observables::FluidState fluid;
   fluid.clipped_solid_share = 0.5 * kMostClippedSolid;
-  EXPECT_NO_THROW(watchdog.check_interval(c.stages[0], {}, &fluid, segment));
+  EXPECT_NO_THROW(watchdog.check_interval(c.stages[0], 0.0, {}, &fluid, segment));
   fluid.clipped_solid_share = 2 * kMostClippedSolid;
-  EXPECT_THROW(watchdog.check_interval(c.stages[0], {}, &fluid, segment), std::runtime_error);
+  EXPECT_THROW(watchdog.check_interval(c.stages[0], 0.0, {}, &fluid, segment), std::runtime_error);
   EXPECT_NO_THROW(watchdog.check_row({{"time", 1.0}}, c.stages[0], 1.0));
   EXPECT_THROW(watchdog.check_row({{"specimen.void_ratio", NAN}}, c.stages[0], 1.0), std::runtime_error);
 }

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "cfddem/registry.hpp"
+
 namespace cfddem {
 
 struct DragQuery {
@@ -27,6 +29,9 @@ class DragLaw {
   virtual double coefficient(const DragQuery& q) const = 0;
 };
 
+// The drag laws by name; each registers itself in its own file under src/drag/.
+using DragLaws = Registry<DragLaw>;
+DragLaws& drag_laws();
 // Throws std::invalid_argument listing the valid names when `name` is unknown.
 std::unique_ptr<DragLaw> make_drag_law(const std::string& name);
 std::vector<std::string> drag_law_names();

@@ -1,6 +1,10 @@
 // Models selected by name: a table of factories, and an error that lists the valid
-// names when a case asks for one that is not there.
+// names when a case asks for one that is not there. A model adds itself from its own
+// file with a static Registration (as LAMMPS registers its styles).
 #pragma once
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <functional>
 #include <map>
@@ -9,21 +13,33 @@
 #include <string>
 #include <vector>
 
-#include <fmt/format.h>
-#include <fmt/ranges.h>
-
 namespace cfddem {
 
 template <class Product, class... Args>
 class Registry {
  public:
   using Factory = std::function<std::unique_ptr<Product>(Args...)>;
-  Registry(std::string kind, std::map<std::string, Factory> factories)
+  Registry(std::string kind, std::map<std::string, Factory> factories = {})
       : kind_(std::move(kind)), factories_(std::move(factories)) {}
+
+  // Throws on a name taken twice (two files registering the same model).
+  void add(const std::string& name, Factory factory) {
+    if (!factories_.emplace(name, std::move(factory)).second)
+      throw std::logic_error(fmt::format("{} '{}' registered twice", kind_, name));
+  }
 
   std::vector<std::string> names() const {
     std::vector<std::string> out;
     for (const auto& kv : factories_) out.push_back(kv.first);
+    return out;
+  }
+
+  // Every model's product with its name, in name order, leaving out those whose factory
+  // declines (nullptr).
+  std::vector<std::pair<std::string, std::unique_ptr<Product>>> make_all(Args... args) const {
+    std::vector<std::pair<std::string, std::unique_ptr<Product>>> out;
+    for (const auto& [name, factory] : factories_)
+      if (auto p = factory(args...)) out.emplace_back(name, std::move(p));
     return out;
   }
 
@@ -37,6 +53,14 @@ class Registry {
  private:
   std::string kind_;
   std::map<std::string, Factory> factories_;
+};
+
+// `static const Registration<R> r{registry(), "name", factory};` in a model's own file.
+template <class R>
+struct Registration {
+  Registration(R& registry, const std::string& name, typename R::Factory factory) {
+    registry.add(name, std::move(factory));
+  }
 };
 
 }  // namespace cfddem

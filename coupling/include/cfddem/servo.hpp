@@ -9,18 +9,20 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cfddem/registry.hpp"
+
 namespace cfddem {
 
 struct ServoSettings {
-  double target_stress;   // [Pa], compression positive
-  double max_speed;       // [m/s] the wall never moves faster
-  double gain;            // fraction of the stress error to close per update, in (0, 1]
+  double target_stress;  // [Pa], compression positive
+  double max_speed;      // [m/s] the wall never moves faster
+  double gain;           // fraction of the stress error to close per update, in (0, 1]
 };
 
 struct WallReading {
-  double force;           // compressive normal force on the wall [N]
-  double position;        // inward displacement of the wall [m] (any fixed origin)
-  double area;            // current loaded area [m2]
+  double force;     // compressive normal force on the wall [N]
+  double position;  // inward displacement of the wall [m] (any fixed origin)
+  double area;      // current loaded area [m2]
 };
 
 class ServoController {
@@ -33,6 +35,9 @@ class ServoController {
   virtual void restore(const nlohmann::json& state) = 0;
 };
 
+// The controllers by name; each registers itself in its own file under src/servo/.
+using ServoControllers = Registry<ServoController, const ServoSettings&>;
+ServoControllers& servo_controllers();
 // Throws std::invalid_argument listing the valid names when `name` is unknown.
 std::unique_ptr<ServoController> make_servo(const std::string& name, const ServoSettings& settings);
 std::vector<std::string> servo_names();

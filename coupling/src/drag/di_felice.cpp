@@ -7,9 +7,15 @@
 // K = 1/8 Cd |u_r| rho pi d^2 n^(2 - chi).
 #include <cmath>
 
-#include "drag_laws.hpp"
+#include "cfddem/drag.hpp"
 
 namespace cfddem {
+
+namespace {
+
+struct DiFeliceDrag final : DragLaw {
+  double coefficient(const DragQuery& q) const override;
+};
 
 double DiFeliceDrag::coefficient(const DragQuery& q) const {
   const double n = q.porosity;
@@ -21,5 +27,9 @@ double DiFeliceDrag::coefficient(const DragQuery& q) const {
   const double chi = 3.7 - 0.65 * std::exp(-0.5 * std::pow(1.5 - std::log10(reynolds), 2));
   return 0.125 * cd_speed * q.fluid_density * M_PI * q.diameter * q.diameter * std::pow(n, 2.0 - chi);
 }
+
+const Registration<DragLaws> registration{drag_laws(), "di_felice", [] { return std::make_unique<DiFeliceDrag>(); }};
+
+}  // namespace
 
 }  // namespace cfddem

@@ -1,16 +1,37 @@
 #include <algorithm>
 #include <cmath>
 
-#include "servo_laws.hpp"
+#include "cfddem/servo.hpp"
 
 namespace cfddem {
 
 namespace {
-constexpr double kSmoothing = 0.3;        // weight of a new stiffness sample
-constexpr double kSmallestStep = 1e-12;   // [m] below this a secant is noise
-constexpr double kLearningError = 0.05;   // learn the stiffness only while the error is this large
-constexpr double kIntegralShare = 1.0;    // integral gain as a share of the proportional gain
-}  // namespace
+
+// Proportional-integral control with the gain set from the specimen's measured
+// stiffness against the wall (secant dF/dx of successive updates), so the same settings
+// are stable for soft and stiff specimens: each update closes `gain` of the stress
+// error, and the integral holds the target while the specimen deforms under the wall.
+// Until the wall has first touched the specimen it approaches at the largest speed.
+class AdaptiveServo final : public ServoController {
+ public:
+  explicit AdaptiveServo(const ServoSettings& s) : settings_(s) {}
+  double velocity(const WallReading& wall, double interval) override;
+  nlohmann::json state() const override;
+  void restore(const nlohmann::json& state) override;
+
+ private:
+  ServoSettings settings_;
+  double stiffness_ = 0;  // [N/m], 0 until measured
+  bool has_last_ = false;
+  WallReading last_{};
+  double last_error_ = 0;  // [Pa]
+  double integral_ = 0;    // sum of past stress errors [Pa]
+};
+
+constexpr double kSmoothing = 0.3;       // weight of a new stiffness sample
+constexpr double kSmallestStep = 1e-12;  // [m] below this a secant is noise
+constexpr double kLearningError = 0.05;  // learn the stiffness only while the error is this large
+constexpr double kIntegralShare = 1.0;   // integral gain as a share of the proportional gain
 
 double AdaptiveServo::velocity(const WallReading& wall, double interval) {
   const double error = settings_.target_stress - wall.force / wall.area;
@@ -39,8 +60,9 @@ double AdaptiveServo::velocity(const WallReading& wall, double interval) {
 }
 
 nlohmann::json AdaptiveServo::state() const {
-  return {{"stiffness", stiffness_}, {"has_last", has_last_}, {"last_force", last_.force},
-          {"last_position", last_.position}, {"last_area", last_.area}, {"last_error", last_error_},
+  return {{"stiffness", stiffness_},   {"has_last", has_last_},
+          {"last_force", last_.force}, {"last_position", last_.position},
+          {"last_area", last_.area},   {"last_error", last_error_},
           {"integral", integral_}};
 }
 
@@ -51,5 +73,10 @@ void AdaptiveServo::restore(const nlohmann::json& s) {
   last_error_ = s.at("last_error");
   integral_ = s.at("integral");
 }
+
+const Registration<ServoControllers> registration{
+    servo_controllers(), "adaptive", [](const ServoSettings& s) { return std::make_unique<AdaptiveServo>(s); }};
+
+}  // namespace
 
 }  // namespace cfddem

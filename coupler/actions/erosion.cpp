@@ -1,0 +1,68 @@
+// Erosion of the groups a screen lets through, in every stage of a case with a screen,
+// from dem_proc's tallies: eroded count and mass, erosion ratio (eroded / initial fines
+// mass) and its rate between rows [1/s].
+#include <fmt/format.h>
+
+#include <optional>
+#include <stdexcept>
+
+#include "stage_action.hpp"
+
+namespace cfddem {
+
+namespace {
+
+constexpr const char* kRatio = "erosion.ratio";
+
+double time_of(const Observables& row) {
+  const auto it = row.find("time");
+  if (it == row.end()) throw std::logic_error("a row without its time");
+  return it->second;
+}
+
+class ErosionRecord final : public StageAction {
+ public:
+  explicit ErosionRecord(const DemSpec& dem) {
+    for (const auto& g : dem.particles)
+      if (!dem.screen->holds_group(g.name)) fines_.push_back(g.name);
+  }
+
+  void record(const RowInputs& in, Observables& row) override {
+    if (fines_.empty()) return;
+    double count = 0, mass = 0, remaining = 0;
+    for (const auto& g : fines_) {
+      const auto& tally = in.dem.groups.at(g);
+      count += tally.removed_count;
+      mass += tally.removed_mass;
+      remaining += tally.mass;
+    }
+    const double ratio = mass + remaining > 0 ? mass / (mass + remaining) : 0.0;
+    const double time = time_of(row);
+    row["erosion.eroded_count"] = count;
+    row["erosion.eroded_mass"] = mass;
+    row["erosion.initial_fines_mass"] = mass + remaining;
+    row[kRatio] = ratio;
+    // A stage's first row has no rate yet.
+    row["erosion.rate"] =
+        previous_ && time > previous_->first ? (ratio - previous_->second) / (time - previous_->first) : 0.0;
+    previous_ = {time, ratio};
+  }
+
+  // Taken up after the last row a checkpoint inside the stage kept.
+  void restore(const nlohmann::json&, const Observables& last_row) override {
+    if (fines_.empty()) return;
+    previous_ = {time_of(last_row), last_row.at(kRatio)};
+  }
+
+ private:
+  std::vector<std::string> fines_;
+  std::optional<std::pair<double, double>> previous_;  // time, erosion ratio
+};
+
+const StageActionRegistration registration{stage_actions(), "erosion", [](const ActionContext& c) {
+                                             return c.c.dem.screen ? std::make_unique<ErosionRecord>(c.c.dem) : nullptr;
+                                           }};
+
+}  // namespace
+
+}  // namespace cfddem

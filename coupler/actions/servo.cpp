@@ -1,0 +1,70 @@
+// Servo walls: each of the stage's servo walls is moved by its own controller so that
+// the grains' stress on it approaches the target (stage key `servo`).
+#include "cfddem/servo.hpp"
+
+#include <fmt/format.h>
+
+#include "stage_action.hpp"
+
+namespace cfddem {
+
+namespace {
+
+class ServoWalls final : public StageAction {
+ public:
+  explicit ServoWalls(const ServoSpec& spec) : spec_(spec) {
+    for (std::size_t i = 0; i < spec_.walls.size(); ++i)
+      controllers_.push_back(make_servo(spec_.controller, {spec_.target_stress, spec_.max_wall_speed, spec_.gain}));
+  }
+
+  bool moves_walls() const override { return true; }
+  double wall_speed() const override { return spec_.max_wall_speed; }
+
+  void move_walls(const WallBox& box, double interval, nlohmann::json& walls) override {
+    for (std::size_t i = 0; i < spec_.walls.size(); ++i) {
+      const Face f = spec_.walls[i];
+      Vec3 velocity{0, 0, 0};
+      velocity[face_axis(f)] = inward_sign(f) * controllers_[i]->velocity(box.walls[static_cast<int>(f)], interval);
+      walls[face_name(f)] = velocity;
+    }
+  }
+
+  void halt_walls(nlohmann::json& walls) const override {
+    for (Face f : spec_.walls) walls[face_name(f)] = Vec3{0, 0, 0};
+  }
+
+  // Each servo wall's stress and relative stress error.
+  void record(const RowInputs& in, Observables& row) override {
+    for (Face f : spec_.walls) {
+      const double stress = in.box.stress(f);
+      row[fmt::format("servo.{}.stress", face_name(f))] = stress;
+      row[fmt::format("servo.{}.stress_error", face_name(f))] = (stress - spec_.target_stress) / spec_.target_stress;
+    }
+  }
+
+  // The controllers' learnt state.
+  nlohmann::json state() const override {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& c : controllers_) out.push_back(c->state());
+    return out;
+  }
+
+  void restore(const nlohmann::json& state, const Observables&) override {
+    if (state.size() != controllers_.size())
+      throw std::runtime_error(
+          fmt::format("checkpoint: {} servo controllers, the stage has {}", state.size(), controllers_.size()));
+    for (std::size_t i = 0; i < controllers_.size(); ++i) controllers_[i]->restore(state[i]);
+  }
+
+ private:
+  ServoSpec spec_;
+  std::vector<std::unique_ptr<ServoController>> controllers_;  // one per spec_.walls entry
+};
+
+const StageActionRegistration registration{
+    stage_actions(), "servo",
+    [](const ActionContext& c) { return c.stage.servo ? std::make_unique<ServoWalls>(*c.stage.servo) : nullptr; }};
+
+}  // namespace
+
+}  // namespace cfddem

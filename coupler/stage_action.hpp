@@ -1,0 +1,91 @@
+// A stage action: one feature of a stage on the coupler's side (servo walls, strain
+// loading, the `until` rule, seepage, erosion records), each in its own file under
+// actions/ that registers it. The stage loop calls the actions of the stage and knows
+// none of them: each says what the fluid must be told as the stage begins, moves its
+// walls every interval, may end the stage, adds its own columns to the rows and entries
+// to the stage's summary, and keeps its own state in a checkpoint inside the stage.
+#pragma once
+
+#include <spdlog/logger.h>
+
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cfddem/case.hpp"
+#include "cfddem/observables.hpp"
+#include "cfddem/registry.hpp"
+#include "specimen.hpp"
+
+namespace cfddem {
+
+class Results;
+
+// What an action is made from: the case, its stage (as it runs in its branch) and the
+// specimen's walls as the stage begins.
+struct ActionContext {
+  const Case& c;
+  const StageSpec& stage;
+  const WallBox& start;
+  spdlog::logger& log;
+};
+
+// What a row is made from, after an interval: the walls, the DEM's and (in a stage with
+// fluid, else nullptr) the fluid's state.
+struct RowInputs {
+  const WallBox& box;
+  const observables::DemState& dem;
+  const observables::FluidState* fluid;
+};
+
+class StageAction {
+ public:
+  virtual ~StageAction() = default;
+  // Pressure faces the fluid takes at their value for this stage ({face: Pa}).
+  virtual void fluid_pressures(std::map<std::string, double>& /*pressures*/) const {}
+  virtual bool moves_walls() const { return false; }
+  // The fastest it moves a wall [m/s] (the watchdog allows grains that speed).
+  virtual double wall_speed() const { return 0; }
+  // The velocities of its walls for the next `interval` seconds, as set_wall_motion takes them.
+  virtual void move_walls(const WallBox& /*box*/, double /*interval*/, nlohmann::json& /*walls*/) {}
+  virtual void halt_walls(nlohmann::json& /*walls*/) const {}
+  // Called once per interval: whether the stage has reached its end before its duration,
+  // and why (for the log).
+  virtual bool ends_stage(const RowInputs& /*now*/, std::string& /*why*/) { return false; }
+  virtual void record(const RowInputs& /*in*/, Observables& /*row*/) {}
+  virtual void summarise(const Results& /*results*/, nlohmann::ordered_json& /*summary*/) const {}
+  // Its state for a checkpoint inside the stage, and back (`last_row`: the last row the
+  // checkpoint kept).
+  virtual nlohmann::json state() const { return nullptr; }
+  virtual void restore(const nlohmann::json& /*state*/, const Observables& /*last_row*/) {}
+};
+
+// The factory of an action gives nullptr for a stage that does not use it.
+using StageActions = Registry<StageAction, const ActionContext&>;
+StageActions& stage_actions();
+using StageActionRegistration = Registration<StageActions>;
+
+// The actions of one stage, in name order, called together.
+class StageActionList {
+ public:
+  explicit StageActionList(const ActionContext& context);
+  std::map<std::string, double> fluid_pressures() const;
+  bool moves_walls() const;
+  double wall_speed() const;
+  nlohmann::json move_walls(const WallBox& box, double interval);
+  nlohmann::json halt_walls() const;
+  // Every action is asked every interval (a rule counts the intervals it has seen).
+  bool ends_stage(const RowInputs& now, std::string& why);
+  void record(const RowInputs& in, Observables& row);
+  void summarise(const Results& results, nlohmann::ordered_json& summary) const;
+  // {action name: its state}, and back.
+  nlohmann::json state() const;
+  void restore(const nlohmann::json& state, const Observables& last_row);
+
+ private:
+  std::vector<std::pair<std::string, std::unique_ptr<StageAction>>> actions_;
+};
+
+}  // namespace cfddem
