@@ -1,11 +1,11 @@
 # coupler: the `cfddem` executable users run.
 # An object library: the stage actions register themselves from their own files, which
 # nothing else refers to, so they must not be left out the way a static library's unused
-# members are.
+# members are. Every file in actions/ is one: adding a stage action is adding a file.
+file(GLOB stage_actions CONFIGURE_DEPENDS actions/*.cpp)
 add_library(cfddem_driver OBJECT commands.cpp coupled_run.cpp stage_plan.cpp stage_checkpoint.cpp peers.cpp
             watchdog.cpp stop_signals.cpp stage_action.cpp child_process.cpp results.cpp snapshots.cpp run_folder.cpp
-            specimen.cpp live_line.cpp
-            actions/erosion.cpp actions/loading.cpp actions/seepage.cpp actions/servo.cpp actions/until.cpp)
+            specimen.cpp live_line.cpp ${stage_actions})
 target_include_directories(cfddem_driver PUBLIC .)
 target_link_libraries(cfddem_driver PUBLIC cfddem_coupling ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
 target_include_directories(cfddem_driver PUBLIC ${HDF5_INCLUDE_DIRS})

@@ -78,3 +78,4 @@ set_tests_properties(solver_swap PROPERTIES FIXTURES_REQUIRED solver_runs)
 set_tests_properties(programme PROPERTIES TIMEOUT 900 PROCESSORS 2)
 # The second README command right after the first rebuilds nothing.
 add_test(NAME build_once COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/build_once.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(build_once PROPERTIES SKIP_RETURN_CODE 77)

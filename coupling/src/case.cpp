@@ -152,6 +152,24 @@ class Reader {
     return node_[key];
   }
 
+  // Every key here but `except`, as numbers: a model's own parameters.
+  std::map<std::string, double> numbers(const std::string& except) {
+    std::map<std::string, double> out;
+    for (const auto& kv : node_) {
+      const auto key = kv.first.as<std::string>();
+      if (key != except) out[key] = required<double>(key, "a number (a parameter of the model)");
+    }
+    return out;
+  }
+
+  // Writes `values` into this section (the model's parameters with their defaults).
+  void set(const std::map<std::string, double>& values) {
+    for (const auto& [key, value] : values) {
+      node_[key] = value;
+      used_.insert(key);
+    }
+  }
+
   void done() const {
     for (const auto& kv : node_) {
       const auto key = kv.first.as<std::string>();
@@ -411,6 +429,37 @@ std::string read_foam_solver(Reader& r, const std::string& key, const std::strin
   return name;
 }
 
+// `drag: NAME`, or `drag: {law: NAME, PARAMETER: number, ...}` for a law with parameters of
+// its own; the resolved case holds every parameter the law used, defaults included.
+DragSpec read_drag(Reader& r) {
+  DragSpec d;
+  const bool bare = !r.has("drag") || r.raw("drag").IsScalar();
+  std::optional<Reader> section;
+  if (bare) {
+    d.law = r.choice("drag", "di_felice", drag_law_names());
+  } else {
+    section.emplace(r.child("drag"));
+    d.law = section->choice("law", "di_felice", drag_law_names());
+    d.parameters = section->numbers("law");
+  }
+  std::map<std::string, double> used;
+  try {
+    make_drag_law(d, &used);
+  } catch (const std::invalid_argument& e) {
+    r.fail("drag", "a drag law's own parameters", e.what());
+  }
+  if (used.empty()) return d;
+  if (!section) {
+    r.raw("drag") = YAML::Node(YAML::NodeType::Map);
+    r.raw("drag")["law"] = d.law;
+    section.emplace(r.child("drag"));
+    section->choice("law", d.law, drag_law_names());
+  }
+  section->set(used);
+  d.parameters = used;
+  return d;
+}
+
 FluidSpec read_fluid(Reader r, const DemSpec& dem) {
   FluidSpec f{};
   f.solver = r.choice("solver", "native", {"native", "openfoam"});
@@ -424,7 +473,7 @@ FluidSpec read_fluid(Reader r, const DemSpec& dem) {
     r.fail("cells", "at most 20,000,000 cells", fmt::format("[{}]", fmt::join(cells, ", ")));
   f.cells = {cells[0], cells[1], cells[2]};
   f.timestep = r.positive("timestep", "a positive number [s]");
-  f.drag = r.choice("drag", "di_felice", drag_law_names());
+  f.drag = read_drag(r);
   f.force_treatment = r.choice("force_treatment", "implicit", {"explicit", "implicit"});
   f.porosity_floor = r.optional<double>("porosity_floor", 0.1, "a number in (0, 1)");
   if (!(f.porosity_floor > 0 && f.porosity_floor < 1))

@@ -43,6 +43,7 @@ out = harness.kill_a_rank(args, checks, "killed_fluid_rank", "cases/validation/s
                           "cfd_openfoam")
 # A copy whose rank-1 part of the fluid's checkpoint is unreadable: the resume fails, naming it.
 spoilt = out + "_spoilt"
+shutil.rmtree(spoilt, ignore_errors=True)  # an earlier run's copy
 shutil.copytree(out, spoilt)
 with open(os.path.join(spoilt, "checkpoints", "in_stage", "fluid.state.processor1"), "w") as f:
     f.write("not a state\n")

@@ -1,7 +1,9 @@
 #include <cmath>
+#include <filesystem>
 
 #include <gtest/gtest.h>
 
+#include "cfddem/case.hpp"
 #include "cfddem/drag.hpp"
 #include "cfddem/stability.hpp"
 
@@ -57,4 +59,35 @@ TEST(Stability, TerminalVelocityBalancesTheBuoyantWeight) {
 TEST(Stability, RayleighStepOfAFineGrain) {
   // pi r sqrt(rho / G) / (0.1631 nu + 0.8766), G = E / (2 (1 + nu)), worked by hand.
   EXPECT_NEAR(cfddem::rayleigh_step(1e-3, 2720, 1e7, 0.3), 9.03e-5, 0.01e-5);
+}
+
+TEST(DragParameters, ALawTakesItsOwnAndRefusesOthers) {
+  cfddem::ModelParameters given({{"exponent", 2.5}});
+  EXPECT_DOUBLE_EQ(given.number("exponent", 3.65), 2.5);
+  EXPECT_DOUBLE_EQ(given.number("correction", 1.0), 1.0);  // the default, recorded as used
+  EXPECT_EQ(given.used().size(), 2u);
+  EXPECT_NO_THROW(given.check_all_used("drag law x"));
+  cfddem::ModelParameters stray({{"exponnent", 2.5}});
+  stray.number("exponent", 3.65);
+  try {
+    stray.check_all_used("drag law x");
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no parameter 'exponnent' (its parameters: exponent)"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(DragParameters, TheCaseNamesTheLawAndAParameterItDoesNotHave) {
+  const auto settling = std::filesystem::path(CFDDEM_SOURCE_DIR) / "cases/validation/settling.yaml";
+  const auto c = cfddem::load_case(settling, {"fluid.drag={law: di_felice}"});
+  EXPECT_EQ(c.fluid->drag.law, "di_felice");
+  try {
+    cfddem::load_case(settling, {"fluid.drag={law: di_felice, exponent: 2}"});
+    FAIL() << "no exception";
+  } catch (const cfddem::CaseError& e) {
+    EXPECT_NE(std::string(e.what()).find("fluid.drag"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("drag law di_felice has no parameter 'exponent'"), std::string::npos)
+        << e.what();
+  }
 }

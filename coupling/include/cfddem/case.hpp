@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "cfddem/drag.hpp"
+
 namespace cfddem {
 
 using Vec3 = std::array<double, 3>;
@@ -110,7 +112,7 @@ struct FluidSpec {
   Box domain;
   std::array<int, 3> cells;
   double timestep;           // largest fluid step [s]; the interval is split evenly
-  std::string drag;          // drag law name
+  DragSpec drag;
   std::string force_treatment;  // explicit | implicit
   double porosity_floor;     // [-]
   bool no_slip_walls;

@@ -7,6 +7,7 @@
 // fixed bed the total fluid force on a particle is K (u_f - v) / n.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -29,11 +30,20 @@ class DragLaw {
   virtual double coefficient(const DragQuery& q) const = 0;
 };
 
-// The drag laws by name; each registers itself in its own file under src/drag/.
-using DragLaws = Registry<DragLaw>;
+// `fluid.drag`: a law's name, or {law: NAME, PARAMETER: number, ...}.
+struct DragSpec {
+  std::string law;
+  std::map<std::string, double> parameters;  // as given; the resolved case holds every one used
+};
+
+// The drag laws by name; each registers itself in its own file under src/drag/ and
+// reads its own parameters.
+using DragLaws = Registry<DragLaw, ModelParameters&>;
 DragLaws& drag_laws();
-// Throws std::invalid_argument listing the valid names when `name` is unknown.
-std::unique_ptr<DragLaw> make_drag_law(const std::string& name);
+// Throws std::invalid_argument listing the valid names when the law is unknown, or its
+// parameters when it has no such parameter. `used`: the parameters it took, with defaults.
+std::unique_ptr<DragLaw> make_drag_law(const DragSpec& spec, std::map<std::string, double>* used = nullptr);
+std::unique_ptr<DragLaw> make_drag_law(const std::string& law);
 std::vector<std::string> drag_law_names();
 
 }  // namespace cfddem

@@ -55,6 +55,32 @@ class Registry {
   std::map<std::string, Factory> factories_;
 };
 
+// A model's own parameters from its case sub-dictionary: the model asks for each by
+// name with its default; what it asked for, with the values used, goes back into the
+// resolved case, and a key it never asked for is an error.
+class ModelParameters {
+ public:
+  explicit ModelParameters(std::map<std::string, double> given = {}) : given_(std::move(given)) {}
+  double number(const std::string& key, double fallback) {
+    const auto it = given_.find(key);
+    return used_[key] = it == given_.end() ? fallback : it->second;
+  }
+  const std::map<std::string, double>& used() const { return used_; }
+  // Throws std::invalid_argument on a given key the model did not ask for.
+  void check_all_used(const std::string& model) const {
+    for (const auto& [key, value] : given_)
+      if (!used_.count(key)) {
+        std::vector<std::string> known;
+        for (const auto& kv : used_) known.push_back(kv.first);
+        throw std::invalid_argument(fmt::format("{} has no parameter '{}' (its parameters: {})", model, key,
+                                                known.empty() ? "none" : fmt::format("{}", fmt::join(known, ", "))));
+      }
+  }
+
+ private:
+  std::map<std::string, double> given_, used_;
+};
+
 // `static const Registration<R> r{registry(), "name", factory};` in a model's own file.
 template <class R>
 struct Registration {

@@ -28,7 +28,8 @@ double DiFeliceDrag::coefficient(const DragQuery& q) const {
   return 0.125 * cd_speed * q.fluid_density * M_PI * q.diameter * q.diameter * std::pow(n, 2.0 - chi);
 }
 
-const Registration<DragLaws> registration{drag_laws(), "di_felice", [] { return std::make_unique<DiFeliceDrag>(); }};
+const Registration<DragLaws> registration{drag_laws(), "di_felice",
+                                          [](ModelParameters&) { return std::make_unique<DiFeliceDrag>(); }};
 
 }  // namespace
 
