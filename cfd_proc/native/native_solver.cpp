@@ -1,4 +1,5 @@
 #include "native_solver.hpp"
+#include "substeps.hpp"
 
 #include "field_report.hpp"
 #include "state_file.hpp"
@@ -87,18 +88,10 @@ void NativeSolver::advance(double duration) {
   const std::vector<double> eps_start = porosity_;
   const std::vector<double> eps_end = particles_.porosity();
   particles_.drag_sources(fluid_, drag_);
-  const int steps = std::max(1, static_cast<int>(std::ceil(duration / spec_.timestep - 1e-9)));
-  const double dt = duration / steps;
-  std::vector<double> eps_prev = eps_start, eps_next(cells_);
-  for (int s = 1; s <= steps; ++s) {
-    const double w = static_cast<double>(s) / steps;
-    for (int c = 0; c < cells_; ++c) eps_next[c] = (1 - w) * eps_start[c] + w * eps_end[c];
-    substep(dt, eps_prev, eps_next);
-    eps_prev = eps_next;
-  }
+  last_step_ = run_substeps(duration, spec_.timestep, eps_start, eps_end,
+                            [&](double dt, const auto& before, const auto& after) { substep(dt, before, after); });
   porosity_ = eps_end;
   time_ += duration;
-  last_step_ = dt;
   check_finite();
   fluid_ = cell_fields();
   particles_.publish(fluid_, pressure_, time_);

@@ -11,6 +11,7 @@
 #include "field_report.hpp"
 #include "foam_case.hpp"
 #include "state_file.hpp"
+#include "substeps.hpp"
 
 namespace cfddem::cfd {
 
@@ -272,19 +273,14 @@ void OpenFoamSolver::advance(double duration) {
     for (int c = 0; c < grid_.count(); ++c) eps_start[c] = local(c) ? now[foam_cell_[c]] : 1.0;
     const std::vector<double> eps_end = particles_.porosity();
     set_drag_sources();
-    const int steps = std::max(1, static_cast<int>(std::ceil(duration / spec_.timestep - 1e-9)));
-    const double dt = duration / steps;
-    std::vector<double> eps(grid_.count());
-    for (int s = 1; s <= steps; ++s) {
-      const double w = static_cast<double>(s) / steps;
-      for (int c = 0; c < grid_.count(); ++c) eps[c] = (1 - w) * eps_start[c] + w * eps_end[c];
-      foam_->time->setDeltaT(dt);
-      ++*foam_->time;
-      set_porosity(eps);
-      update_inlets();
-      piso_step();
-    }
-    last_step_ = dt;
+    last_step_ = run_substeps(duration, spec_.timestep, eps_start, eps_end,
+                              [&](double dt, const auto&, const auto& eps) {
+                                foam_->time->setDeltaT(dt);
+                                ++*foam_->time;
+                                set_porosity(eps);
+                                update_inlets();
+                                piso_step();
+                              });
     check_finite();
     publish();
   });
