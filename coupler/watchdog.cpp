@@ -53,8 +53,8 @@ void Watchdog::check_interval(const StageSpec& stage, double wall_speed, const o
   if (fluid) check_fluid(stage, speed, wall_speed, *fluid, segment);
 }
 
-// A porosity field that lost more than 5 % of the solid to its floor, (native solver,
-// explicit convection) a fluid Courant number above 1, or a grain far faster than
+// A porosity field that lost more than 5 % of the solid to its floor, (a solver whose
+// convection is explicit) a fluid Courant number above 1, or a grain far faster than
 // anything in the fluid could drive it or slipping past the fluid far faster than it
 // settles.
 void Watchdog::check_fluid(const StageSpec& stage, double speed, double wall_speed,
@@ -67,7 +67,7 @@ void Watchdog::check_fluid(const StageSpec& stage, double speed, double wall_spe
              fmt::format("the porosity field holds {:.1f} % less solid than the particles (the cells are "
                          "so small that the porosity floor clips them; at most {:.0f} % is allowed)",
                          100 * fluid.clipped_solid_share, 100 * kMostClippedSolid));
-  if (case_.fluid->solver == "native" && (!std::isfinite(fluid.courant) || fluid.courant > 1))
+  if (fluid.explicit_convection && (!std::isfinite(fluid.courant) || fluid.courant > 1))
     unstable(stage, time,
              fmt::format("the fluid's Courant number is {:.3g}, above 1 (its convection is explicit)", fluid.courant));
   // In a fluid no grain outruns, by far, its settling speed plus the fluid and the walls;

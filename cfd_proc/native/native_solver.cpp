@@ -300,6 +300,7 @@ void NativeSolver::observe(observables::FluidState& state, observables::FluidPro
     }
   state.max_fluid_speed = max_speed;
   state.courant = courant;
+  state.explicit_convection = 1;
   state.min_porosity = *std::min_element(porosity_.begin(), porosity_.end());
   state.clipped_solid_share = particles_.clipped_solid_share();
   // Flow into the domain through each face.

@@ -37,6 +37,7 @@ const Scalars<GroupTally> kGroupTallies{{"count.{}", &GroupTally::count},
 const Scalars<FluidState> kFluidScalars{{"fluid_time", &FluidState::fluid_time},
                                         {"max_fluid_speed", &FluidState::max_fluid_speed},
                                         {"courant", &FluidState::courant},
+                                        {"explicit_convection", &FluidState::explicit_convection},
                                         {"min_porosity", &FluidState::min_porosity},
                                         {"clipped_solid_share", &FluidState::clipped_solid_share}};
 const PerFace<FluidState> kFluidPerFace{{"inflow.{}", &FluidState::inflow},

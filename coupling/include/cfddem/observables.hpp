@@ -53,6 +53,7 @@ struct FluidState {
   double fluid_time = 0;                  // [s]
   double max_fluid_speed = 0;             // interstitial [m/s]
   double courant = 0;                     // largest cell Courant number of the last fluid step [-]
+  double explicit_convection = 0;  // 1: the solver's convection is explicit, its Courant number must stay below 1
   double min_porosity = 1;                // [-]
   double clipped_solid_share = 0;         // share of the particles' volume the porosity floor removed [-]
   std::array<double, 6> inflow{};         // volume flow into the domain through each face [m3/s]
