@@ -1,4 +1,5 @@
-// The specimen as its six walls see it: size, wall stresses, void ratio, erosion.
+// The specimen as its six walls and the particles in shared memory see it: size, wall
+// stresses, void ratio, the fines still inside.
 #pragma once
 
 #include <array>
