@@ -36,6 +36,7 @@ add_subdirectory(coupling)
 add_subdirectory(dem_proc)
 add_subdirectory(cfd_proc)
 add_subdirectory(coupler)
+add_subdirectory(suffusion)
 add_subdirectory(bench)
 
 enable_testing()

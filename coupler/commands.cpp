@@ -15,6 +15,7 @@
 
 #include "cfddem/case.hpp"
 #include "cfddem/stability.hpp"
+#include "case_rules.hpp"
 #include "child_process.hpp"
 #include "coupled_run.hpp"
 #include "live_line.hpp"
@@ -126,6 +127,7 @@ int exec_script(const std::string& name, const std::vector<std::string>& argumen
 int check_case(const fs::path& case_path, const std::vector<std::string>& overrides) {
   try {
     const Case c = load_case(case_path, overrides);
+    check_case_rules(c);
     auto log = spdlog::stderr_color_mt("check");
     log->set_pattern("%^%l%$ %v");
     const auto findings = stability_report(c);
@@ -142,6 +144,7 @@ int run_case(const fs::path& case_path, const RunOptions& options) {
   std::optional<RunFolder> folder;
   try {
     c = load_case(case_path, options.overrides);
+    check_case_rules(*c);
     find_children(*c);
     folder.emplace(options.out.empty() ? fs::path("runs") / c->name : options.out);
     std::ofstream(folder->resolved_case()) << c->resolved_yaml;

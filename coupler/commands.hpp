@@ -17,7 +17,7 @@ int run_case(const std::filesystem::path& case_path, const RunOptions& options);
 // `cfddem resume RUN_DIR`: continues an interrupted or failed run after the last stage
 // that completed and left its checkpoint, with the folder's resolved case.
 int resume_run(const std::filesystem::path& run_folder);
-// Subcommands written in Python (coupler/<name>.py, installed beside cfddem as
+// Subcommands written in Python (coupler/<name>.py, suffusion/analyse.py; installed beside cfddem as
 // cfddem_<name>.py): `render` and `sweep`. Replaces this process with the script.
 int exec_script(const std::string& name, const std::vector<std::string>& arguments);
 int check_case(const std::filesystem::path& case_path, const std::vector<std::string>& overrides);

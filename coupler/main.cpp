@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
   auto* render = app.add_subcommand("render", "pictures of a run from its snapshots, into RUN_FOLDER/pictures");
   render->add_option("run_folder", run_folder, "the run's folder")->required();
 
-  // Subcommands written in Python (coupler/<name>.py) parse their own arguments.
+  // Subcommands written in Python (coupler/<name>.py, suffusion/analyse.py) parse their own arguments.
   const std::vector<std::pair<std::string, std::string>> scripts{
       {"sweep", "run a case over combinations of key values and chart cost against accuracy (cfddem sweep --help)"},
       {"campaign",

@@ -591,21 +591,14 @@ StageSpec read_stage(Reader r, const DemSpec& dem, const std::optional<FluidSpec
   return s;
 }
 
-bool servo_on_all_walls(const StageSpec& s) { return s.servo && s.servo->walls.size() == kFaces.size(); }
-
-// The test programme's order: a specimen is consolidated (all six walls under a servo)
-// before it is sheared, it is not eroded after shearing, and the per-pressure stages
-// come last, together, without fluid (their branches restart the DEM only).
+// The branches' order: the per-pressure stages come last, together, without fluid (their
+// branches restart the DEM only), after a shared stage. (An application adds its own
+// rules of order: suffusion/programme_rules.cpp.)
 void check_stage_order(const Case& c, const Reader& top) {
-  bool consolidated = false, sheared = false, branched = false;
+  bool branched = false;
   for (std::size_t i = 0; i < c.stages.size(); ++i) {
     const StageSpec& s = c.stages[i];
     const std::string where = fmt::format("stage '{}'", s.name);
-    if (s.loading && !consolidated)
-      top.fail(where, "an earlier stage that consolidates the specimen (a servo on all six walls) before it is "
-                      "sheared", "none");
-    if (s.seepage && sheared)
-      top.fail(where, "seepage before shearing (a sheared specimen is not eroded in this programme)", "seepage after it");
     if (s.per_confining_pressure && i == 0)
       top.fail(where, "a shared stage before the per-pressure stages (they branch from its checkpoint)", "none");
     if (branched && !s.per_confining_pressure)
@@ -613,8 +606,6 @@ void check_stage_order(const Case& c, const Reader& top) {
                "a shared stage after them");
     if (s.per_confining_pressure && s.fluid)
       top.fail(where, "fluid: false (the branches restart the DEM only)", "a per-pressure stage with fluid");
-    consolidated = consolidated || servo_on_all_walls(s);
-    sheared = sheared || s.loading.has_value();
     branched = branched || s.per_confining_pressure;
   }
   if (!c.confining_pressures.empty() && !branched)
