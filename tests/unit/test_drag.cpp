@@ -1,7 +1,8 @@
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <filesystem>
-
-#include <gtest/gtest.h>
+#include <fstream>
 
 #include "cfddem/case.hpp"
 #include "cfddem/drag.hpp"
@@ -90,4 +91,33 @@ TEST(DragParameters, TheCaseNamesTheLawAndAParameterItDoesNotHave) {
     EXPECT_NE(std::string(e.what()).find("drag law di_felice has no parameter 'exponent'"), std::string::npos)
         << e.what();
   }
+}
+
+namespace {
+// A law with a parameter, registered by this test alone, as a law's own file would.
+struct ScaledStokes final : cfddem::DragLaw {
+  explicit ScaledStokes(cfddem::ModelParameters& p) : factor(p.number("factor", 2.0)) {}
+  double coefficient(const cfddem::DragQuery& q) const override { return factor * 3 * M_PI * q.viscosity * q.diameter; }
+  double factor;
+};
+const cfddem::Registration<cfddem::DragLaws> scaled_stokes{
+    cfddem::drag_laws(), "scaled_stokes_for_test",
+    [](cfddem::ModelParameters& p) { return std::make_unique<ScaledStokes>(p); }};
+}  // namespace
+
+TEST(DragParameters, TheResolvedCaseHoldsEveryParameterTheLawUsed) {
+  const auto settling = std::filesystem::path(CFDDEM_SOURCE_DIR) / "cases/validation/settling.yaml";
+  // A bare name: the default goes into the resolved case, which reads back the same.
+  const auto bare = cfddem::load_case(settling, {"fluid.drag=scaled_stokes_for_test"});
+  EXPECT_DOUBLE_EQ(bare.fluid->drag.parameters.at("factor"), 2.0);
+  const auto resolved = std::filesystem::temp_directory_path() / "cfddem-drag-resolved.yaml";
+  std::ofstream(resolved) << bare.resolved_yaml;
+  const auto again = cfddem::load_case(resolved);
+  EXPECT_EQ(again.fluid->drag.law, "scaled_stokes_for_test");
+  EXPECT_DOUBLE_EQ(again.fluid->drag.parameters.at("factor"), 2.0);
+  // A given value is the one the law takes.
+  const auto given = cfddem::load_case(settling, {"fluid.drag={law: scaled_stokes_for_test, factor: 5}"});
+  const auto law = cfddem::make_drag_law(given.fluid->drag);
+  EXPECT_NEAR(law->coefficient({1e-3, 1.0, 0.1, 1000, 1e-3}), 5 * 3 * M_PI * 1e-3 * 1e-3, 1e-15);
+  std::filesystem::remove(resolved);
 }
