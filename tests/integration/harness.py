@@ -150,11 +150,13 @@ def bisect(f, lo, hi, iterations=200):
 
 def kill_a_rank(args, checks, label, case, sets, process):
     """Kills the last rank of `process` once the run has a checkpoint inside its stage: the run
-    must fail at once, leaving nothing. Returns the run folder."""
+    must fail at once, leaving nothing. Returns the run folder. The coupler must learn of it from
+    mpirun's exit, within the default reply timeout (a short one could end the run on a slow
+    machine before the kill)."""
     out = os.path.join(args.work, label)
     shm_before = set(glob.glob("/dev/shm/*"))
     coupler = subprocess.Popen([args.cfddem, "run", os.path.join(args.root, case), "--out", out,
-                                *[w for x in sets + ["supervision.reply_timeout=3"] for w in ("--set", x)]],
+                                *[w for x in sets for w in ("--set", x)]],
                                stderr=subprocess.PIPE, text=True)
 
     def ranks():
@@ -166,7 +168,11 @@ def kill_a_rank(args, checks, label, case, sets, process):
         time.sleep(0.2)
     time.sleep(1)
     victims = ranks()
-    checks.true(f"{label}: two {process} ranks were running", len(victims) == 2, f"({processes_of(out)})")
+    if len(victims) != 2:
+        coupler.kill()
+        checks.true(f"{label}: two {process} ranks were running", False,
+                    f"({processes_of(out)}; the run said: {coupler.communicate()[1][-1500:]})")
+        return out
     os.kill(max(victims), signal.SIGKILL)
     killed = time.time()
     _, err = coupler.communicate(timeout=60)
