@@ -15,6 +15,7 @@ add_library(cfddem_coupling STATIC
   src/channel.cpp
   src/case.cpp
   src/stability.cpp
+  src/stage_sections.cpp
   src/geometry.cpp
 )
 target_include_directories(cfddem_coupling PUBLIC include)

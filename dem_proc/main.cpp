@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
   MPI_Init(&argc, &argv);
   int status = 0;
   try {
-    const cfddem::Case c = cfddem::load_case(options.case_path);
+    const cfddem::Case c = cfddem::load_case(options.case_path, {}, cfddem::ActionSections::Unread);
     if (options.tcp && cfddem::ranks::count() > 1)
       throw std::runtime_error("several ranks share the particle arrays through shared memory: not with --tcp");
     cfddem::Segment segment = cfddem::open_segment(options, c);

@@ -18,13 +18,13 @@ bool servo_on_all_walls(const StageSpec& s) { return s.servo && s.servo->walls.s
 void check_programme_order(const Case& c) {
   bool consolidated = false, sheared = false;
   for (const StageSpec& s : c.stages) {
-    if (s.loading && !consolidated)
+    if (s.has("loading") && !consolidated)
       fail(c, s, "an earlier stage that consolidates the specimen (a servo on all six walls) before it is sheared",
            "none");
     if (s.seepage && sheared)
       fail(c, s, "seepage before shearing (a sheared specimen is not eroded in this programme)", "seepage after it");
     consolidated = consolidated || servo_on_all_walls(s);
-    sheared = sheared || s.loading.has_value();
+    sheared = sheared || s.has("loading");
   }
 }
 

@@ -10,7 +10,8 @@ add_executable(unit_tests
   unit/test_servo.cpp
   unit/test_geometry.cpp
 )
-target_link_libraries(unit_tests PRIVATE cfddem_coupling cfd_common GTest::gtest_main)
+# The case reader with the stage actions that read their own stage sections.
+target_link_libraries(unit_tests PRIVATE cfddem_driver cfd_common GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE CFDDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(unit_tests)
 

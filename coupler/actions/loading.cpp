@@ -5,12 +5,48 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cfddem/stage_sections.hpp"
 #include "results.hpp"
 #include "stage_action.hpp"
 
 namespace cfddem {
 
 namespace {
+
+// The two walls normal to `axis` close at a constant strain rate of the wall box's length
+// along it (true strain rate, compression positive).
+struct LoadingSpec {
+  int axis;            // 0, 1, 2 for x, y, z
+  double strain_rate;  // [1/s]
+};
+
+LoadingSpec read_loading(CaseReader& r, const Case&, const StageSpec& stage) {
+  LoadingSpec l{};
+  const auto axis = r.choice("axis", "z", {"x", "y", "z"});
+  l.axis = axis[0] - 'x';
+  l.strain_rate = r.required<double>("strain_rate", "a strain rate [1/s], compression positive");
+  if (stage.servo)
+    for (Face f : stage.servo->walls)
+      if (face_axis(f) == l.axis)
+        r.fail("axis", "an axis whose walls are not servo walls", fmt::format("{} (servo wall {})", axis, face_name(f)));
+  return l;
+}
+
+// Shear is quasi-static while the inertial number I = strain rate x d / sqrt(p / rho)
+// stays below 1e-3; taken at the largest grain and the lowest confining stress.
+std::vector<Finding> loading_findings(const Case& c, const StageSpec& s) {
+  if (!s.servo) return {};
+  const auto& loading = *s.section<LoadingSpec>("loading");
+  double density = 0;
+  for (const auto& g : c.dem.particles) density = std::max(density, g.density);
+  const double stress = s.per_confining_pressure
+                            ? *std::min_element(c.confining_pressures.begin(), c.confining_pressures.end())
+                            : s.servo->target_stress;
+  const double inertial = std::abs(loading.strain_rate) * c.dem.largest_diameter() / std::sqrt(stress / density);
+  return {{fmt::format("stage {}: inertial number", s.name), inertial, 1e-3, inertial < 1e-3,
+           fmt::format("strain rate {:g} /s, largest grain {:g} m, confining {:g} Pa; quasi-static below "
+                       "1e-3 (lower loading.strain_rate)", loading.strain_rate, c.dem.largest_diameter(), stress)}};
+}
 
 class AxialLoading final : public StageAction {
  public:
@@ -86,9 +122,12 @@ class AxialLoading final : public StageAction {
   double start_length_, start_volume_;
 };
 
+const StageSectionRegistration section{"loading", {read_loading, loading_findings}};
+
 const StageActionRegistration registration{
-    stage_actions(), "loading", [](const ActionContext& c) {
-      return c.stage.loading ? std::make_unique<AxialLoading>(*c.stage.loading, c.start) : nullptr;
+    stage_actions(), "loading", [](const ActionContext& c) -> std::unique_ptr<StageAction> {
+      const auto* spec = c.stage.section<LoadingSpec>("loading");
+      return spec ? std::make_unique<AxialLoading>(*spec, c.start) : nullptr;
     }};
 
 }  // namespace

@@ -8,11 +8,23 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cfddem/stage_sections.hpp"
 #include "stage_action.hpp"
 
 namespace cfddem {
 
 namespace {
+
+struct UntilSpec {
+  double stress_tolerance;      // relative
+  double kinetic_energy_ratio;  // [-]
+};
+
+UntilSpec read_until(CaseReader& r, const Case&, const StageSpec& stage) {
+  if (!stage.servo) r.fail_here("a stage with a servo (the rule watches the servo walls)");
+  return {r.positive("stress_tolerance", 0.01, "a positive relative tolerance"),
+          r.positive("kinetic_energy_ratio", 1e-5, "a positive ratio")};
+}
 
 class UntilSettled final : public StageAction {
  public:
@@ -51,10 +63,13 @@ class UntilSettled final : public StageAction {
   long intervals_ = 0, calm_intervals_ = 0;
 };
 
-// The case reader allows `until` only beside a servo, whose walls it watches.
+const StageSectionRegistration section{"until", {read_until, nullptr}};
+
+// Its section is read only beside a servo, whose walls it watches.
 const StageActionRegistration registration{
-    stage_actions(), "until", [](const ActionContext& c) {
-      return c.stage.until ? std::make_unique<UntilSettled>(*c.stage.until, *c.stage.servo) : nullptr;
+    stage_actions(), "until", [](const ActionContext& c) -> std::unique_ptr<StageAction> {
+      const auto* spec = c.stage.section<UntilSpec>("until");
+      return spec ? std::make_unique<UntilSettled>(*spec, *c.stage.servo) : nullptr;
     }};
 
 }  // namespace

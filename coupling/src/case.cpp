@@ -11,9 +11,11 @@
 #include <fmt/ranges.h>
 #include <yaml-cpp/yaml.h>
 
+#include "cfddem/case_reader.hpp"
 #include "cfddem/drag.hpp"
 #include "cfddem/geometry.hpp"
 #include "cfddem/servo.hpp"
+#include "cfddem/stage_sections.hpp"
 
 namespace cfddem {
 
@@ -54,214 +56,7 @@ double DemSpec::largest_diameter() const {
 
 namespace {
 
-// Walks one YAML map, remembers which keys were read, writes defaults back into the
-// tree and reports a bad or unknown key with the file and the full key path.
-class Reader {
- public:
-  Reader(YAML::Node node, std::string path, const std::string& file)
-      : node_(node), path_(std::move(path)), file_(file) {
-    if (!node_.IsMap()) fail_here("a mapping of keys");
-  }
-
-  template <class T>
-  T required(const std::string& key, const char* expected) {
-    if (!node_[key]) fail(key, expected, missing(key));
-    return get<T>(key, expected);
-  }
-
-  template <class T>
-  T optional(const std::string& key, const T& fallback, const char* expected) {
-    if (!node_[key]) node_[key] = fallback;
-    return get<T>(key, expected);
-  }
-
-  double positive(const std::string& key, const char* expected) {
-    const double v = required<double>(key, expected);
-    if (!(v > 0)) fail(key, expected, fmt::format("{}", v));
-    return v;
-  }
-
-  double positive(const std::string& key, double fallback, const char* expected) {
-    const double v = optional<double>(key, fallback, expected);
-    if (!(v > 0)) fail(key, expected, fmt::format("{}", v));
-    return v;
-  }
-
-  std::string choice(const std::string& key, const std::string& fallback,
-                     const std::vector<std::string>& allowed) {
-    const std::string expected = fmt::format("one of {}", fmt::join(allowed, ", "));
-    const auto v = optional<std::string>(key, fallback, expected.c_str());
-    if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) fail(key, expected.c_str(), v);
-    return v;
-  }
-
-  Vec3 vec3(const std::string& key, const char* expected) {
-    const auto v = required<std::vector<double>>(key, expected);
-    if (v.size() != 3) fail(key, expected, fmt::format("{} numbers", v.size()));
-    return {v[0], v[1], v[2]};
-  }
-
-  Vec3 vec3(const std::string& key, const Vec3& fallback, const char* expected) {
-    if (!node_[key]) node_[key] = std::vector<double>(fallback.begin(), fallback.end());
-    return vec3(key, expected);
-  }
-
-  Box box(const std::string& key) {
-    Reader r = child(key);
-    Box b{r.vec3("min", "three numbers [m]"), r.vec3("max", "three numbers [m]")};
-    for (int a = 0; a < 3; ++a)
-      if (!(b.max[a] > b.min[a])) r.fail("max", "each component larger than min", r.text("max"));
-    r.done();
-    return b;
-  }
-
-  Box box(const std::string& key, const Box& fallback) {
-    if (!node_[key]) {
-      node_[key]["min"] = std::vector<double>(fallback.min.begin(), fallback.min.end());
-      node_[key]["max"] = std::vector<double>(fallback.max.begin(), fallback.max.end());
-    }
-    return box(key);
-  }
-
-  bool has(const std::string& key) const { return static_cast<bool>(node_[key]); }
-
-  Reader child(const std::string& key) {
-    if (!node_[key]) fail(key, "a mapping of keys", missing(key));
-    used_.insert(key);
-    return Reader(node_[key], join(key), file_);
-  }
-
-  Reader child_or_empty(const std::string& key) {
-    if (!node_[key]) node_[key] = YAML::Node(YAML::NodeType::Map);
-    return child(key);
-  }
-
-  std::vector<Reader> list(const std::string& key) {
-    const YAML::Node seq = node_[key];
-    if (!seq || !seq.IsSequence() || seq.size() == 0)
-      fail(key, "a non-empty list", seq ? text(key) : missing(key));
-    used_.insert(key);
-    std::vector<Reader> items;
-    for (std::size_t i = 0; i < seq.size(); ++i)
-      items.emplace_back(seq[i], fmt::format("{}[{}]", join(key), i), file_);
-    return items;
-  }
-
-  YAML::Node raw(const std::string& key) {
-    used_.insert(key);
-    return node_[key];
-  }
-
-  // Every key here but `except`, as numbers: a model's own parameters.
-  std::map<std::string, double> numbers(const std::string& except) {
-    std::map<std::string, double> out;
-    for (const auto& kv : node_) {
-      const auto key = kv.first.as<std::string>();
-      if (key != except) out[key] = required<double>(key, "a number (a parameter of the model)");
-    }
-    return out;
-  }
-
-  // Writes `values` into this section (the model's parameters with their defaults).
-  void set(const std::map<std::string, double>& values) {
-    for (const auto& [key, value] : values) {
-      node_[key] = value;
-      used_.insert(key);
-    }
-  }
-
-  void done() const {
-    for (const auto& kv : node_) {
-      const auto key = kv.first.as<std::string>();
-      if (!used_.count(key)) {
-        std::vector<std::string> known(used_.begin(), used_.end());
-        throw CaseError(fmt::format("{}: unknown key '{}' (known keys here: {})", file_, join(key),
-                                    fmt::join(known, ", ")));
-      }
-    }
-  }
-
-  [[noreturn]] void fail(const std::string& key, const std::string& expected,
-                         const std::string& got) const {
-    throw CaseError(fmt::format("{}: {}: expected {}, got {}", file_, join(key), expected, got));
-  }
-
-  [[noreturn]] void fail_here(const std::string& expected) const {
-    throw CaseError(fmt::format("{}: {}: expected {}", file_, path_.empty() ? "top level" : path_,
-                                expected));
-  }
-
-  const std::string& path() const { return path_; }
-
- private:
-  // "nothing", with the likeliest typo among this section's keys when there is one.
-  std::string missing(const std::string& key) const {
-    std::string best;
-    std::size_t best_distance = 4;
-    for (const auto& kv : node_) {
-      const auto other = kv.first.as<std::string>();
-      const auto d = edit_distance(key, other);
-      if (!used_.count(other) && d < best_distance) best = other, best_distance = d;
-    }
-    return best.empty() ? "nothing (the key is missing)"
-                        : fmt::format("nothing (the key is missing; unknown key '{}' here looks like a typo of it)", join(best));
-  }
-
-  static std::size_t edit_distance(const std::string& a, const std::string& b) {
-    std::vector<std::size_t> row(b.size() + 1);
-    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-    for (std::size_t i = 1; i <= a.size(); ++i) {
-      std::size_t diagonal = row[0];
-      row[0] = i;
-      for (std::size_t j = 1; j <= b.size(); ++j) {
-        const std::size_t up = row[j];
-        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
-        diagonal = up;
-      }
-    }
-    return row[b.size()];
-  }
-
-  template <class T>
-  T get(const std::string& key, const char* expected) {
-    used_.insert(key);
-    T value;
-    try {
-      value = node_[key].as<T>();
-    } catch (const YAML::Exception&) {
-      fail(key, expected, fmt::format("'{}'", text(key)));
-    }
-    check_finite(key, value, expected);
-    return value;
-  }
-
-  void check_finite(const std::string& key, double v, const char* expected) const {
-    if (!std::isfinite(v)) fail(key, expected, fmt::format("{}", v));
-  }
-  void check_finite(const std::string& key, const std::vector<double>& v, const char* expected) const {
-    for (double x : v) check_finite(key, x, expected);
-  }
-  void check_finite(const std::string& key, const std::vector<std::vector<double>>& v, const char* expected) const {
-    for (const auto& x : v) check_finite(key, x, expected);
-  }
-  template <class T>
-  void check_finite(const std::string&, const T&, const char*) const {}
-
-  std::string text(const std::string& key) const {
-    YAML::Emitter e;
-    e << YAML::Flow << node_[key];
-    return e.c_str();
-  }
-
-  std::string join(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
-
-  YAML::Node node_;
-  std::string path_;
-  const std::string& file_;
-  std::set<std::string> used_;
-};
-
-ContactSpec read_contact(Reader r) {
+ContactSpec read_contact(CaseReader r) {
   ContactSpec c{};
   c.youngs_modulus = r.positive("youngs_modulus", "a positive number [Pa]");
   c.poisson_ratio = r.required<double>("poisson_ratio", "a number in (0, 0.5)");
@@ -288,7 +83,7 @@ bool inside(const Box& b, const Vec3& p, double margin) {
 
 // Particles of a group poured as a fines content: a mass fraction of the fines in the
 // fines plus the group `of` (listed before it), n_f = FC / (1 - FC) m_of / m_grain.
-int fines_count(Reader r, const ParticleGroup& fines, const std::vector<ParticleGroup>& earlier) {
+int fines_count(CaseReader r, const ParticleGroup& fines, const std::vector<ParticleGroup>& earlier) {
   const auto of = r.required<std::string>("of", "the name of a particle group listed before this one");
   const auto it = std::find_if(earlier.begin(), earlier.end(), [&](const ParticleGroup& g) { return g.name == of; });
   if (it == earlier.end()) r.fail("of", "the name of a particle group listed before this one", of);
@@ -304,7 +99,7 @@ int fines_count(Reader r, const ParticleGroup& fines, const std::vector<Particle
 constexpr double kLoosestReachableLimit = 1 / 0.64 - 1;
 
 // The grains that alone fill a specimen of the given size at the given void ratio.
-int skeleton_count(Reader r, const ParticleGroup& g, const Box& domain) {
+int skeleton_count(CaseReader r, const ParticleGroup& g, const Box& domain) {
   const Vec3 size = r.vec3("specimen_size", "three positive lengths [m]");
   const auto room = domain.size();
   for (int a = 0; a < 3; ++a)
@@ -320,7 +115,7 @@ int skeleton_count(Reader r, const ParticleGroup& g, const Box& domain) {
   return static_cast<int>(std::lround(size[0] * size[1] * size[2] / (1 + e) / grain));
 }
 
-ParticleGroup read_group(Reader r, const Box& domain, const std::vector<ParticleGroup>& earlier) {
+ParticleGroup read_group(CaseReader r, const Box& domain, const std::vector<ParticleGroup>& earlier) {
   ParticleGroup g;
   g.name = r.required<std::string>("name", "a name");
   g.diameter = r.positive("diameter", "a positive number [m]");
@@ -356,9 +151,9 @@ ParticleGroup read_group(Reader r, const Box& domain, const std::vector<Particle
   return g;
 }
 
-Face read_face(Reader& r, const std::string& key) { return *face_from_name(r.choice(key, "z_min", face_names())); }
+Face read_face(CaseReader& r, const std::string& key) { return *face_from_name(r.choice(key, "z_min", face_names())); }
 
-ScreenSpec read_screen(Reader r, const std::vector<ParticleGroup>& groups) {
+ScreenSpec read_screen(CaseReader r, const std::vector<ParticleGroup>& groups) {
   ScreenSpec s{};
   s.face = read_face(r, "face");
   for (const auto& name : r.required<std::vector<std::string>>("holds", "a list of particle group names")) {
@@ -371,7 +166,7 @@ ScreenSpec read_screen(Reader r, const std::vector<ParticleGroup>& groups) {
   return s;
 }
 
-DemSpec read_dem(Reader r) {
+DemSpec read_dem(CaseReader r) {
   DemSpec d{};
   d.timestep = r.positive("timestep", "a positive number [s]");
   d.domain = r.box("domain");
@@ -400,7 +195,7 @@ DemSpec read_dem(Reader r) {
   return d;
 }
 
-Boundary read_boundary(Reader r) {
+Boundary read_boundary(CaseReader r) {
   Boundary b;
   const auto kind = r.choice("type", "wall", {"wall", "velocity", "pressure"});
   b.kind = kind == "wall" ? BoundaryKind::Wall
@@ -413,7 +208,7 @@ Boundary read_boundary(Reader r) {
   return b;
 }
 
-void read_boundaries(Reader r, Boundaries& b) {
+void read_boundaries(CaseReader r, Boundaries& b) {
   for (Face f : kFaces)
     if (r.has(face_name(f))) b[static_cast<int>(f)] = read_boundary(r.child(face_name(f)));
   r.done();
@@ -421,7 +216,7 @@ void read_boundaries(Reader r, Boundaries& b) {
 
 // OpenFOAM judges the names itself (its error lists the ones it knows); only a bare word
 // may go into its dictionary.
-std::string read_foam_solver(Reader& r, const std::string& key, const std::string& fallback) {
+std::string read_foam_solver(CaseReader& r, const std::string& key, const std::string& fallback) {
   const char* expected = "an OpenFOAM linear solver name such as PCG or GAMG (letters and digits)";
   const auto name = r.optional<std::string>(key, fallback, expected);
   if (name.empty() || !std::all_of(name.begin(), name.end(), [](unsigned char c) { return std::isalnum(c); }))
@@ -431,10 +226,10 @@ std::string read_foam_solver(Reader& r, const std::string& key, const std::strin
 
 // `drag: NAME`, or `drag: {law: NAME, PARAMETER: number, ...}` for a law with parameters of
 // its own; the resolved case holds every parameter the law used, defaults included.
-DragSpec read_drag(Reader& r) {
+DragSpec read_drag(CaseReader& r) {
   DragSpec d;
   const bool bare = !r.has("drag") || r.raw("drag").IsScalar();
-  std::optional<Reader> section;
+  std::optional<CaseReader> section;
   if (bare) {
     d.law = r.choice("drag", "di_felice", drag_law_names());
   } else {
@@ -460,7 +255,7 @@ DragSpec read_drag(Reader& r) {
   return d;
 }
 
-FluidSpec read_fluid(Reader r, const DemSpec& dem) {
+FluidSpec read_fluid(CaseReader r, const DemSpec& dem) {
   FluidSpec f{};
   f.solver = r.choice("solver", "native", {"native", "openfoam"});
   f.density = r.positive("density", 1000.0, "a positive number [kg/m3]");
@@ -480,7 +275,7 @@ FluidSpec read_fluid(Reader r, const DemSpec& dem) {
     r.fail("porosity_floor", "a number in (0, 1)", fmt::format("{}", f.porosity_floor));
   f.no_slip_walls = r.choice("walls", "no_slip", {"no_slip", "slip"}) == "no_slip";
   read_boundaries(r.child_or_empty("boundaries"), f.boundaries);
-  Reader foam = r.child_or_empty("openfoam");
+  CaseReader foam = r.child_or_empty("openfoam");
   f.pressure_solver = read_foam_solver(foam, "pressure_solver", "PCG");
   f.velocity_solver = read_foam_solver(foam, "velocity_solver", "PBiCGStab");
   foam.done();
@@ -495,7 +290,7 @@ void check_fluid_boundaries(const Boundaries& b, const std::string& file, const 
 }
 
 // `target_stress: confining` marks a stage that runs once per confining pressure.
-ServoSpec read_servo(Reader r, bool& per_confining_pressure, bool branching) {
+ServoSpec read_servo(CaseReader r, bool& per_confining_pressure, bool branching) {
   ServoSpec s{};
   s.controller = r.choice("controller", "adaptive", servo_names());
   const auto all = face_names();
@@ -518,20 +313,7 @@ ServoSpec read_servo(Reader r, bool& per_confining_pressure, bool branching) {
   return s;
 }
 
-LoadingSpec read_loading(Reader r, const std::optional<ServoSpec>& servo) {
-  LoadingSpec l{};
-  const auto axis = r.choice("axis", "z", {"x", "y", "z"});
-  l.axis = axis[0] - 'x';
-  l.strain_rate = r.required<double>("strain_rate", "a strain rate [1/s], compression positive");
-  if (servo)
-    for (Face f : servo->walls)
-      if (face_axis(f) == l.axis)
-        r.fail("axis", "an axis whose walls are not servo walls", fmt::format("{} (servo wall {})", axis, face_name(f)));
-  r.done();
-  return l;
-}
-
-SeepageSpec read_seepage(Reader r) {
+SeepageSpec read_seepage(CaseReader r) {
   SeepageSpec s{};
   s.hydraulic_gradient = r.positive("hydraulic_gradient", "a positive hydraulic gradient [-]");
   const bool down = r.choice("flow_direction", "down", {"down", "up"}) == "down";
@@ -541,7 +323,8 @@ SeepageSpec read_seepage(Reader r) {
   return s;
 }
 
-StageSpec read_stage(Reader r, const DemSpec& dem, const std::optional<FluidSpec>& fluid, int case_interval,
+// The engine's own keys of a stage.
+StageSpec read_stage(CaseReader& r, const DemSpec& dem, const std::optional<FluidSpec>& fluid, int case_interval,
                      bool branching) {
   StageSpec s{};
   s.name = r.required<std::string>("name", "a stage name");
@@ -564,7 +347,6 @@ StageSpec read_stage(Reader r, const DemSpec& dem, const std::optional<FluidSpec
     r.fail("boundaries", "no fluid boundaries (the case has no fluid section)", "some");
   }
   if (r.has("servo")) s.servo = read_servo(r.child("servo"), s.per_confining_pressure, branching);
-  if (r.has("loading")) s.loading = read_loading(r.child("loading"), s.servo);
   if (r.has("seepage")) {
     if (!s.fluid) r.fail("seepage", "a stage with fluid", "a stage without");
     s.seepage = read_seepage(r.child("seepage"));
@@ -580,21 +362,36 @@ StageSpec read_stage(Reader r, const DemSpec& dem, const std::optional<FluidSpec
   if (s.screen && s.servo &&
       std::find(s.servo->walls.begin(), s.servo->walls.end(), dem.screen->face) != s.servo->walls.end())
     r.fail("screen", "a screen face that is not a servo wall", face_name(dem.screen->face));
-  if (r.has("until")) {
-    if (!s.servo) r.fail("until", "a stage with a servo (the rule watches the servo walls)", "a stage without");
-    Reader u = r.child("until");
-    s.until = UntilSpec{u.positive("stress_tolerance", 0.01, "a positive relative tolerance"),
-                        u.positive("kinetic_energy_ratio", 1e-5, "a positive ratio")};
-    u.done();
+  return s;
+}
+
+// Every stage key the engine did not read belongs to a stage action, which reads it.
+void read_action_sections(CaseReader& r, const Case& c, StageSpec& s, ActionSections mode) {
+  const auto& registered = stage_sections();
+  for (const auto& key : r.unread()) {
+    const auto it = registered.find(key);
+    if (mode == ActionSections::Unread) {
+      r.raw(key);
+      s.sections[key];
+      continue;
+    }
+    if (it == registered.end()) {
+      auto valid = r.known();
+      for (const auto& kv : registered) valid.push_back(kv.first);
+      std::sort(valid.begin(), valid.end());
+      r.unknown(key, valid);
+    }
+    CaseReader section = r.child(key);
+    s.sections[key] = it->second.read(section, c, s);
+    section.done();
   }
   r.done();
-  return s;
 }
 
 // The branches' order: the per-pressure stages come last, together, without fluid (their
 // branches restart the DEM only), after a shared stage. (An application adds its own
 // rules of order: suffusion/programme_rules.cpp.)
-void check_stage_order(const Case& c, const Reader& top) {
+void check_stage_order(const Case& c, const CaseReader& top) {
   bool branched = false;
   for (std::size_t i = 0; i < c.stages.size(); ++i) {
     const StageSpec& s = c.stages[i];
@@ -665,7 +462,7 @@ std::size_t Case::branch_point() const {
   return static_cast<std::size_t>(it - stages.begin());
 }
 
-TransportSpec read_transport(Reader r) {
+TransportSpec read_transport(CaseReader r) {
   TransportSpec t;
   t.kind = r.choice("kind", "shared_memory", {"shared_memory", "tcp"});
   // Loopback unless the case names an interface: nothing else can reach a run by default.
@@ -677,7 +474,7 @@ TransportSpec read_transport(Reader r) {
   return t;
 }
 
-ProcessSpec read_process(Reader r) {
+ProcessSpec read_process(CaseReader r) {
   ProcessSpec p;
   p.ranks = r.optional<int>("ranks", 1, "a whole number of MPI ranks, at least 1");
   if (p.ranks < 1) r.fail("ranks", "a whole number of MPI ranks, at least 1", fmt::format("{}", p.ranks));
@@ -696,7 +493,8 @@ ProcessSpec read_process(Reader r) {
 std::uint64_t Case::segment_slots() const { return std::max<std::uint64_t>(1, dem.capacity()); }
 std::uint64_t Case::segment_cells() const { return fluid ? fluid->cell_count() : 0; }
 
-Case load_case(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
+Case load_case(const std::filesystem::path& path, const std::vector<std::string>& overrides,
+               ActionSections sections) {
   const std::string file = path.string();
   if (!std::filesystem::is_regular_file(path))
     throw CaseError(fmt::format("{}: no such case file", file));
@@ -709,23 +507,23 @@ Case load_case(const std::filesystem::path& path, const std::vector<std::string>
   if (!root.IsMap()) throw CaseError(fmt::format("{}: expected a mapping of keys at the top level", file));
   for (const auto& o : overrides) apply_override(root, o, file);
 
-  Reader top(root, "", file);
+  CaseReader top(root, "", file);
   Case c;
   c.source = path;
   c.name = top.optional<std::string>("name", path.stem().string(), "a run name");
   c.dem = read_dem(top.child("dem"));
   if (top.has("fluid")) c.fluid = read_fluid(top.child("fluid"), c.dem);
-  Reader coupling = top.child_or_empty("coupling");
+  CaseReader coupling = top.child_or_empty("coupling");
   c.coupling_interval = coupling.optional<int>("interval", 100, "a positive whole number of DEM steps");
   if (c.coupling_interval <= 0)
     coupling.fail("interval", "a positive whole number of DEM steps", fmt::format("{}", c.coupling_interval));
   coupling.done();
-  Reader sup = top.child_or_empty("supervision");
+  CaseReader sup = top.child_or_empty("supervision");
   c.supervision.reply_timeout = sup.positive("reply_timeout", 600.0, "a positive number [s]");
   c.supervision.checkpoint_interval = sup.positive("checkpoint_interval", 600.0, "a positive wall time [s]");
   sup.done();
   c.transport = read_transport(top.child_or_empty("transport"));
-  Reader processes = top.child_or_empty("processes");
+  CaseReader processes = top.child_or_empty("processes");
   c.dem_process = read_process(processes.child_or_empty("dem"));
   c.fluid_process = read_process(processes.child_or_empty("fluid"));
   for (const auto& [name, process] : {std::pair{"dem", &c.dem_process}, {"fluid", &c.fluid_process}})
@@ -746,7 +544,8 @@ Case load_case(const std::filesystem::path& path, const std::vector<std::string>
   for (auto& s : top.list("stages")) {
     // `skip: true` leaves a stage out (e.g. seepage, for the specimen before erosion).
     const bool skip = s.optional<bool>("skip", false, "true or false");
-    const StageSpec stage = read_stage(s, c.dem, c.fluid, c.coupling_interval, !c.confining_pressures.empty());
+    StageSpec stage = read_stage(s, c.dem, c.fluid, c.coupling_interval, !c.confining_pressures.empty());
+    read_action_sections(s, c, stage, sections);
     if (!names.insert(stage.name).second) s.fail("name", "a stage name used once", stage.name);
     if (stage.fluid && !skip) check_fluid_boundaries(stage.boundaries, file, s.path() + ".boundaries");
     if (!skip) c.stages.push_back(stage);

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "cfddem/geometry.hpp"
+#include "cfddem/stage_sections.hpp"
 
 namespace cfddem {
 
@@ -112,23 +113,15 @@ std::vector<Finding> fluid_findings(const Case& c) {
   };
 }
 
-// Shear is quasi-static while the inertial number I = strain rate x d / sqrt(p / rho)
-// stays below 1e-3; taken at the largest grain and the lowest confining stress.
-std::vector<Finding> shear_findings(const Case& c) {
+// What each stage's action sections say (the inertial number of a strain loading, ...).
+std::vector<Finding> section_findings(const Case& c) {
   std::vector<Finding> out;
-  double density = 0;
-  for (const auto& g : c.dem.particles) density = std::max(density, g.density);
-  for (const auto& s : c.stages) {
-    if (!s.loading || !s.servo) continue;
-    const double stress = s.per_confining_pressure
-                              ? *std::min_element(c.confining_pressures.begin(), c.confining_pressures.end())
-                              : s.servo->target_stress;
-    const double inertial = std::abs(s.loading->strain_rate) * c.dem.largest_diameter() / std::sqrt(stress / density);
-    out.push_back({fmt::format("stage {}: inertial number", s.name), inertial, 1e-3, inertial < 1e-3,
-                   fmt::format("strain rate {:g} /s, largest grain {:g} m, confining {:g} Pa; quasi-static below "
-                               "1e-3 (lower loading.strain_rate)", s.loading->strain_rate, c.dem.largest_diameter(),
-                               stress)});
-  }
+  for (const auto& s : c.stages)
+    for (const auto& [key, value] : s.sections) {
+      const auto& findings = stage_sections().at(key).findings;
+      if (!findings) continue;
+      for (auto& f : findings(c, s)) out.push_back(std::move(f));
+    }
   return out;
 }
 
@@ -136,7 +129,7 @@ std::vector<Finding> shear_findings(const Case& c) {
 
 std::vector<Finding> stability_report(const Case& c) {
   std::vector<Finding> findings{rayleigh_finding(c)};
-  for (auto& f : shear_findings(c)) findings.push_back(f);
+  for (auto& f : section_findings(c)) findings.push_back(f);
   if (c.fluid) {
     auto more = fluid_findings(c);
     findings.insert(findings.end(), more.begin(), more.end());

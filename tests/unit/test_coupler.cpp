@@ -9,6 +9,8 @@
 #include <filesystem>
 
 #include "cfddem/case.hpp"
+#include "cfddem/stability.hpp"
+#include "cfddem/stage_sections.hpp"
 #include "results.hpp"
 #include "specimen.hpp"
 #include "stage_action.hpp"
@@ -43,12 +45,29 @@ std::unique_ptr<StageAction> action(const std::string& name, const Case& c, cons
   return stage_actions().make(name, {c, stage, start, g_log});
 }
 
-StageSpec servo_stage(double target, UntilSpec until) {
+// Gives the stage its `key` section, read from YAML text by the action's own reader.
+void add_section(StageSpec& stage, const Case& c, const std::string& key, const std::string& yaml) {
+  const std::string file = "test";
+  CaseReader section(YAML::Load(yaml), key, file);
+  stage.sections[key] = stage_sections().at(key).read(section, c, stage);
+  section.done();
+}
+
+StageSpec servo_stage(const Case& c, double target, const std::string& until) {
   StageSpec s{};
   s.name = "consolidate";
   s.servo = ServoSpec{"adaptive", {kFaces.begin(), kFaces.end()}, target, 0.1, 0.5};
-  s.until = until;
+  add_section(s, c, "until", until);
   return s;
+}
+
+std::string error_of(const std::vector<std::string>& overrides) {
+  try {
+    load_case(kQuick, overrides);
+  } catch (const CaseError& e) {
+    return e.what();
+  }
+  return "";
 }
 
 }  // namespace
@@ -104,7 +123,7 @@ TEST(StageCursor, ACheckpointsCursorReadsBackTheSame) {
 
 TEST(UntilRule, EndsAStageOnlyAfterTheSpecimenStaysCalmLongEnough) {
   const Case c = load_case(kQuick);
-  const StageSpec stage = servo_stage(1e5, {0.01, 1e-5});
+  const StageSpec stage = servo_stage(c, 1e5, "{stress_tolerance: 0.01, kinetic_energy_ratio: 1.0e-5}");
   const WallBox start = wall_box(cube(0.1, 1e5)), off = wall_box(cube(0.1, 1.05e5));
   observables::DemState calm, restless;
   calm.solid_volume = restless.solid_volume = 6e-4;
@@ -126,7 +145,7 @@ TEST(UntilRule, EndsAStageOnlyAfterTheSpecimenStaysCalmLongEnough) {
 
 TEST(UntilRule, ItsCountSurvivesACheckpoint) {
   const Case c = load_case(kQuick);
-  const StageSpec stage = servo_stage(1e5, {0.01, 1e-5});
+  const StageSpec stage = servo_stage(c, 1e5, "{stress_tolerance: 0.01, kinetic_energy_ratio: 1.0e-5}");
   const WallBox start = wall_box(cube(0.1, 1e5));
   observables::DemState still;
   still.solid_volume = 6e-4;
@@ -144,7 +163,7 @@ TEST(StageActions, EachStageGetsTheActionsItsKeysAskFor) {
   StageSpec plain{};
   plain.name = "settle";
   EXPECT_FALSE(StageActionList({c, plain, start, g_log}).moves_walls());
-  const StageSpec servo = servo_stage(1e5, {0.01, 1e-5});
+  const StageSpec servo = servo_stage(c, 1e5, "{stress_tolerance: 0.01, kinetic_energy_ratio: 1.0e-5}");
   const StageActionList with_servo({c, servo, start, g_log});
   EXPECT_TRUE(with_servo.moves_walls());
   EXPECT_DOUBLE_EQ(with_servo.wall_speed(), 0.1);
@@ -153,6 +172,37 @@ TEST(StageActions, EachStageGetsTheActionsItsKeysAskFor) {
   EXPECT_TRUE(state.contains("erosion") && state.contains("servo") && state.contains("until")) << state.dump();
   EXPECT_FALSE(state.contains("loading") || state.contains("seepage")) << state.dump();
   EXPECT_THROW(stage_actions().make("shake", {c, plain, start, g_log}), std::invalid_argument);
+}
+
+TEST(StageSections, EachActionReadsItsOwnSectionAndAnUnknownStageKeyListsThem) {
+  const Case c = load_case(kQuick);
+  const auto& shear = c.stages.back();
+  ASSERT_TRUE(shear.has("loading"));
+  EXPECT_FALSE(shear.has("until"));
+  // The resolved case holds the defaults the action's reader wrote.
+  EXPECT_NE(c.resolved_yaml.find("axis: z"), std::string::npos);
+  const auto unknown = error_of({"stages[4].shake={amplitude: 1}"});
+  EXPECT_NE(unknown.find("unknown key 'stages[4].shake'"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("loading"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("until"), std::string::npos) << unknown;
+  const auto inside = error_of({"stages[4].loading.rate=0.1"});
+  EXPECT_NE(inside.find("unknown key 'stages[4].loading.rate' (known keys here: axis, strain_rate)"),
+            std::string::npos) << inside;
+  const auto lone = error_of({"stages[0].until={stress_tolerance: 0.01}"});
+  EXPECT_NE(lone.find("stages[0].until: expected a stage with a servo"), std::string::npos) << lone;
+}
+
+TEST(StageSections, ALoadingReportsItsInertialNumberToCheck) {
+  const Case slow = load_case(kQuick, {"stages[4].loading.strain_rate=0.4"}),
+             fast = load_case(kQuick, {"stages[4].loading.strain_rate=100"});
+  auto inertial = [](const Case& c) {
+    for (const auto& f : stability_report(c))
+      if (f.name.find("inertial number") != std::string::npos) return f;
+    return Finding{};
+  };
+  EXPECT_TRUE(inertial(slow).ok) << inertial(slow).explanation;
+  EXPECT_FALSE(inertial(fast).ok) << inertial(fast).explanation;
+  EXPECT_NEAR(inertial(fast).value / inertial(slow).value, 100 / 0.4, 1e-9);
 }
 
 TEST(WallBox, StressesAndSizeFromTheWallsReadings) {
@@ -208,7 +258,7 @@ TEST(TriaxialSummary, PeakResidualAndDilationFromTheRows) {
                       {"triaxial.volumetric_strain", volumetric}});
     }
     StageSpec shear{};
-    shear.loading = LoadingSpec{2, 0.1};
+    add_section(shear, c, "loading", "{axis: z, strain_rate: 0.1}");
     nlohmann::ordered_json stage_summary;
     action("loading", c, shear, wall_box(cube(0.1, 1e5)))->summarise(results, stage_summary);
     const auto summary = stage_summary.at("triaxial");

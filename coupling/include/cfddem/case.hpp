@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <any>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -132,22 +133,6 @@ struct ServoSpec {
   double gain;               // fraction of the stress error closed per interval
 };
 
-// The two walls normal to `axis` close at a constant strain rate of the wall box's
-// length along it (true strain rate, compression positive).
-struct LoadingSpec {
-  int axis;                  // 0, 1, 2 for x, y, z
-  double strain_rate;        // [1/s]
-};
-
-// A stage with a servo may end before its duration: once every servo wall is within
-// `stress_tolerance` of the target and the kinetic energy ratio, kinetic energy /
-// (mean wall stress x solid volume), is below `kinetic_energy_ratio`, and both have held
-// over the last tenth of the stage so far.
-struct UntilSpec {
-  double stress_tolerance;       // relative
-  double kinetic_energy_ratio;   // [-]
-};
-
 // Seepage through the specimen along z: the fluid's z faces become inlet and outlet
 // (pressure faces); the inlet's pressure above hydrostatic is i rho_f |g| L, with L the
 // specimen's length between its z walls when the stage begins.
@@ -166,8 +151,6 @@ struct StageSpec {
   int coupling_interval;     // DEM steps per exchange in this stage (default: the case's)
   Boundaries boundaries;     // the fluid's, with this stage's overrides applied
   std::optional<ServoSpec> servo;
-  std::optional<LoadingSpec> loading;
-  std::optional<UntilSpec> until;
   std::optional<SeepageSpec> seepage;
   bool screen;               // the DEM's screen face is open
   // Sliding friction between grains (and with the walls) in this stage, e.g. low while
@@ -176,6 +159,18 @@ struct StageSpec {
   // Its servo's target is the confining pressure of each branch (case
   // `confining_pressures`): the stage runs once per pressure.
   bool per_confining_pressure;
+  // The stage's own sections beyond these keys, each read by the stage action that
+  // registered it (cfddem/stage_sections.hpp), {key: its value}. A process that reads the
+  // coupler's resolved case only for its own keys keeps the keys with empty values.
+  std::map<std::string, std::any> sections;
+
+  bool has(const std::string& key) const { return sections.count(key) > 0; }
+  // The section's value, or nullptr where the stage has no such section.
+  template <class T>
+  const T* section(const std::string& key) const {
+    const auto it = sections.find(key);
+    return it == sections.end() ? nullptr : std::any_cast<T>(&it->second);
+  }
 };
 
 struct SupervisionSpec {
@@ -221,7 +216,13 @@ struct Case {
   std::size_t branch_point() const;
 };
 
+// How a stage's action sections are taken: read by the readers registered for them (the
+// coupler, and whatever judges a case), or kept unread by a process that has no readers
+// and takes the coupler's resolved case only for its own keys.
+enum class ActionSections { Read, Unread };
+
 // Reads, overrides (`key.sub=value`, list items by index) and validates a case file.
-Case load_case(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
+Case load_case(const std::filesystem::path& path, const std::vector<std::string>& overrides = {},
+               ActionSections sections = ActionSections::Read);
 
 }  // namespace cfddem
