@@ -22,6 +22,7 @@
 #include "peers.hpp"
 #include "results.hpp"
 #include "run_folder.hpp"
+#include "start_from.hpp"
 #include "stop_signals.hpp"
 
 namespace fs = std::filesystem;
@@ -142,17 +143,32 @@ int check_case(const fs::path& case_path, const std::vector<std::string>& overri
 int run_case(const fs::path& case_path, const RunOptions& options) {
   std::optional<Case> c;
   std::optional<RunFolder> folder;
+  json done = json::object();
   try {
     c = load_case(case_path, options.overrides);
     check_case_rules(*c);
     find_children(*c);
-    folder.emplace(options.out.empty() ? fs::path("runs") / c->name : options.out);
+    const fs::path out = options.out.empty() ? fs::path("runs") / c->name : options.out;
+    std::optional<StartingPoint> start;
+    if (!options.from.empty()) {
+      if (fs::exists(out) && fs::equivalent(out, options.from))
+        throw CaseError(fmt::format("--out {}: the folder of --from itself (a new run replaces its folder)", out.string()));
+      start = starting_point(*c, options.from, options.from_stage);
+    }
+    folder.emplace(out);
     std::ofstream(folder->resolved_case()) << c->resolved_yaml;
+    if (start) {
+      take_up(*start, *folder);
+      done = start->done;
+    }
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
+  } catch (const H5::Exception& e) {
+    fmt::print(stderr, "error: --from {}: {}\n", options.from.string(), e.getDetailMsg());
+    return 2;
   }
-  return execute_run(*c, *folder, json::object(), false);
+  return execute_run(*c, *folder, done, !done.empty());
 }
 
 int resume_run(const fs::path& run_folder) {

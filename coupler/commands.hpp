@@ -10,6 +10,8 @@ namespace cfddem {
 struct RunOptions {
   std::filesystem::path out;           // empty: runs/<case name>
   std::vector<std::string> overrides;  // key=value
+  std::filesystem::path from;          // a run whose stage-end checkpoint this run starts from
+  std::string from_stage;              // that stage's label
 };
 
 // Exit codes: 0 done, 1 the run failed or was interrupted, 2 bad input (nothing started).

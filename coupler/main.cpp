@@ -17,6 +17,12 @@ int main(int argc, char** argv) {
   run->add_option("--set", options.overrides, "override a case key: key.sub=value (repeatable)")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  auto* from = run->add_option("--from", options.from,
+                               "start from this run's checkpoint at the end of --stage (the same specimen; "
+                               "the case's settings apply from the next stage on)");
+  run->add_option("--stage", options.from_stage, "the stage of --from to start after (its label, e.g. prepare)")
+      ->needs(from);
+  from->needs("--stage");
 
   std::string run_folder;
   auto* resume = app.add_subcommand("resume", "continue an interrupted or failed run from its last stage checkpoint");

@@ -32,6 +32,12 @@ RunFolder::RunFolder(fs::path r, Keep keep) : root(fs::absolute(std::move(r))) {
   remove_stale_segments();
 }
 
+RunFolder RunFolder::view(const fs::path& root) {
+  RunFolder folder;
+  folder.root = fs::absolute(root);
+  return folder;
+}
+
 void RunFolder::remove_endpoints() const {
   for (const char* process : kChildWorkdirs) fs::remove(endpoint(process).substr(std::string("ipc://").size()));
 }

@@ -13,6 +13,8 @@ struct RunFolder {
   // results, checkpoints and logs.
   enum class Keep { Nothing, Results };
   explicit RunFolder(std::filesystem::path root, Keep keep = Keep::Nothing);
+  // Another run's folder, to read from: nothing in it is touched.
+  static RunFolder view(const std::filesystem::path& root);
   std::filesystem::path root;
   std::filesystem::path logs() const { return root / "logs"; }
   std::filesystem::path workdir(const std::string& process) const { return root / process; }
@@ -36,6 +38,9 @@ struct RunFolder {
   std::string segment_name() const;
   // Removes segments of this folder left by couplers that no longer run (killed ones).
   void remove_stale_segments() const;
+
+ private:
+  RunFolder() = default;
 };
 
 }  // namespace cfddem
