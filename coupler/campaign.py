@@ -13,6 +13,11 @@ with its own overrides:
     specimens:
       - name: FC10_i3.2
         set: {"stages[2].seepage.hydraulic_gradient": 3.2}
+    from: {run: ../runs/FC10_prepared, stage: prepare}   # optional
+
+With `from`, every specimen starts from that run's checkpoint at the end of that stage
+(`cfddem run --from`): one prepared specimen for all, the overrides acting on the stages
+after it.
 
 Each specimen runs into DIR/NAME (default DIR: runs/<programme's folder or name>).
 Specimens that completed before are kept; interrupted or failed ones are taken up again
@@ -79,7 +84,19 @@ def read_programme(path):
         names.add(s["name"])
         if not isinstance(s.get("set", {}), dict):
             fail(f"{path}: specimens[{i}].set: expected a mapping of case keys to values")
-    return path, case, text["specimens"]
+    return path, case, text["specimens"], read_start(path, text.get("from"))
+
+
+def read_start(path, start):
+    """`from: {run: FOLDER, stage: LABEL}`: (the run folder, the stage), or None."""
+    if start is None:
+        return None
+    if not isinstance(start, dict) or set(start) != {"run", "stage"}:
+        fail(f"{path}: from: expected {{run: a run folder, stage: its stage to start after}}, got {start}")
+    run = (path.parent / str(start["run"])).resolve()
+    if not (run / "summary.json").is_file():
+        fail(f"{path}: from.run: {run} is not a run folder (no summary.json)")
+    return run, str(start["stage"])
 
 
 def overrides(specimen):
@@ -174,7 +191,7 @@ def main():
     parser.add_argument("--task", type=int, help="run only specimen K (0-based; a Slurm array task)")
     parser.add_argument("--analyse-only", action="store_true", help="only the figures and tables of what has run")
     args = parser.parse_args()
-    path, case, specimens = read_programme(args.programme)
+    path, case, specimens, start = read_programme(args.programme)
     out = args.out or pathlib.Path("runs") / (path.parent.name if path.name == "programme.yaml" else path.stem)
     if args.jobs < 1:
         fail(f"--jobs {args.jobs}: expected at least 1")
@@ -191,7 +208,8 @@ def main():
     runs.stop_on_signals()
     started = time.monotonic()
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        statuses = list(pool.map(lambda s: runs.run_case(case, out / s["name"], overrides(s), s["name"]), chosen))
+        statuses = list(pool.map(lambda s: runs.run_case(case, out / s["name"], overrides(s), s["name"], start=start),
+                                 chosen))
     print(f"campaign: {len(chosen)} specimens in {time.monotonic() - started:.0f} s", flush=True)
     if runs.stopping.is_set():
         print("campaign: stopped; every run under way wrote a checkpoint: the same command goes on from there",

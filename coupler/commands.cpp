@@ -67,7 +67,8 @@ void print_findings(const std::vector<Finding>& findings, spdlog::logger& log) {
 
 // Runs (or resumes) the case in its folder; summary.json is rewritten after every
 // stage, so a run that dies keeps what it finished.
-int execute_run(const Case& c, RunFolder& folder, const json& done, bool resuming) {
+// `started_from`: {run, stage} of a run started from another's checkpoint (else null).
+int execute_run(const Case& c, RunFolder& folder, const json& done, bool resuming, const json& started_from = nullptr) {
   auto live = std::make_shared<LiveLine>();
   auto log = make_logger(folder.logs() / "coupler.log", !resuming, live);
   log->info("{} {} in {}", resuming ? "resume" : "run", c.name, folder.root.string());
@@ -76,7 +77,13 @@ int execute_run(const Case& c, RunFolder& folder, const json& done, bool resumin
 
   stop_signals::install();
   adopt_orphans();
-  json summary = {{"case", c.name}, {"stability", findings_json(findings)}, {"status", "running"}};
+  // The stages done before (resumed, or taken from another run) stay in the summary even
+  // if this run stops before it completes one of its own.
+  json summary = {{"case", c.name}, {"stability", findings_json(findings)}, {"status", "running"}, {"stages", done}};
+  if (!started_from.is_null()) {
+    log->info("from {} after its stage {}", started_from["run"].get<std::string>(), started_from["stage"].get<std::string>());
+    summary["started_from"] = started_from;
+  }
   const auto started = std::chrono::steady_clock::now();
   auto write_summary = [&](const json& stages) {
     summary["stages"] = stages;
@@ -92,7 +99,8 @@ int execute_run(const Case& c, RunFolder& folder, const json& done, bool resumin
   };
   int status = 0;
   try {
-    CoupledRun run(c, folder, log, live, resuming, write_summary);
+    // A run from another's checkpoint keeps the stages copied into its results, as a resumed one does.
+    CoupledRun run(c, folder, log, live, resuming || !done.empty(), write_summary);
     const json stages = run.execute(done);
     summary["status"] = "completed";
     write_summary(stages);
@@ -168,7 +176,9 @@ int run_case(const fs::path& case_path, const RunOptions& options) {
     fmt::print(stderr, "error: --from {}: {}\n", options.from.string(), e.getDetailMsg());
     return 2;
   }
-  return execute_run(*c, *folder, done, !done.empty());
+  const json started_from = options.from.empty() ? json() : json{{"run", fs::absolute(options.from).string()},
+                                                                   {"stage", options.from_stage}};
+  return execute_run(*c, *folder, done, false, started_from);
 }
 
 int resume_run(const fs::path& run_folder) {

@@ -35,11 +35,13 @@ def input_error(case, overrides):
     return p.stderr.strip() if p.returncode not in (0, 1) else None
 
 
-def run_case(case, folder, overrides, label, resume=True):
+def run_case(case, folder, overrides, label, resume=True, start=None):
     """Runs `case` into `folder` with `overrides` [(key, value)], its output in
-    FOLDER.log beside the folder. A completed run is kept; an interrupted or failed one
-    is taken up again with `cfddem resume` when `resume`, else run afresh. Returns the
-    run's status afterwards ('skipped' when another process holds the folder)."""
+    FOLDER.log beside the folder; with `start` (run folder, stage label) from that run's
+    checkpoint at the end of that stage (`cfddem run --from`). A completed run is kept;
+    an interrupted or failed one is taken up again with `cfddem resume` when `resume`,
+    else run afresh. Returns the run's status afterwards ('skipped' when another process
+    holds the folder)."""
     folder.parent.mkdir(parents=True, exist_ok=True)
     with open(folder.parent / f"{folder.name}.lock", "w") as lock:
         try:
@@ -55,6 +57,8 @@ def run_case(case, folder, overrides, label, resume=True):
             command, verb = [str(CFDDEM), "resume", str(folder)], "resumed"
         else:
             command, verb = [str(CFDDEM), "run", str(case), "--out", str(folder)] + set_arguments(overrides), "run"
+            if start:
+                command += ["--from", str(start[0]), "--stage", start[1]]
         if stopping.is_set():
             return before or "not started"
         started = time.monotonic()

@@ -16,7 +16,13 @@ scene's terminal velocity). Writes into DIR (default runs/sweep-<case name>): on
 folder per variant, sweep.csv (a row per variant: the varied values, status, wall time,
 each observable and its difference from the reference) and sweep.png (wall time against
 the headline difference, a point per variant, a line per combination of the other keys,
-along the first key). Variants already completed in DIR are not run again."""
+along the first key). Variants already completed in DIR are not run again.
+
+    cfddem sweep cases/quick/specimen.yaml --from runs/quick_specimen --stage prepare \
+        --vary dem.contact.youngs_modulus=2e8,8e8 --vary dem.timestep=4e-6,2e-6 --together
+
+starts every variant from one kept run's checkpoint at the end of a stage, so that the
+specimen is the same for all and only the settings of the stages after it differ."""
 import argparse
 import csv
 import itertools
@@ -67,10 +73,10 @@ def variant_name(values):
     return ",".join(f"{k}={v}" for k, v in values.items())
 
 
-def run_variant(case, out, values, extra):
+def run_variant(case, out, values, extra, start):
     """Runs one variant unless it completed before; returns its folder."""
     folder = out / variant_name(values).replace("/", "_").replace(" ", "")
-    runs.run_case(case, folder, list(values.items()) + extra, variant_name(values), resume=False)
+    runs.run_case(case, folder, list(values.items()) + extra, variant_name(values), resume=False, start=start)
     return folder
 
 
@@ -178,6 +184,10 @@ def main():
     parser.add_argument("--vary", action="append", required=True, help="KEY=V1,V2,... (repeatable)")
     parser.add_argument("--set", action="append", default=[], help="KEY=VALUE for every variant (repeatable)")
     parser.add_argument("--out", type=pathlib.Path)
+    parser.add_argument("--from", dest="start_run", type=pathlib.Path,
+                        help="every variant starts from this run's checkpoint at the end of --stage (one "
+                             "prepared specimen for all; each variant's settings apply from the next stage on)")
+    parser.add_argument("--stage", help="the stage of --from to start after (its label, e.g. prepare)")
     parser.add_argument("--jobs", type=int, default=1, help="variants run at the same time")
     parser.add_argument("--reference", help="the variant to compare with (default: the longest run)")
     parser.add_argument("--together", action="store_true",
@@ -186,6 +196,9 @@ def main():
     args = parser.parse_args()
     if not args.case.is_file():
         fail(f"{args.case}: no such case file")
+    if bool(args.start_run) != bool(args.stage):
+        fail("--from and --stage go together")
+    start = (args.start_run.resolve(), args.stage) if args.start_run else None
     varied = dict(parse_vary(v) for v in args.vary)
     keys = list(varied)
     extra = [tuple(s.split("=", 1)) for s in args.set]
@@ -206,7 +219,7 @@ def main():
     out = args.out or pathlib.Path("runs") / f"sweep-{args.case.stem}"
     runs.stop_on_signals()
     with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
-        folders = list(pool.map(lambda v: run_variant(args.case, out, v, extra), variants))
+        folders = list(pool.map(lambda v: run_variant(args.case, out, v, extra, start), variants))
 
     rows, observed = [], {}
     for values, folder in zip(variants, folders):

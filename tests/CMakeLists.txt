@@ -46,6 +46,7 @@ integration_test(packed_bed packed_bed.py)
 integration_test(fluidisation fluidisation.py)
 integration_test(triaxial triaxial.py)
 integration_test(screen screen.py)
+integration_test(prepared_specimen prepared_specimen.py)
 integration_test(programme programme.py)
 integration_test(resume resume.py)
 integration_test(bad_input bad_input.py)
@@ -70,12 +71,15 @@ set_tests_properties(parallel parallel_fluid PROPERTIES PROCESSORS 2)
 set_tests_properties(transport PROPERTIES SKIP_RETURN_CODE 77)
 set_tests_properties(sweep PROPERTIES PROCESSORS 2)
 set_tests_properties(campaign PROPERTIES TIMEOUT 900 PROCESSORS 2)
+# The quick specimen generated and prepared once; the programme and the campaign start from it.
+set_tests_properties(prepared_specimen PROPERTIES FIXTURES_SETUP quick_prepared)
+set_tests_properties(programme campaign PROPERTIES FIXTURES_REQUIRED quick_prepared)
 set_tests_properties(programme PROPERTIES FIXTURES_SETUP programme_runs)
 set_tests_properties(snapshots PROPERTIES FIXTURES_REQUIRED programme_runs)
 set_tests_properties(packed_bed packed_bed_openfoam settling_implicit settling_implicit_openfoam
                      PROPERTIES FIXTURES_SETUP solver_runs)
 set_tests_properties(solver_swap PROPERTIES FIXTURES_REQUIRED solver_runs)
-# Four runs of the quick specimen, two at a time.
+# Three runs of the quick specimen, two at a time.
 set_tests_properties(programme PROPERTIES TIMEOUT 900 PROCESSORS 2)
 # The second README command right after the first rebuilds nothing.
 add_test(NAME build_once COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/build_once.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})

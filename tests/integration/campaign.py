@@ -1,6 +1,8 @@
 """Campaign: three specimens of the quick specimen (seepage at i = 3.2 and 0.8, and one
-before erosion; short seepage and shear at 100 kPa) as a programme, run two at a time by
-`cfddem campaign`, which is stopped with SIGTERM while they run and then started again.
+before erosion; short seepage and shear at 100 kPa) as a programme, each from the
+prepared_specimen fixture's checkpoint at the end of preparation (the programme's
+`from`), run two at a time by `cfddem campaign`, which is stopped with SIGTERM while they
+run and then started again.
 Known answers: the stop ends every run under way with a checkpoint and exit 1, leaving
 no process behind; the second campaign keeps what completed, takes the interrupted runs
 up again from their checkpoints, and then every specimen has completed, once; the table
@@ -29,7 +31,7 @@ with open(programme, "w") as f:
         {"name": "strong", "set": {**short, "stages[2].seepage.hydraulic_gradient": 3.2}},
         {"name": "gentle", "set": {**short, "stages[2].seepage.hydraulic_gradient": 0.8}},
         {"name": "intact", "set": {**short, "stages[2].skip": True}},
-    ]}, f)
+    ], "from": {"run": harness.prepared_specimen(args), "stage": "prepare"}}, f)
 out = os.path.join(args.work, "campaign")
 command = [args.cfddem, "campaign", programme, "--out", out, "--jobs", "2"]
 
@@ -46,14 +48,22 @@ def couplers():
     return found.stdout.split()
 
 
-# First campaign: stopped once both first specimens are well under way (in preparation).
+def in_seepage(name):
+    try:
+        with open(os.path.join(out, name, "logs", "coupler.log")) as f:
+            return "stage seepage (" in f.read()
+    except OSError:
+        return False
+
+
+# First campaign: stopped once both first specimens are well under way (in seepage).
 first = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
 deadline = time.time() + 120
 while time.time() < deadline and first.poll() is None:
-    if all(os.path.isfile(os.path.join(out, n, "checkpoints", "generate.restart")) for n in ("strong", "gentle")):
+    if in_seepage("strong") and in_seepage("gentle"):
         break
     time.sleep(0.2)
-time.sleep(2)
+time.sleep(1)
 checks.true("campaign still running when stopped", first.poll() is None)
 first.send_signal(signal.SIGTERM)
 said, _ = first.communicate(timeout=120)
@@ -74,8 +84,9 @@ checks.true("second campaign ran the third afresh", "intact: run, completed" in 
 for name in ("strong", "gentle"):
     with open(os.path.join(out, name, "logs", "coupler.log")) as f:
         log = f.read()
-    checks.true(f"{name}: resumed from a checkpoint, not started over", "resuming" in log
-                and log.count("stage generate (") == 1)
+    checks.true(f"{name}: started from the prepared specimen, resumed from a checkpoint, not started over",
+                "after its stage prepare" in log and "info resume " in log and "stage generate (" not in log
+                and "stage prepare (" not in log)
 with open(os.path.join(out, "campaign.csv")) as f:
     rows = {r["specimen"]: r for r in csv.DictReader(f)}
 checks.true("table: a completed row per specimen", sorted(rows) == ["gentle", "intact", "strong"]
@@ -121,7 +132,9 @@ checks.true("array task 1 runs the second specimen, which completed before", tas
 bad = {"no_specimens.yaml": {"case": "x.yaml"}, "twice.yaml": {
     "case": os.path.join(args.root, "cases/quick/specimen.yaml"), "specimens": [{"name": "a"}, {"name": "a"}]},
     "bad_key.yaml": {"case": os.path.join(args.root, "cases/quick/specimen.yaml"),
-                     "specimens": [{"name": "a", "set": {"stages[2].seepage.hydraulic_gradien": 1}}]}}
+                     "specimens": [{"name": "a", "set": {"stages[2].seepage.hydraulic_gradien": 1}}]},
+    "bad_from.yaml": {"case": os.path.join(args.root, "cases/quick/specimen.yaml"), "specimens": [{"name": "a"}],
+                      "from": {"run": os.path.join(args.work, "no_such_run"), "stage": "prepare"}}}
 for name, content in bad.items():
     path = os.path.join(args.work, name)
     with open(path, "w") as f:

@@ -24,11 +24,14 @@ def arguments(extra=None):
     return p.parse_args()
 
 
-def run(args, case, out, *overrides, timeout=280):
-    """Runs `cfddem run`; returns (exit code, stderr text, run folder)."""
+def run(args, case, out, *overrides, timeout=280, start=None):
+    """Runs `cfddem run` (with `start` = (run folder, stage): from that run's checkpoint at
+    the end of that stage); returns (exit code, stderr text, run folder)."""
     cmd = [args.cfddem, "run", os.path.join(args.root, case), "--out", out]
     for o in overrides:
         cmd += ["--set", o]
+    if start:
+        cmd += ["--from", start[0], "--stage", start[1]]
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
     return p.returncode, p.stderr, out
 
@@ -44,6 +47,18 @@ def run_scene(args, case, *overrides):
     if rc:
         checks.finish()
     return checks, out
+
+
+# The quick specimen before erosion, run once from scratch by the prepared_specimen test
+# (a CTest fixture) and started from at the end of its preparation by the programme and
+# campaign tests: generated and prepared once instead of once per run.
+QUICK_CASE = "cases/quick/specimen.yaml"
+QUICK_INTACT = ["stages[2].skip=true", "confining_pressures=[100000]", "stages[4].duration=0.3"]
+
+
+def prepared_specimen(args):
+    """The fixture's run folder, beside this test's work folder."""
+    return os.path.join(os.path.dirname(args.work), "prepared_specimen", "intact")
 
 
 def reference_name(args, scene):

@@ -1,12 +1,16 @@
 """The paper's programme on the quick specimen (cases/quick/specimen.yaml), reduced to
-one or two confining pressures, four runs two at a time:
+one or two confining pressures, from the prepared_specimen fixture's checkpoint at the
+end of preparation (`cfddem run --from`), three runs two at a time:
   gentle: seepage at i = 0.8, sheared at 100 kPa
   strong: seepage at i = 3.2, branched to 100 and 200 kPa from its seepage checkpoint
-  intact_a, intact_b: the specimen before erosion (seepage skipped), twice
+  intact_b: the specimen before erosion (seepage skipped), as the fixture's own run
+            (intact_a) that generated and prepared it
 Known answers: the screen holds every coarse grain; the fines that left the specimen
 are the fines counted as eroded; more gradient erodes more; the two branches start
 from one state; the servo holds its stresses; the dense specimen's q peaks and
-softens before the end of shear; the same seed gives the same friction angle."""
+softens before the end of shear; a run from the prepared specimen's checkpoint gives
+the same friction angle as the run that prepared it; --from refuses a stage its run did
+not complete and another specimen, touching nothing."""
 from concurrent.futures import ThreadPoolExecutor
 import os
 
@@ -14,7 +18,7 @@ import numpy as np
 import harness
 
 args = harness.arguments()
-case = "cases/quick/specimen.yaml"
+case = harness.QUICK_CASE
 shear = ["stages[4].duration=0.3"]  # 12 % axial strain
 # 0.15 s of seepage: in this small specimen the fines that can pass the coarse grains'
 # constrictions are all gone by about 0.3 s at either gradient; before that the stronger
@@ -23,12 +27,14 @@ seepage = ["stages[2].duration=0.15"]
 runs = {
     "gentle": ["stages[2].seepage.hydraulic_gradient=0.8", "confining_pressures=[100000]"] + seepage + shear,
     "strong": ["stages[2].seepage.hydraulic_gradient=3.2", "confining_pressures=[100000, 200000]"] + seepage + shear,
-    "intact_a": ["stages[2].skip=true", "confining_pressures=[100000]"] + shear,
-    "intact_b": ["stages[2].skip=true", "confining_pressures=[100000]"] + shear,
+    "intact_b": harness.QUICK_INTACT,
 }
+fixture = (harness.prepared_specimen(args), "prepare")
 folders = {name: os.path.join(args.work, name) for name in runs}
 with ThreadPoolExecutor(max_workers=2) as pool:
-    results = dict(zip(runs, pool.map(lambda n: harness.run(args, case, folders[n], *runs[n], timeout=600), runs)))
+    results = dict(zip(runs, pool.map(
+        lambda n: harness.run(args, case, folders[n], *runs[n], timeout=600, start=fixture), runs)))
+folders["intact_a"] = fixture[0]
 
 checks = harness.Checks()
 for name, (rc, err, _) in results.items():
@@ -96,7 +102,27 @@ for name in ("gentle", "intact_a"):
                 f"residual {t['residual_deviatoric_stress'] / 1e3:.0f} kPa)")
 
 phi = [harness.summary(folders[n])["stages"]["shear_100kPa"]["triaxial"]["peak_friction_angle"] for n in ("intact_a", "intact_b")]
-checks.near("same seed, same peak friction angle", phi[1], phi[0], 1e-9)
+checks.near("from the prepared specimen's checkpoint, the peak friction angle of the run that prepared it",
+            phi[1], phi[0], 1e-9)
+checks.true("a run from the prepared specimen holds its preparation as it was",
+            harness.series(folders["gentle"], "prepare")["specimen.void_ratio_measured"][-1]
+            == harness.series(fixture[0], "prepare")["specimen.void_ratio_measured"][-1]
+            and "started_from" in harness.summary(folders["gentle"]))
+
+# --from refuses, before the run folder is touched, a stage its run did not complete and
+# another specimen.
+kept = os.path.join(args.work, "refused")
+os.makedirs(kept, exist_ok=True)
+with open(os.path.join(kept, "earlier.txt"), "w") as f:
+    f.write("an earlier result")
+for label, stage, overrides, says in (
+        ("a stage the run did not complete", "seepage", [], "did not complete stage seepage"),
+        ("a stage not in the plan", "soak", [], "not a stage of the case's plan"),
+        ("another specimen", "prepare", ["dem.particles[1].fines_content.mass_fraction=0.2"], "not the same specimen")):
+    rc, err, _ = harness.run(args, case, kept, *overrides, start=(fixture[0], stage))
+    checks.true(f"--from refuses {label}: exit 2, says so", rc == 2 and says in err, f"({rc}: {err.strip()[-300:]})")
+checks.true("--from refused: the folder is untouched", os.listdir(kept) == ["earlier.txt"], f"({os.listdir(kept)})")
+
 strong = harness.summary(folders["strong"])["stages"]
 checks.reference("programme", {
     "erosion_ratio_gentle": erosion["gentle"], "erosion_ratio_strong": erosion["strong"],

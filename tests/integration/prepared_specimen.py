@@ -1,0 +1,38 @@
+"""The quick specimen (cases/quick/specimen.yaml) before erosion, from scratch: generated,
+prepared by the top wall's servo, consolidated at 100 kPa and sheared to 12 % axial strain.
+It is the fixture the programme and campaign tests start from at the end of preparation
+(`cfddem run --from`), and their specimen before erosion (intact_a).
+Known answers: preparation ends by its `until` rule, before its duration, with the top
+wall within 1 % of 10 kPa and the kinetic energy ratio below 1e-4; no grain is lost from
+the box while it is generated and prepared (the screen is closed until seepage)."""
+import os
+import shutil
+
+import harness
+
+args = harness.arguments()
+shutil.rmtree(args.work, ignore_errors=True)
+out = harness.prepared_specimen(args)
+rc, err, _ = harness.run(args, harness.QUICK_CASE, out, *harness.QUICK_INTACT, timeout=600)
+checks = harness.Checks()
+checks.true("the specimen before erosion completed", rc == 0, err[-1500:] if rc else "")
+if rc:
+    checks.finish()
+
+stages = harness.summary(out)["stages"]
+prepared = harness.series(out, "prepare")
+checks.true("preparation ends by its until rule, before its duration of 0.4 s",
+            prepared["time"][-1] - prepared["time"][0] < 0.4 - 1e-9,
+            f"({prepared['time'][-1] - prepared['time'][0]:.3f} s)")
+top = prepared["servo.z_max.stress"][-1]
+checks.near("preparation: the top wall holds 10 kPa [Pa]", top, 1e4, 0.01)
+final = stages["prepare"]["final"]
+mean_stress = sum(final[f"specimen.stress.{a}"] for a in "xyz") / 3
+ratio = final["dem.kinetic_energy"] / (mean_stress * final["dem.solid_volume"])
+checks.true("preparation: kinetic energy ratio below 1e-4 at its end", 0 <= ratio < 1e-4, f"({ratio:.2g})")
+generated = harness.series(out, "generate")
+for group in ("coarse", "fine"):
+    checks.true(f"no {group} grain lost while generated and prepared",
+                prepared[f"dem.count.{group}"][-1] == generated[f"dem.count.{group}"][0],
+                f"({generated[f'dem.count.{group}'][0]:.0f} -> {prepared[f'dem.count.{group}'][-1]:.0f})")
+checks.finish()
