@@ -42,6 +42,7 @@ ChildProcess::ChildProcess(std::string name, const std::filesystem::path& execut
     // file, whose HDF5 lock would outlive the coupler in MPI's helper processes.
     ::close_range(3, ~0U, 0);
     ::setpgid(0, 0);  // a terminal's Ctrl-C reaches the coupler only; it stops the children
+    ::signal(SIGPIPE, SIG_DFL);  // the coupler ignores it; an ignored signal would stay so after exec
     ::execv(argv[0], argv.data());
     std::fprintf(stderr, "cannot execute %s\n", argv[0]);
     ::_exit(127);

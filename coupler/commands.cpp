@@ -69,13 +69,13 @@ void print_findings(const std::vector<Finding>& findings, spdlog::logger& log) {
 // stage, so a run that dies keeps what it finished.
 // `started_from`: {run, stage} of a run started from another's checkpoint (else null).
 int execute_run(const Case& c, RunFolder& folder, const json& done, bool resuming, const json& started_from = nullptr) {
+  stop_signals::install();
   auto live = std::make_shared<LiveLine>();
   auto log = make_logger(folder.logs() / "coupler.log", !resuming, live);
   log->info("{} {} in {}", resuming ? "resume" : "run", c.name, folder.root.string());
   const auto findings = stability_report(c);
   print_findings(findings, *log);
 
-  stop_signals::install();
   adopt_orphans();
   // The stages done before (resumed, or taken from another run) stay in the summary even
   // if this run stops before it completes one of its own.
@@ -90,11 +90,17 @@ int execute_run(const Case& c, RunFolder& folder, const json& done, bool resumin
     summary["wall_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     write_json_atomically(folder.summary(), summary);
   };
+  // Never throws: the children are ended and the segment and sockets removed after it
+  // whatever else fails (a full disk may refuse the summary too).
   auto fail = [&](const std::string& what) {
     log->error("{}", what);
     summary["status"] = stop_signals::last() ? "interrupted" : "failed";
     summary["error"] = what;
-    write_summary(summary.value("stages", json::object()));
+    try {
+      write_summary(summary.value("stages", json::object()));
+    } catch (const std::exception& e) {
+      log->error("{} (summary.json keeps what it said before)", e.what());
+    }
     return 1;
   };
   int status = 0;
@@ -150,6 +156,7 @@ int check_case(const fs::path& case_path, const std::vector<std::string>& overri
 
 int run_case(const fs::path& case_path, const RunOptions& options) {
   std::optional<Case> c;
+  std::optional<RunLock> lock;
   std::optional<RunFolder> folder;
   json done = json::object();
   try {
@@ -163,6 +170,7 @@ int run_case(const fs::path& case_path, const RunOptions& options) {
         throw CaseError(fmt::format("--out {}: the folder of --from itself (a new run replaces its folder)", out.string()));
       start = starting_point(*c, options.from, options.from_stage);
     }
+    lock.emplace(out);
     folder.emplace(out);
     std::ofstream(folder->resolved_case()) << c->resolved_yaml;
     if (start) {
@@ -183,9 +191,13 @@ int run_case(const fs::path& case_path, const RunOptions& options) {
 
 int resume_run(const fs::path& run_folder) {
   std::optional<Case> c;
+  std::optional<RunLock> lock;
   std::optional<RunFolder> folder;
   json done = json::object();
   try {
+    // A folder a run is working in is refused before it is read (it may not have a
+    // summary yet); the lock is created only in a folder that is a run's.
+    if (fs::is_regular_file(run_folder / "run.lock")) lock.emplace(run_folder);
     const fs::path summary = run_folder / "summary.json";
     // A coupler killed outright inside its first stage wrote no summary, but maybe a
     // checkpoint inside the stage.
@@ -197,6 +209,7 @@ int resume_run(const fs::path& run_folder) {
           fmt::format("{}: no summary.json and no checkpoint here: not a run folder, or it stopped "
                       "before its first checkpoint (run it again instead)",
                       run_folder.string()));
+    if (!lock) lock.emplace(run_folder);
     if (!inside_first_stage) {
       done = json::parse(std::ifstream(summary));
       if (done.value("status", "") == "completed")

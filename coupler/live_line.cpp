@@ -16,6 +16,12 @@ void LiveLine::show(const std::string& text) {
   shown_ = true;
 }
 
+void LiveLine::disable() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  enabled_ = false;
+  shown_ = false;
+}
+
 void LiveLine::clear() {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!shown_) return;

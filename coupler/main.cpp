@@ -1,11 +1,14 @@
 // cfddem: the coupled CFD-DEM driver.
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <utility>
 #include <vector>
 
 #include "commands.hpp"
+#include "stop_signals.hpp"
 
 int main(int argc, char** argv) {
+  cfddem::stop_signals::ignore_broken_pipes();
   CLI::App app{"cfddem: coupled CFD-DEM simulations of suffusion and triaxial tests"};
   app.require_subcommand(1);
   std::string case_path;
@@ -53,10 +56,17 @@ int main(int argc, char** argv) {
   }
 
   CLI11_PARSE(app, argc, argv);
-  if (*run) return cfddem::run_case(case_path, options);
-  if (*resume) return cfddem::resume_run(run_folder);
-  if (*render) return cfddem::exec_script("render", {run_folder});
-  for (auto* sub : script_commands)
-    if (*sub) return cfddem::exec_script(sub->get_name(), sub->remaining());
-  return cfddem::check_case(case_path, options.overrides);
+  // The commands end their own failures in order; this is the last guard against
+  // std::terminate on anything they let through.
+  try {
+    if (*run) return cfddem::run_case(case_path, options);
+    if (*resume) return cfddem::resume_run(run_folder);
+    if (*render) return cfddem::exec_script("render", {run_folder});
+    for (auto* sub : script_commands)
+      if (*sub) return cfddem::exec_script(sub->get_name(), sub->remaining());
+    return cfddem::check_case(case_path, options.overrides);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
 }

@@ -4,7 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cerrno>
+#include <cstring>
 #include <fstream>
+#include <system_error>
 
 namespace cfddem {
 
@@ -115,11 +118,19 @@ std::vector<double> Results::column(const std::string& name) const {
 
 void write_json_atomically(const std::filesystem::path& path, const nlohmann::ordered_json& j) {
   const auto tmp = path.string() + ".tmp";
+  // Text from LIGGGHTS or OpenFOAM (an error message) need not be valid UTF-8: bad bytes
+  // are replaced, not thrown on.
+  const auto text = j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
   {
     std::ofstream out(tmp);
-    out << j.dump(2) << "\n";
+    out << text << "\n";
     out.flush();
-    if (!out) throw std::runtime_error("cannot write " + tmp);
+    if (!out) {
+      const int error = errno;
+      std::error_code ignored;
+      std::filesystem::remove(tmp, ignored);
+      throw std::runtime_error(fmt::format("cannot write {}: {}", tmp, std::strerror(error)));
+    }
   }
   std::filesystem::rename(tmp, path);
 }

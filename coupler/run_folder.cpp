@@ -1,11 +1,14 @@
 #include "run_folder.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <functional>
 
@@ -78,5 +81,29 @@ void RunFolder::remove_stale_segments() const {
     if (owner > 0 && !running(owner)) fs::remove(entry.path(), ec);
   }
 }
+
+RunLock::RunLock(const fs::path& folder) {
+  fs::create_directories(folder);
+  const fs::path path = folder / "run.lock";
+  // Close-on-exec: a child that outlived its coupler must not keep the folder locked.
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw std::runtime_error(fmt::format("cannot open {}: {}", path.string(), std::strerror(errno)));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    std::string holder;
+    std::getline(std::ifstream(path), holder);
+    ::close(fd_);
+    throw BusyFolder(fmt::format("{}: another cfddem ({}) is running in this folder; wait for it, or stop it "
+                                 "(`kill -TERM PID` checkpoints it)",
+                                 folder.string(), holder.empty() ? "pid unknown" : holder));
+  }
+  const std::string me = fmt::format("pid {}", ::getpid());
+  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, me.data(), me.size(), 0) != static_cast<ssize_t>(me.size())) {
+    const int error = errno;
+    ::close(fd_);
+    throw std::runtime_error(fmt::format("cannot write {}: {}", path.string(), std::strerror(error)));
+  }
+}
+
+RunLock::~RunLock() { ::close(fd_); }
 
 }  // namespace cfddem

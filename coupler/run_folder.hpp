@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 
 namespace cfddem {
@@ -41,6 +42,25 @@ struct RunFolder {
 
  private:
   RunFolder() = default;
+};
+
+// The folder's lock (`run.lock` in it), held while a run or resume works there: a second
+// one is refused at once, naming the first. The kernel drops the lock with the process
+// that held it, so one left by a killed run is simply free.
+class RunLock {
+ public:
+  // Creates the folder if needed. Throws BusyFolder when another process holds the lock.
+  explicit RunLock(const std::filesystem::path& folder);
+  ~RunLock();
+  RunLock(const RunLock&) = delete;
+  RunLock& operator=(const RunLock&) = delete;
+
+ private:
+  int fd_;
+};
+
+struct BusyFolder : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 }  // namespace cfddem

@@ -1,6 +1,10 @@
 #include "stage_checkpoint.hpp"
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <fstream>
+#include <stdexcept>
 
 #include "results.hpp"
 
@@ -56,5 +60,35 @@ std::optional<nlohmann::json> StageCheckpoint::newest() const {
 }
 
 void StageCheckpoint::remove() const { fs::remove_all(folder_.stage_checkpoint()); }
+
+namespace {
+
+// The largest checkpoint in the folder [bytes]: a stage-end one (restart and tallies) or
+// the folder of one inside a stage.
+std::uintmax_t largest_checkpoint(const RunFolder& folder) {
+  std::map<std::string, std::uintmax_t> sizes;
+  for (const auto& entry : fs::recursive_directory_iterator(folder.checkpoints())) {
+    if (!entry.is_regular_file()) continue;
+    const auto relative = fs::relative(entry.path(), folder.checkpoints());
+    // in_stage/* together; a stage's X.restart with its X.restart.json.
+    const std::string key = relative.has_parent_path() ? relative.begin()->string()
+                                                       : relative.string().substr(0, relative.string().find(".restart"));
+    sizes[key] += entry.file_size();
+  }
+  std::uintmax_t largest = 0;
+  for (const auto& [name, size] : sizes) largest = std::max(largest, size);
+  return largest;
+}
+
+}  // namespace
+
+void require_space_for_checkpoint(const RunFolder& folder) {
+  const std::uintmax_t needed = largest_checkpoint(folder), free = fs::space(folder.root).available;
+  if (free >= needed) return;
+  throw std::runtime_error(fmt::format("{}: {:.2f} MB free on its disk, less than the {:.2f} MB of its largest "
+                                       "checkpoint: stopped before writing the next one (free some space, then "
+                                       "`cfddem resume {}`)",
+                                       folder.root.string(), free / 1e6, needed / 1e6, folder.root.string()));
+}
 
 }  // namespace cfddem

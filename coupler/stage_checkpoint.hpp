@@ -46,4 +46,10 @@ class StageCheckpoint {
   const RunFolder& folder_;
 };
 
+// Throws, before a checkpoint is begun or a stage starts, when the run folder's file
+// system has less free space than the largest checkpoint in the folder (the estimate of
+// the next one): the run stops with a message instead of writing half of one. Before the
+// first checkpoint there is nothing to go by.
+void require_space_for_checkpoint(const RunFolder& folder);
+
 }  // namespace cfddem

@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <csignal>
+#include <initializer_list>
 
 namespace cfddem::stop_signals {
 
@@ -14,8 +15,13 @@ void on_signal(int sig) {
 }  // namespace
 
 void install() {
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, on_signal);
+}
+
+void ignore_broken_pipes() {
+  // A log reader that went away (`cfddem run ... 2>&1 | head`) must not end the run: the
+  // write fails instead, and the console sink turns itself off (live_line.hpp).
+  std::signal(SIGPIPE, SIG_IGN);
 }
 
 int last() { return g_last; }

@@ -99,7 +99,7 @@ void DemSession::set_up(const std::string& restart) {
 // beside it what LIGGGHTS does not keep: the removed grains' tallies. Both are written
 // under temporary names and renamed, the restart last: a restart file that exists is whole.
 void DemSession::write_checkpoint(const std::string& path) {
-  command(fmt::format("write_restart {}.tmp", path));
+  command(fmt::format("write_restart {}", liggghts_path(path + ".tmp")));
   if (!ranks::root()) return;  // LIGGGHTS's rank 0 writes the file
   const nlohmann::json tallies = {{"removed_count", removed_count_}, {"removed_mass", removed_mass_}};
   {

@@ -1,7 +1,10 @@
 #include "liggghts_script.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <optional>
+#include <stdexcept>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -56,6 +59,13 @@ std::string repeated(std::size_t n, double value) {
 }
 
 }  // namespace
+
+std::string liggghts_path(const std::filesystem::path& path) {
+  const std::string relative = std::filesystem::relative(path).string();
+  if (relative.empty() || std::any_of(relative.begin(), relative.end(), [](unsigned char c) { return std::isspace(c); }))
+    throw std::runtime_error(fmt::format("{}: LIGGGHTS cannot take this path (a space inside the run folder)", path.string()));
+  return relative;
+}
 
 std::string friction_command(const DemSpec& dem, double friction) {
   const auto n = dem.particles.size();
@@ -118,7 +128,7 @@ std::vector<std::string> wall_commands(const DemSpec& dem, const std::filesystem
   for (Face f : kFaces) {
     const auto stl = workdir / fmt::format("{}.stl", face_name(f));
     if (write_files) write_face_stl(stl, dem.domain, f);
-    cmds.push_back(fmt::format("fix {} all mesh/surface/stress file {} type 1", face_name(f), stl.string()));
+    cmds.push_back(fmt::format("fix {} all mesh/surface/stress file {} type 1", face_name(f), liggghts_path(stl)));
     names.push_back(face_name(f));
   }
   for (auto& c : wall_contact_commands(dem, std::nullopt)) cmds.push_back(c);
@@ -156,9 +166,9 @@ std::vector<std::string> setup_commands(const DemSpec& dem, const std::filesyste
     }
     const auto data = workdir / "initial_packing.data";
     if (write_files) write_data_file(data, initial_packing(dem), dem.particles.size(), bounds);
-    cmds.push_back(fmt::format("read_data {}", data.string()));
+    cmds.push_back(fmt::format("read_data {}", liggghts_path(data)));
   } else {
-    cmds.push_back(fmt::format("read_restart {}", restart));
+    cmds.push_back(fmt::format("read_restart {}", liggghts_path(restart)));
     cmds.push_back("newton off");  // not kept in the restart; granular history needs it
   }
   cmds.push_back("communicate single vel yes");

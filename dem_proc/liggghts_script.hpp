@@ -35,6 +35,11 @@ std::vector<std::string> setup_commands(const DemSpec& dem, const std::filesyste
 // walls; LIGGGHTS reads it at its next set-up.
 std::string friction_command(const DemSpec& dem, double friction);
 
+// A path as a LIGGGHTS command takes it: relative to dem_proc's working directory, its own
+// folder in the run folder (ChildOptions::enter_workdir), because LIGGGHTS splits a command
+// at spaces and a run folder's path may hold some; the names inside a run folder hold none.
+std::string liggghts_path(const std::filesystem::path& path);
+
 using WallVelocities = std::array<Vec3, 6>;  // indexed by Face
 
 // Commands that set the velocities of all six walls from now on. Every wall moves by

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   MPI_Init(&argc, &argv);
   int status = 0;
   try {
+    cfddem::enter_workdir(options);
     const cfddem::Case c = cfddem::load_case(options.case_path, {}, cfddem::ActionSections::Unread);
     if (options.tcp && cfddem::ranks::count() > 1)
       throw std::runtime_error("several ranks share the particle arrays through shared memory: not with --tcp");

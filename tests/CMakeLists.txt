@@ -52,6 +52,10 @@ integration_test(resume resume.py)
 integration_test(bad_input bad_input.py)
 integration_test(hostile_input hostile_input.py)
 integration_test(killed_child killed_child.py)
+integration_test(external_faults external_faults.py)
+# Mounts a small tmpfs; reports itself skipped where the machine does not allow it.
+integration_test(full_disk full_disk.py)
+set_tests_properties(full_disk PROPERTIES SKIP_RETURN_CODE 77)
 # The same scenes with the OpenFOAM solver, and the two solvers compared.
 integration_test(settling_implicit_openfoam settling.py --treatment implicit --solver openfoam)
 integration_test(settling_explicit_openfoam settling.py --treatment explicit --solver openfoam)

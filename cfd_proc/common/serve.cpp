@@ -65,6 +65,7 @@ int serve(int argc, char** argv, const std::string& solver_name, const SolverFac
   add_child_options(app, options);
   CLI11_PARSE(app, argc, argv);
   try {
+    enter_workdir(options);
     const Case c = load_case(options.case_path, {}, ActionSections::Unread);
     Segment segment = open_segment(options, c);
     auto solver = make_solver(c, segment, options.workdir);

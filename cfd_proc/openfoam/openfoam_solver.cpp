@@ -191,6 +191,7 @@ OpenFoamSolver::~OpenFoamSolver() {
   } catch (const std::exception&) {
     // Destructors must not throw; the last fields are then missing from the folder.
   }
+  working_directory_.remove();
 }
 
 // Face kinds as OpenFOAM boundary conditions: walls are noSlip or slip with zero normal

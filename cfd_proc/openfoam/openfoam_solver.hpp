@@ -18,6 +18,7 @@
 #include "cfddem/segment.hpp"
 #include "fluid_solver.hpp"
 #include "particle_coupling.hpp"
+#include "plain_working_directory.hpp"
 
 namespace cfddem::cfd {
 
@@ -50,6 +51,7 @@ class OpenFoamSolver final : public FluidSolver {
   void write_fields() const;
   void check_finite() const;
 
+  PlainWorkingDirectory working_directory_;  // first: OpenFOAM's tools and the case are made in it
   const FluidSpec& spec_;
   StructuredGrid grid_;
   Boundaries bc_;

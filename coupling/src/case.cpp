@@ -327,7 +327,13 @@ SeepageSpec read_seepage(CaseReader r) {
 StageSpec read_stage(CaseReader& r, const DemSpec& dem, const std::optional<FluidSpec>& fluid, int case_interval,
                      bool branching) {
   StageSpec s{};
-  s.name = r.required<std::string>("name", "a stage name");
+  // It names files and HDF5 groups, and goes into paths LIGGGHTS takes.
+  const char* name_rule = "a stage name of letters, digits, '_', '-' and '.'";
+  s.name = r.required<std::string>("name", name_rule);
+  if (s.name.empty() || !std::all_of(s.name.begin(), s.name.end(), [](unsigned char ch) {
+        return std::isalnum(ch) || ch == '_' || ch == '-' || ch == '.';
+      }))
+    r.fail("name", name_rule, fmt::format("'{}'", s.name));
   s.duration = r.positive("duration", "a positive number [s]");
   // A stage of its own interval: e.g. a sweep of the seepage's interval on one prepared specimen.
   s.coupling_interval = r.optional<int>("coupling_interval", case_interval, "a positive whole number of DEM steps");

@@ -7,11 +7,13 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include "cfddem/case.hpp"
 #include "cfddem/stability.hpp"
 #include "cfddem/stage_sections.hpp"
 #include "results.hpp"
+#include "run_folder.hpp"
 #include "specimen.hpp"
 #include "stage_action.hpp"
 #include "stage_checkpoint.hpp"
@@ -301,4 +303,28 @@ TEST(Watchdog, StopsAPorosityFieldThatLostTheSolidAndAValueNoLongerFinite) {
   EXPECT_THROW(watchdog.check_interval(c.stages[0], 0.0, {}, &fluid, segment), std::runtime_error);
   EXPECT_NO_THROW(watchdog.check_row({{"time", 1.0}}, c.stages[0], 1.0));
   EXPECT_THROW(watchdog.check_row({{"specimen.void_ratio", NAN}}, c.stages[0], 1.0), std::runtime_error);
+}
+
+TEST(RunLock, ASecondOneOnABusyFolderIsRefusedNamingTheHolderAndTheFolderIsFreeAfterIt) {
+  const fs::path folder = fs::temp_directory_path() / fmt::format("cfddem-lock-{}", ::getpid());
+  {
+    const RunLock first(folder);
+    try {
+      const RunLock second(folder);
+      ADD_FAILURE() << "a second lock was granted";
+    } catch (const BusyFolder& e) {
+      EXPECT_NE(std::string(e.what()).find(fmt::format("pid {}", ::getpid())), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_NO_THROW(RunLock again(folder));
+  fs::remove_all(folder);
+}
+
+TEST(Summary, TextThatIsNotUtf8IsReplacedNotThrownOn) {
+  const fs::path file = fs::temp_directory_path() / fmt::format("cfddem-summary-{}.json", ::getpid());
+  // LIGGGHTS's error text may carry bytes of another encoding.
+  ASSERT_NO_THROW(write_json_atomically(file, {{"error", "Illegal read_data command \xe9\xff"}}));
+  const auto back = nlohmann::json::parse(std::ifstream(file));
+  EXPECT_EQ(back.at("error").get<std::string>().rfind("Illegal read_data command ", 0), 0u);
+  fs::remove(file);
 }

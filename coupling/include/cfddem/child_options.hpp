@@ -1,6 +1,7 @@
 // The command line every child process takes from the coupler.
 #pragma once
 
+#include <filesystem>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -24,6 +25,14 @@ inline void add_child_options(CLI::App& app, ChildOptions& o) {
   auto* segment = app.add_option("--segment", o.segment, "shared-memory segment name");
   app.add_flag("--tcp", o.tcp, "arrays inside the messages (processes on different hosts)")->excludes(segment);
   app.add_option("--workdir", o.workdir, "folder for this process's own files")->required();
+}
+
+// The child works in its own folder: the paths it hands LIGGGHTS or OpenFOAM are taken
+// relative to it, safe from spaces and other characters in the run folder's path (the
+// coupler passes every path absolute).
+inline void enter_workdir(ChildOptions& o) {
+  std::filesystem::current_path(o.workdir);
+  o.workdir = ".";
 }
 
 // The segment the coupler made, by name; or with the TCP transport this process's own
