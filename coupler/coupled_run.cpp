@@ -80,11 +80,11 @@ json CoupledRun::execute(json done) {
       peers_.call(peers_.dem, protocol::Request::read_restart(taken_up->at("dem_restart").get<std::string>()));
     else if (const auto from = starts_from(case_, stages, i, first))
       peers_.call(peers_.dem, protocol::Request::read_restart(folder_.checkpoint(*from).string()));
-    require_space_for_checkpoint(folder_);
+    require_space(folder_);
     summaries[stages[i].label] = run_stage(planned_spec(case_, stages[i]), stages[i].index, stages[i].label, taken_up);
     // Each stage ends with a checkpoint of the DEM: branches start from one, and a run
     // can be taken up again from it; it supersedes any checkpoint inside the stage.
-    require_space_for_checkpoint(folder_);
+    require_space(folder_);
     peers_.call(peers_.dem, protocol::Request::write_restart(folder_.checkpoint(stages[i].label).string()));
     stage_checkpoint_.remove();
     last_checkpoint_ = Clock::now();
@@ -258,13 +258,14 @@ void CoupledRun::append_row(Stage& stage, const WallBox& box) {
   if (stage.spec.fluid) fluid = peers_.fluid_state();
   stage.actions.record({box, dem, fluid ? &*fluid : nullptr}, row);
   watchdog_.check_row(row, stage.spec, segment_.header().dem_time);
+  require_space(folder_);
   results_.append(row);
 }
 
 // Every supervision.checkpoint_interval of wall time, and on SIGINT/SIGTERM: the DEM's
 // restart, the fluid's state and the coupler's cursor.
 void CoupledRun::checkpoint_in_stage(const Stage& stage) {
-  require_space_for_checkpoint(folder_);
+  require_space(folder_);
   json coupler = {{"stage", stage.label}, {"time", segment_.header().dem_time}};
   stage.cursor.save(coupler);
   coupler["actions"] = stage.actions.state();

@@ -1,11 +1,26 @@
 // cfddem: the coupled CFD-DEM driver.
 #include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
 #include <cstdio>
+#include <cstdlib>
 #include <utility>
 #include <vector>
 
 #include "commands.hpp"
 #include "stop_signals.hpp"
+
+// A run has released all it holds when its command returns (children ended, segment and
+// sockets removed, files closed, log flushed here): the process ends without the
+// libraries' exit handlers, since HDF5's crashes on a file whose close failed (a full
+// disk).
+namespace {
+[[noreturn]] void leave(int status) {
+  spdlog::shutdown();
+  std::fflush(nullptr);
+  std::_Exit(status);
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   cfddem::stop_signals::ignore_broken_pipes();
@@ -59,8 +74,8 @@ int main(int argc, char** argv) {
   // The commands end their own failures in order; this is the last guard against
   // std::terminate on anything they let through.
   try {
-    if (*run) return cfddem::run_case(case_path, options);
-    if (*resume) return cfddem::resume_run(run_folder);
+    if (*run) leave(cfddem::run_case(case_path, options));
+    if (*resume) leave(cfddem::resume_run(run_folder));
     if (*render) return cfddem::exec_script("render", {run_folder});
     for (auto* sub : script_commands)
       if (*sub) return cfddem::exec_script(sub->get_name(), sub->remaining());

@@ -82,12 +82,13 @@ std::uintmax_t largest_checkpoint(const RunFolder& folder) {
 
 }  // namespace
 
-void require_space_for_checkpoint(const RunFolder& folder) {
-  const std::uintmax_t needed = largest_checkpoint(folder), free = fs::space(folder.root).available;
+void require_space(const RunFolder& folder) {
+  constexpr std::uintmax_t kRowsReserve = 4'000'000;
+  const std::uintmax_t needed = largest_checkpoint(folder) + kRowsReserve, free = fs::space(folder.root).available;
   if (free >= needed) return;
   throw std::runtime_error(fmt::format("{}: {:.2f} MB free on its disk, less than the {:.2f} MB of its largest "
-                                       "checkpoint: stopped before writing the next one (free some space, then "
-                                       "`cfddem resume {}`)",
+                                       "checkpoint and the next rows: stopped before writing them (free some "
+                                       "space, then `cfddem resume {}`)",
                                        folder.root.string(), free / 1e6, needed / 1e6, folder.root.string()));
 }
 

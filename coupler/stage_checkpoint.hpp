@@ -46,10 +46,12 @@ class StageCheckpoint {
   const RunFolder& folder_;
 };
 
-// Throws, before a checkpoint is begun or a stage starts, when the run folder's file
+// Throws, before a row, a checkpoint or a stage is written, when the run folder's file
 // system has less free space than the largest checkpoint in the folder (the estimate of
-// the next one): the run stops with a message instead of writing half of one. Before the
-// first checkpoint there is nothing to go by.
-void require_space_for_checkpoint(const RunFolder& folder);
+// the next one) and a reserve for the rows (HDF5 grows its file a chunk of every column
+// at a time): the run stops with a message instead of writing half a checkpoint or a
+// results file that no longer closes. A disk that fills up from elsewhere within one
+// row can still damage results.h5.
+void require_space(const RunFolder& folder);
 
 }  // namespace cfddem

@@ -1,9 +1,10 @@
 """A full disk: the triaxial scene runs in a small tmpfs mounted by the test (skipped,
 exit 77, where it cannot mount one), which a ballast file fills once the run has a
-checkpoint inside its shear. Known answers: the run ends with exit 1 and a message that
-says what it could not write, leaves no process, shared-memory segment or socket, and
-its results file still opens; once the ballast is removed, `cfddem resume` completes the
-run."""
+checkpoint inside its shear, leaving it less room than a checkpoint and its reserve for
+rows. Known answers: the run ends with exit 1 and a message that says how much room it
+lacks, leaves no process, shared-memory segment or socket, and its results file still
+opens; once the ballast is removed, `cfddem resume` completes the run from its newest
+checkpoint."""
 import glob
 import json
 import os
@@ -25,17 +26,15 @@ if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=32m", "tmpfs", disk], cap
     sys.exit(77)
 
 
-def fill(path):
-    """Writes until the disk refuses; returns the bytes written."""
-    written = 0
+def fill(path, leave):
+    """Writes until the disk has `leave` bytes free, or less."""
     block = b"\0" * 65536
     with open(path, "wb", buffering=0) as f:
         try:
-            while True:
-                written += f.write(block)
+            while shutil.disk_usage(disk).free > leave + len(block):
+                f.write(block)
         except OSError:
             pass
-    return written
 
 
 try:
@@ -53,10 +52,11 @@ try:
             pass
         time.sleep(0.1)
     ballast = os.path.join(disk, "ballast")
-    fill(ballast)
+    # Room for a few rows, not for the reserve the run keeps for its rows and checkpoints.
+    fill(ballast, 1_000_000)
     _, err = coupler.communicate(timeout=120)
     checks.true("full disk: the run ends with exit 1 and says what it could not write",
-                coupler.returncode == 1 and ("free" in err or "No space" in err or "cannot write" in err),
+                coupler.returncode == 1 and "MB free on its disk" in err,
                 f"({coupler.returncode}: {err.strip()[-400:]})")
     time.sleep(0.5)
     checks.true("full disk: no process of the run left", not harness.processes_of(run), f"({harness.processes_of(run)})")
@@ -70,8 +70,9 @@ try:
         checks.true("full disk: the results file opens", False, f"({e})")
     os.remove(ballast)
     p = subprocess.run([args.cfddem, "resume", run], capture_output=True, text=True, timeout=300)
-    checks.true("full disk, space freed: resume completes", p.returncode == 0
-                and harness.summary(run)["status"] == "completed", p.stderr[-800:])
+    checks.true("full disk, space freed: resume completes from inside the shear", p.returncode == 0
+                and "resuming inside stage shear" in p.stderr and harness.summary(run)["status"] == "completed",
+                p.stderr[-800:])
 finally:
     subprocess.run(["umount", disk])
 checks.finish()
