@@ -174,8 +174,9 @@ std::vector<std::string> setup_commands(const DemSpec& dem, const std::filesyste
   cmds.push_back("communicate single vel yes");
   cmds.push_back(fmt::format("neighbor {:.9g} bin", dem.skin));
   cmds.push_back("neigh_modify delay 0");
-  // LIGGGHTS refuses Young's moduli above 1e9 Pa in SI units unless told they are meant.
+  // LIGGGHTS refuses Young's moduli outside 5e6 - 1e9 Pa in SI units unless told they are meant.
   if (dem.contact.youngs_modulus > 1e9) cmds.push_back("hard_particles yes");
+  if (dem.contact.youngs_modulus < 5e6) cmds.push_back("soft_particles yes");
   for (auto& c : material_commands(dem)) cmds.push_back(c);
   cmds.push_back(fmt::format("pair_style gran {}", contact_model(dem)));
   cmds.push_back("pair_coeff * *");

@@ -137,6 +137,24 @@ TEST_F(DemProcOnFloor, MovingFloorCarriesTheGrainAndFeelsItsWeight) {
   EXPECT_THROW(call(protocol::Request::set_wall_motion({{"roof", {0.0, 0.0, 1.0}}})), std::runtime_error);
 }
 
+// Grains softer than LIGGGHTS's own floor for SI units (5e6 Pa), which dem_proc lifts.
+class DemProcOnSoftFloor : public DemProc {
+  std::vector<std::string> overrides() const override {
+    return {"dem.particles[0].positions=[[0.015, 0.015, 0.0011]]", "dem.contact.restitution=0.1",
+            "dem.contact.youngs_modulus=1.0e6"};
+  }
+};
+
+// At rest on the floor the grain's weight is the Hertz force of its overlap with the
+// wall (the wall of the same material): m g = 4/3 E* sqrt(R) d^(3/2), E* = E / (2 (1 - nu^2)).
+TEST_F(DemProcOnSoftFloor, AGrainSofterThanLiggghtsFloorRestsAtItsHertzOverlap) {
+  call(protocol::Request::advance(20000));
+  const double e_star = 1.0e6 / (2 * (1 - 0.3 * 0.3)), radius = 0.001;
+  const double overlap = std::pow(3 * kMass * kG / (4 * e_star * std::sqrt(radius)), 2.0 / 3.0);
+  EXPECT_NEAR(radius - z(), overlap, 0.02 * overlap);
+  EXPECT_NEAR(vz(), 0.0, 1e-4);
+}
+
 TEST_F(DemProc, RestartContinuesWhereTheRunWas) {
   call(protocol::Request::advance(500));
   const std::string restart = (dir_ / "dem" / "state.restart").string();
