@@ -207,6 +207,26 @@ TEST(StageSections, ALoadingReportsItsInertialNumberToCheck) {
   EXPECT_NEAR(inertial(fast).value / inertial(slow).value, 100 / 0.4, 1e-9);
 }
 
+TEST(StabilityReport, SaysWhatToChangeOnlyWhereALimitIsCrossed) {
+  auto finding = [](const Case& c, const std::string& name) {
+    for (const auto& f : stability_report(c))
+      if (f.name == name) return f;
+    return Finding{};
+  };
+  const Case settling = load_case(kSettling), fine_cells = load_case(kSettling, {"fluid.cells=[60, 60, 300]"});
+  const auto roomy = finding(settling, "cell volume / largest particle volume");
+  EXPECT_TRUE(roomy.ok);
+  EXPECT_EQ(roomy.explanation.find("coarsen"), std::string::npos) << roomy.explanation;
+  const auto cramped = finding(fine_cells, "cell volume / largest particle volume");
+  EXPECT_FALSE(cramped.ok);
+  EXPECT_NE(cramped.explanation.find("coarsen fluid.cells"), std::string::npos) << cramped.explanation;
+  const auto rayleigh = finding(settling, "DEM step / Rayleigh step of the smallest particle");
+  EXPECT_TRUE(rayleigh.ok);
+  EXPECT_EQ(rayleigh.explanation.find("lower dem.timestep"), std::string::npos) << rayleigh.explanation;
+  EXPECT_NE(finding(load_case(kSettling, {"dem.timestep=1e-3"}), rayleigh.name).explanation.find("lower dem.timestep"),
+            std::string::npos);
+}
+
 TEST(WallBox, StressesAndSizeFromTheWallsReadings) {
   const WallBox box = wall_box(cube(0.2, 5e4));
   for (Face f : kFaces) EXPECT_NEAR(box.stress(f), 5e4, 1e-9);
