@@ -16,6 +16,7 @@ add_library(cfddem_coupling STATIC
   src/case.cpp
   src/stability.cpp
   src/stage_sections.cpp
+  src/neighbour_bins.cpp
   src/geometry.cpp
 )
 target_include_directories(cfddem_coupling PUBLIC include)

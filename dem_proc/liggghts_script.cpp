@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "cfddem/neighbour_bins.hpp"
 #include "contacts.hpp"
 #include "packing.hpp"
 
@@ -16,13 +17,11 @@ namespace cfddem::dem {
 
 namespace {
 
-// The simulation box reaches beyond the walls so that moving walls stay inside it.
-constexpr double kBoxMargin = 0.5;
-
 // Walls reach this far (relative to the domain's size) beyond the domain's edges in
-// their plane, inside the simulation box: when a side wall moves out, the walls next to
-// it still close the corner, and no slit opens for the grains to leak through.
-constexpr double kWallOverhang = 0.8 * kBoxMargin;
+// their plane, inside the simulation box (DemSpec::simulation_box): when a side wall moves
+// out, the walls next to it still close the corner, and no slit opens for the grains to
+// leak through.
+constexpr double kWallOverhang = 0.8 * kSimulationBoxMargin;
 
 // One rectangle as two triangles, in the plane of `face` of `b`, overhanging its edges.
 void write_face_stl(const std::filesystem::path& path, const Box& b, Face face) {
@@ -150,20 +149,12 @@ std::vector<std::string> group_commands(const DemSpec& dem) {
 
 std::vector<std::string> setup_commands(const DemSpec& dem, const std::filesystem::path& workdir,
                                         const std::string& restart, bool write_files) {
-  const auto size = dem.domain.size();
   // Bin size 0: LIGGGHTS's own, half the neighbour cutoff.
   std::vector<std::string> cmds{fmt::format("atom_modify map array sort {} 0", dem.sort_interval)};
   if (restart.empty()) {
     for (const char* c : {"atom_style granular", "boundary f f f", "newton off", "units si"}) cmds.push_back(c);
-    // Beyond a screen the box reaches past the removal distance, so that a grain is
-    // removed before it could leave the box (LIGGGHTS stops on lost atoms).
-    std::array<double, 6> bounds;
-    for (Face f : kFaces) {
-      const int a = face_axis(f);
-      double margin = kBoxMargin * size[a];
-      if (dem.screen && dem.screen->face == f) margin = std::max(margin, 2 * dem.screen->removal_distance);
-      bounds[static_cast<int>(f)] = face_is_max(f) ? dem.domain.max[a] + margin : dem.domain.min[a] - margin;
-    }
+    const Box box = dem.simulation_box();
+    const std::array<double, 6> bounds{box.min[0], box.max[0], box.min[1], box.max[1], box.min[2], box.max[2]};
     const auto data = workdir / "initial_packing.data";
     if (write_files) write_data_file(data, initial_packing(dem), dem.particles.size(), bounds);
     cmds.push_back(fmt::format("read_data {}", liggghts_path(data)));
@@ -173,7 +164,9 @@ std::vector<std::string> setup_commands(const DemSpec& dem, const std::filesyste
   }
   cmds.push_back("communicate single vel yes");
   cmds.push_back(fmt::format("neighbor {:.9g} bin", dem.skin));
-  cmds.push_back("neigh_modify delay 0");
+  const NeighbourBins bins = neighbour_bins(dem);
+  cmds.push_back(bins.is_default ? std::string("neigh_modify delay 0")
+                                 : fmt::format("neigh_modify delay 0 binsize {:.9g}", bins.size));
   // LIGGGHTS refuses Young's moduli outside 5e6 - 1e9 Pa in SI units unless told they are meant.
   if (dem.contact.youngs_modulus > 1e9) cmds.push_back("hard_particles yes");
   if (dem.contact.youngs_modulus < 5e6) cmds.push_back("soft_particles yes");

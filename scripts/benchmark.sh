@@ -14,6 +14,10 @@ echo "== the same, exchange every 100 DEM steps (the paper's interval) =="
 /usr/bin/python3 "$root/scripts/bench_coupling_overhead.py" --set coupling.interval=100 --set fluid.timestep=1e-3
 
 echo
+echo "== LIGGGHTS's neighbour bins: dem_proc's choice against LIGGGHTS's own =="
+/usr/bin/python3 "$root/scripts/bench_bins.py"
+
+echo
 echo "== dem_proc and the OpenFOAM solver on one and two MPI ranks (the 20,000-grain column) =="
 /usr/bin/python3 "$root/scripts/bench_parallel.py"
 

@@ -48,6 +48,19 @@ double DemSpec::smallest_diameter() const {
   return d;
 }
 
+Box DemSpec::simulation_box() const {
+  Box box = domain;
+  const auto size = domain.size();
+  for (Face f : kFaces) {
+    const int a = face_axis(f);
+    double margin = kSimulationBoxMargin * size[a];
+    // A grain is removed before it could leave the box (LIGGGHTS stops on lost atoms).
+    if (screen && screen->face == f) margin = std::max(margin, 2 * screen->removal_distance);
+    (face_is_max(f) ? box.max[a] : box.min[a]) += face_is_max(f) ? margin : -margin;
+  }
+  return box;
+}
+
 double DemSpec::largest_diameter() const {
   double d = 0;
   for (const auto& g : particles) d = std::max(d, g.diameter);
@@ -186,6 +199,9 @@ DemSpec read_dem(CaseReader r) {
   if (d.sort_interval < 0)
     r.fail("sort_interval", "a whole number of DEM steps, 0 for never", fmt::format("{}", d.sort_interval));
   if (r.has("screen")) d.screen = read_screen(r.child("screen"), d.particles);
+  d.bin_size = r.optional<double>("bin_size", 0.0, "a non-negative length [m], 0 for dem_proc's choice");
+  if (!(d.bin_size >= 0))
+    r.fail("bin_size", "a non-negative length [m], 0 for dem_proc's choice", fmt::format("{}", d.bin_size));
   d.measurement_inset = r.optional<double>("measurement_inset", d.largest_diameter(), "a non-negative length [m]");
   const auto size = d.domain.size();
   if (!(d.measurement_inset >= 0 && 2 * d.measurement_inset < *std::min_element(size.begin(), size.end())))

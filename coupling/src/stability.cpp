@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "cfddem/geometry.hpp"
+#include "cfddem/neighbour_bins.hpp"
 #include "cfddem/stage_sections.hpp"
 
 namespace cfddem {
@@ -120,6 +121,19 @@ std::vector<Finding> fluid_findings(const Case& c) {
   };
 }
 
+// LIGGGHTS's neighbour bins: their memory follows the box, not the particles, unless
+// they are coarse enough (dem_proc's choice, or dem.bin_size).
+Finding bins_finding(const Case& c) {
+  const NeighbourBins bins = neighbour_bins(c.dem);
+  const double per_particle = bins.count / std::max<double>(1, c.dem.capacity()), limit = 2 * kBinsPerParticle;
+  const bool ok = per_particle <= limit;
+  return {"LIGGGHTS neighbour bins per particle", per_particle, limit, ok,
+          fmt::format("{:.3g} bins of {:.3g} m, about {:.3g} MB{}{}", bins.count, bins.size, bins.bytes() / 1e6,
+                      bins.is_default ? "" : fmt::format(" (LIGGGHTS's own half cut-off would make {:.3g})",
+                                                         bins.default_count),
+                      advice(ok, "raise dem.bin_size, or leave it out for dem_proc's choice"))};
+}
+
 // What each stage's action sections say (the inertial number of a strain loading, ...).
 std::vector<Finding> section_findings(const Case& c) {
   std::vector<Finding> out;
@@ -135,7 +149,7 @@ std::vector<Finding> section_findings(const Case& c) {
 }  // namespace
 
 std::vector<Finding> stability_report(const Case& c) {
-  std::vector<Finding> findings{rayleigh_finding(c)};
+  std::vector<Finding> findings{rayleigh_finding(c), bins_finding(c)};
   for (auto& f : section_findings(c)) findings.push_back(f);
   if (c.fluid) {
     auto more = fluid_findings(c);

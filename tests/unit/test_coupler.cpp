@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "cfddem/case.hpp"
+#include "cfddem/neighbour_bins.hpp"
 #include "cfddem/stability.hpp"
 #include "cfddem/stage_sections.hpp"
 #include "results.hpp"
@@ -225,6 +226,25 @@ TEST(StabilityReport, SaysWhatToChangeOnlyWhereALimitIsCrossed) {
   EXPECT_EQ(rayleigh.explanation.find("lower dem.timestep"), std::string::npos) << rayleigh.explanation;
   EXPECT_NE(finding(load_case(kSettling, {"dem.timestep=1e-3"}), rayleigh.name).explanation.find("lower dem.timestep"),
             std::string::npos);
+}
+
+TEST(NeighbourBins, AFewPerParticleInASparseBoxAndLiggghtsOwnInADenseOne) {
+  const Case fine = load_case(fs::path(CFDDEM_SOURCE_DIR) / "cases/validation/fine_settling.yaml");
+  const auto sparse = neighbour_bins(fine.dem);
+  EXPECT_FALSE(sparse.is_default);
+  EXPECT_LE(sparse.count, 2 * kBinsPerParticle);
+  EXPECT_GT(sparse.default_count, 1e8);  // half the cut-off over a 2 x 2 x 12 cm box
+  const auto dense = neighbour_bins(load_case(kQuick).dem);
+  EXPECT_TRUE(dense.is_default);
+  EXPECT_DOUBLE_EQ(dense.count, dense.default_count);
+  // A bin size the case sets is taken, and check flags one that makes too many.
+  const Case fine_bins = load_case(fs::path(CFDDEM_SOURCE_DIR) / "cases/validation/fine_settling.yaml",
+                                   {"dem.bin_size=1e-4"});
+  EXPECT_DOUBLE_EQ(neighbour_bins(fine_bins.dem).size, 1e-4);
+  bool flagged = false;
+  for (const auto& f : stability_report(fine_bins))
+    if (f.name == "LIGGGHTS neighbour bins per particle") flagged = !f.ok && f.explanation.find("dem.bin_size") != std::string::npos;
+  EXPECT_TRUE(flagged);
 }
 
 TEST(WallBox, StressesAndSizeFromTheWallsReadings) {

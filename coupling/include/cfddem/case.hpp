@@ -92,10 +92,17 @@ struct DemSpec {
   // Void ratio is also measured in the wall box shrunk by this on every side, away
   // from the looser packing against the walls.
   double measurement_inset;  // [m]
+  // Edge of LIGGGHTS's neighbour bins [m]; 0: dem_proc's choice (cfddem/neighbour_bins.hpp).
+  double bin_size;
   std::uint64_t capacity() const;  // shared-memory slots needed
   double smallest_diameter() const;
   double largest_diameter() const;
+  // LIGGGHTS's simulation box: the domain with half its size again on every side, so that
+  // moving walls stay inside, and beyond a screen room to remove the grains that pass it.
+  Box simulation_box() const;
 };
+
+inline constexpr double kSimulationBoxMargin = 0.5;  // of the domain's size, on every side
 
 // wall: no flow through; velocity: prescribed superficial velocity into the domain
 // [m/s]; pressure: prescribed pressure in excess of hydrostatic [Pa].
