@@ -69,6 +69,8 @@ integration_test(snapshots snapshots.py)
 integration_test(sweep sweep.py)
 integration_test(stability stability.py)
 integration_test(campaign campaign.py)
+# A single-node Slurm started by the test (scripts/packages-optional.txt), or skipped.
+integration_test(slurm slurm.py)
 integration_test(transport transport.py)
 integration_test(parallel parallel.py)
 integration_test(parallel_fluid parallel_fluid.py)
@@ -79,7 +81,8 @@ set_tests_properties(sweep PROPERTIES PROCESSORS 2)
 set_tests_properties(campaign PROPERTIES TIMEOUT 900 PROCESSORS 2)
 # The quick specimen generated and prepared once; the programme and the campaign start from it.
 set_tests_properties(prepared_specimen PROPERTIES FIXTURES_SETUP quick_prepared)
-set_tests_properties(programme campaign PROPERTIES FIXTURES_REQUIRED quick_prepared)
+set_tests_properties(programme campaign slurm PROPERTIES FIXTURES_REQUIRED quick_prepared)
+set_tests_properties(slurm PROPERTIES TIMEOUT 900 PROCESSORS 2 SKIP_RETURN_CODE 77)
 set_tests_properties(programme PROPERTIES FIXTURES_SETUP programme_runs)
 set_tests_properties(snapshots PROPERTIES FIXTURES_REQUIRED programme_runs)
 set_tests_properties(packed_bed packed_bed_openfoam settling_implicit settling_implicit_openfoam
