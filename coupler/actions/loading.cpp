@@ -44,8 +44,9 @@ std::vector<Finding> loading_findings(const Case& c, const StageSpec& s) {
                             : s.servo->target_stress;
   const double inertial = std::abs(loading.strain_rate) * c.dem.largest_diameter() / std::sqrt(stress / density);
   return {{fmt::format("stage {}: inertial number", s.name), inertial, 1e-3, inertial < 1e-3,
-           fmt::format("strain rate {:g} /s, largest grain {:g} m, confining {:g} Pa; quasi-static below "
-                       "1e-3 (lower loading.strain_rate)", loading.strain_rate, c.dem.largest_diameter(), stress)}};
+           fmt::format("strain rate {:g} /s, largest grain {:g} m, confining {:g} Pa{}", loading.strain_rate,
+                       c.dem.largest_diameter(), stress,
+                       advice(inertial < kNearLimit * 1e-3, "quasi-static below 1e-3: lower loading.strain_rate"))}};
 }
 
 class AxialLoading final : public StageAction {

@@ -34,10 +34,6 @@ double terminal_velocity(const DragLaw& law, double diameter, double particle_de
 
 namespace {
 
-// What to change, said only where a limit is crossed: a line that is always there stops
-// being read.
-std::string advice(bool ok, const char* what) { return ok ? "" : fmt::format("; {}", what); }
-
 Finding rayleigh_finding(const Case& c) {
   double dt_r = INFINITY;
   for (const auto& g : c.dem.particles)
@@ -46,7 +42,7 @@ Finding rayleigh_finding(const Case& c) {
   const double ratio = c.dem.timestep / dt_r;
   return {"DEM step / Rayleigh step of the smallest particle", ratio, 0.3, ratio <= 0.3,
           fmt::format("dt_DEM = {:.3g} s, Rayleigh step = {:.3g} s{}", c.dem.timestep, dt_r,
-                      advice(ratio <= 0.3, "keep the ratio at 0.1 to 0.2 (lower dem.timestep or "
+                      advice(ratio <= kNearLimit * 0.3, "keep the ratio at 0.1 to 0.2 (lower dem.timestep or "
                                            "dem.contact.youngs_modulus)"))};
 }
 
@@ -103,7 +99,7 @@ std::vector<Finding> fluid_findings(const Case& c) {
   return {
       {"fluid Courant number", courant, 1.0, courant < 1.0,
        fmt::format("|U| <= {:.3g} m/s (estimated), fluid step {:.3g} s, smallest cell {:.3g} m{}", speed,
-                   fluid_step, dx_min, advice(courant < 1.0, "lower fluid.timestep or coarsen fluid.cells"))},
+                   fluid_step, dx_min, advice(courant < kNearLimit, "lower fluid.timestep or coarsen fluid.cells"))},
       {"exchange interval / particle relaxation time", interval_ratio, explicit_forces ? 0.5 : INFINITY,
        !explicit_forces || interval_ratio < 0.5,
        fmt::format("interval {:.3g} s, drag relaxation time of the smallest particle {:.3g} s; "
@@ -112,7 +108,7 @@ std::vector<Finding> fluid_findings(const Case& c) {
                                      "coupling.interval or use fluid.force_treatment: implicit"
                                    : "implicit forces are re-evaluated every DEM step")},
       {"cell volume / largest particle volume", volume_ratio, 1.0, volume_ratio >= 1.0,
-       volume_ratio >= 1.0
+       volume_ratio >= 1.0 / kNearLimit
            ? fmt::format("a cell holds {:.3g} volumes of the largest particle", volume_ratio)
            : std::string("cells smaller than a particle are allowed (its volume is spread over the cells "
                          "it overlaps), but porosity then varies strongly from cell to cell, and where cells "
@@ -131,7 +127,7 @@ Finding bins_finding(const Case& c) {
           fmt::format("{:.3g} bins of {:.3g} m, about {:.3g} MB{}{}", bins.count, bins.size, bins.bytes() / 1e6,
                       bins.is_default ? "" : fmt::format(" (LIGGGHTS's own half cut-off would make {:.3g})",
                                                          bins.default_count),
-                      advice(ok, "raise dem.bin_size, or leave it out for dem_proc's choice"))};
+                      advice(per_particle <= kNearLimit * limit, "raise dem.bin_size, or leave it out for dem_proc's choice"))};
 }
 
 // What each stage's action sections say (the inertial number of a strain loading, ...).

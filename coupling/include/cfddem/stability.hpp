@@ -17,6 +17,11 @@ struct Finding {
   std::string explanation;  // what it means and what to change
 };
 
+// What to change, said only where a figure is near its limit or past it (`far_inside`
+// false: "; " and the text, else nothing): a line that is always there stops being read.
+inline std::string advice(bool far_inside, const std::string& what) { return far_inside ? "" : "; " + what; }
+inline constexpr double kNearLimit = 0.8;  // of a limit from below, 1 / of one from above
+
 // Rayleigh time step of a sphere [s]: pi r sqrt(rho/G) / (0.1631 nu + 0.8766).
 double rayleigh_step(double radius, double density, double youngs_modulus, double poisson_ratio);
 
