@@ -166,7 +166,7 @@ int run_case(const fs::path& case_path, const RunOptions& options) {
     const fs::path out = options.out.empty() ? fs::path("runs") / c->name : options.out;
     std::optional<StartingPoint> start;
     if (!options.from.empty()) {
-      if (fs::exists(out) && fs::equivalent(out, options.from))
+      if (fs::exists(out) && fs::exists(options.from) && fs::equivalent(out, options.from))
         throw CaseError(fmt::format("--out {}: the folder of --from itself (a new run replaces its folder)", out.string()));
       start = starting_point(*c, options.from, options.from_stage);
     }

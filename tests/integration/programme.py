@@ -121,6 +121,9 @@ for label, stage, overrides, says in (
         ("another specimen", "prepare", ["dem.particles[1].fines_content.mass_fraction=0.2"], "not the same specimen")):
     rc, err, _ = harness.run(args, case, kept, *overrides, start=(fixture[0], stage))
     checks.true(f"--from refuses {label}: exit 2, says so", rc == 2 and says in err, f"({rc}: {err.strip()[-300:]})")
+rc, err, _ = harness.run(args, case, kept, start=(os.path.join(args.work, "no_such_run"), "prepare"))
+checks.true("--from refuses a folder that is no run: exit 2, says so", rc == 2 and "not a run folder" in err,
+            f"({rc}: {err.strip()[-300:]})")
 checks.true("--from refused: the folder is untouched", os.listdir(kept) == ["earlier.txt"], f"({os.listdir(kept)})")
 
 strong = harness.summary(folders["strong"])["stages"]
