@@ -24,14 +24,7 @@ args = harness.arguments()
 checks = harness.Checks()
 shutil.rmtree(args.work, ignore_errors=True)
 os.makedirs(args.work)
-short = {"stages[2].duration": 0.15, "stages[4].duration": 0.1, "confining_pressures": [100000]}
-programme = os.path.join(args.work, "programme.yaml")
-with open(programme, "w") as f:
-    yaml.safe_dump({"case": os.path.join(args.root, "cases/quick/specimen.yaml"), "specimens": [
-        {"name": "strong", "set": {**short, "stages[2].seepage.hydraulic_gradient": 3.2}},
-        {"name": "gentle", "set": {**short, "stages[2].seepage.hydraulic_gradient": 0.8}},
-        {"name": "intact", "set": {**short, "stages[2].skip": True}},
-    ], "from": {"run": harness.prepared_specimen(args), "stage": "prepare"}}, f)
+programme = harness.quick_programme(args)
 out = os.path.join(args.work, "campaign")
 command = [args.cfddem, "campaign", programme, "--out", out, "--jobs", "2"]
 

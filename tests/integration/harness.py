@@ -61,6 +61,21 @@ def prepared_specimen(args):
     return os.path.join(os.path.dirname(args.work), "prepared_specimen", "intact")
 
 
+def quick_programme(args):
+    """A campaign programme of three quick specimens from the fixture's preparation (short
+    seepage at i = 3.2 and 0.8, one before erosion; shear at 100 kPa); returns its path."""
+    import yaml
+    short = {"stages[2].duration": 0.15, "stages[4].duration": 0.1, "confining_pressures": [100000]}
+    path = os.path.join(args.work, "programme.yaml")
+    with open(path, "w") as f:
+        yaml.safe_dump({"case": os.path.join(args.root, QUICK_CASE), "specimens": [
+            {"name": "strong", "set": {**short, "stages[2].seepage.hydraulic_gradient": 3.2}},
+            {"name": "gentle", "set": {**short, "stages[2].seepage.hydraulic_gradient": 0.8}},
+            {"name": "intact", "set": {**short, "stages[2].skip": True}},
+        ], "from": {"run": prepared_specimen(args), "stage": "prepare"}}, f)
+    return path
+
+
 def reference_name(args, scene):
     """Each fluid solver keeps its own reference summary of a scene."""
     return f"{scene}_{args.solver}" if args.solver else scene

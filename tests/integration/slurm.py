@@ -16,7 +16,6 @@ import subprocess
 import sys
 import time
 
-import yaml
 import harness
 
 args = harness.arguments()
@@ -113,14 +112,7 @@ else:
     sys.exit(77)
 
 try:
-    short = {"stages[2].duration": 0.15, "stages[4].duration": 0.1, "confining_pressures": [100000]}
-    programme = os.path.join(args.work, "programme.yaml")
-    with open(programme, "w") as f:
-        yaml.safe_dump({"case": os.path.join(args.root, "cases/quick/specimen.yaml"), "specimens": [
-            {"name": "strong", "set": {**short, "stages[2].seepage.hydraulic_gradient": 3.2}},
-            {"name": "gentle", "set": {**short, "stages[2].seepage.hydraulic_gradient": 0.8}},
-            {"name": "intact", "set": {**short, "stages[2].skip": True}},
-        ], "from": {"run": harness.prepared_specimen(args), "stage": "prepare"}}, f)
+    programme = harness.quick_programme(args)
     out = os.path.join(args.work, "campaign")
     written = subprocess.run([args.cfddem, "campaign", programme, "--out", out, "--slurm"], capture_output=True,
                              text=True, timeout=120)
