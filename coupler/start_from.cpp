@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <fstream>
-#include <set>
 #include <vector>
 
 #include "stage_plan.hpp"
@@ -20,7 +19,7 @@ namespace {
 
 // The planned labels up to and including `stage`.
 std::vector<std::string> labels_up_to(const Case& c, const std::string& stage) {
-  std::vector<std::string> labels, all;
+  std::vector<std::string> all;
   for (const auto& p : plan(c)) all.push_back(p.label);
   const auto it = std::find(all.begin(), all.end(), stage);
   if (it == all.end())
@@ -32,7 +31,8 @@ std::vector<std::string> labels_up_to(const Case& c, const std::string& stage) {
 void check_same_specimen(const Case& c, const Case& source, const fs::path& folder) {
   auto groups = [](const Case& k) {
     std::vector<std::string> out;
-    for (const auto& g : k.dem.particles) out.push_back(fmt::format("{} ({} of {:g} m)", g.name, g.count, g.diameter));
+    for (const auto& g : k.dem.particles)
+      out.push_back(fmt::format("{} ({} of {:g} m)", g.name, g.count + g.positions.size(), g.diameter));
     return out;
   };
   if (groups(c) != groups(source))
