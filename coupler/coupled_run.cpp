@@ -80,14 +80,14 @@ json CoupledRun::execute(json done) {
       peers_.call(peers_.dem, protocol::Request::read_restart(taken_up->at("dem_restart").get<std::string>()));
     else if (const auto from = starts_from(case_, stages, i, first))
       peers_.call(peers_.dem, protocol::Request::read_restart(folder_.checkpoint(*from).string()));
-    require_space(folder_);
+    disk_.require_room();
     summaries[stages[i].label] = run_stage(planned_spec(case_, stages[i]), stages[i].index, stages[i].label, taken_up);
     // Each stage ends with a checkpoint of the DEM: branches start from one, and a run
     // can be taken up again from it; it supersedes any checkpoint inside the stage.
-    require_space(folder_);
+    disk_.require_room();
     peers_.call(peers_.dem, protocol::Request::write_restart(folder_.checkpoint(stages[i].label).string()));
     stage_checkpoint_.remove();
-    last_checkpoint_ = Clock::now();
+    checkpoint_written();
     stage_done_(summaries);
   }
   peers_.shutdown(*log_);
@@ -258,14 +258,14 @@ void CoupledRun::append_row(Stage& stage, const WallBox& box) {
   if (stage.spec.fluid) fluid = peers_.fluid_state();
   stage.actions.record({box, dem, fluid ? &*fluid : nullptr}, row);
   watchdog_.check_row(row, stage.spec, segment_.header().dem_time);
-  require_space(folder_);
+  disk_.require_room();
   results_.append(row);
 }
 
 // Every supervision.checkpoint_interval of wall time, and on SIGINT/SIGTERM: the DEM's
 // restart, the fluid's state and the coupler's cursor.
 void CoupledRun::checkpoint_in_stage(const Stage& stage) {
-  require_space(folder_);
+  disk_.require_room();
   json coupler = {{"stage", stage.label}, {"time", segment_.header().dem_time}};
   stage.cursor.save(coupler);
   coupler["actions"] = stage.actions.state();
@@ -281,8 +281,13 @@ void CoupledRun::checkpoint_in_stage(const Stage& stage) {
           peers_.call(peers_.fluid, protocol::Request::write_restart((dir / "fluid.state").string()));
       },
       coupler);
-  last_checkpoint_ = Clock::now();
+  checkpoint_written();
   log_->info("  checkpoint inside {} at t = {:.6g} s", stage.label, segment_.header().dem_time);
+}
+
+void CoupledRun::checkpoint_written() {
+  last_checkpoint_ = Clock::now();
+  disk_.checkpoint_written();
 }
 
 }  // namespace cfddem

@@ -47,6 +47,7 @@ class CoupledRun {
   json finish(const Stage& stage);
   void append_row(Stage& stage, const WallBox& box);
   void checkpoint_in_stage(const Stage& stage);
+  void checkpoint_written();  // the clock of the next one, and the disk guard's estimate
   void stop_if_signalled() const;
   std::string progress(const Stage& stage) const;
   double wall_seconds_since(std::chrono::steady_clock::time_point t) const;
@@ -62,6 +63,7 @@ class CoupledRun {
   Peers peers_;
   Watchdog watchdog_{case_};
   StageCheckpoint stage_checkpoint_{folder_};
+  DiskGuard disk_{folder_};
   std::function<void(const json&)> stage_done_;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point last_checkpoint_ = started_;

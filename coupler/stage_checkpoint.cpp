@@ -82,14 +82,16 @@ std::uintmax_t largest_checkpoint(const RunFolder& folder) {
 
 }  // namespace
 
-void require_space(const RunFolder& folder) {
+void DiskGuard::checkpoint_written() { largest_checkpoint_ = largest_checkpoint(folder_); }
+
+void DiskGuard::require_room() const {
   constexpr std::uintmax_t kRowsReserve = 4'000'000;
-  const std::uintmax_t needed = largest_checkpoint(folder) + kRowsReserve, free = fs::space(folder.root).available;
+  const std::uintmax_t needed = largest_checkpoint_ + kRowsReserve, free = fs::space(folder_.root).available;
   if (free >= needed) return;
   throw std::runtime_error(fmt::format("{}: {:.2f} MB free on its disk, less than the {:.2f} MB of its largest "
                                        "checkpoint and the next rows: stopped before writing them (free some "
                                        "space, then `cfddem resume {}`)",
-                                       folder.root.string(), free / 1e6, needed / 1e6, folder.root.string()));
+                                       folder_.root.string(), free / 1e6, needed / 1e6, folder_.root.string()));
 }
 
 }  // namespace cfddem

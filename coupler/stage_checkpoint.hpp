@@ -46,12 +46,22 @@ class StageCheckpoint {
   const RunFolder& folder_;
 };
 
-// Throws, before a row, a checkpoint or a stage is written, when the run folder's file
-// system has less free space than the largest checkpoint in the folder (the estimate of
-// the next one) and a reserve for the rows (HDF5 grows its file a chunk of every column
-// at a time): the run stops with a message instead of writing half a checkpoint or a
-// results file that no longer closes. A disk that fills up from elsewhere within one
-// row can still damage results.h5.
-void require_space(const RunFolder& folder);
+// Room on the run folder's disk. Before a row, a checkpoint or a stage is written the run
+// needs as much free space as its largest checkpoint (the estimate of the next one) and a
+// reserve for the rows (HDF5 grows its file a chunk of every column at a time); else it
+// stops with a message instead of writing half a checkpoint or a results file that no
+// longer closes. A disk that fills up from elsewhere within one row can still damage
+// results.h5. The checkpoints are measured when one has been written, not every row.
+class DiskGuard {
+ public:
+  explicit DiskGuard(const RunFolder& folder) : folder_(folder) { checkpoint_written(); }
+  void checkpoint_written();
+  // Throws with what is missing and how to go on.
+  void require_room() const;
+
+ private:
+  const RunFolder& folder_;
+  std::uintmax_t largest_checkpoint_ = 0;  // [bytes]
+};
 
 }  // namespace cfddem

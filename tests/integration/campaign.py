@@ -10,7 +10,6 @@ has a row per specimen with its erosion ratio (its run's own) and friction angle
 stronger gradient drives at least 1.4 times the flow; the figures are written; a third campaign runs nothing. With --slurm it
 writes a job array of three tasks whose task script, run here as Slurm would run it,
 finds its specimen completed. Bad programmes exit 2 naming what is wrong."""
-import csv
 import os
 import shutil
 import signal
@@ -80,22 +79,7 @@ for name in ("strong", "gentle"):
     checks.true(f"{name}: started from the prepared specimen, resumed from a checkpoint, not started over",
                 "after its stage prepare" in log and "info resume " in log and "stage generate (" not in log
                 and "stage prepare (" not in log)
-with open(os.path.join(out, "campaign.csv")) as f:
-    rows = {r["specimen"]: r for r in csv.DictReader(f)}
-checks.true("table: a completed row per specimen", sorted(rows) == ["gentle", "intact", "strong"]
-            and all(r["status"] == "completed" for r in rows.values()))
-for name in ("strong", "gentle"):
-    own = harness.summary(os.path.join(out, name))["stages"]["seepage"]["final"]["erosion.ratio"]
-    ratio = float(rows[name]["final_erosion_ratio"])
-    checks.true(f"table: {name}'s erosion ratio is its run's, between 0 and 1", ratio == own and 0 < ratio < 1,
-                f"({ratio} vs {own})")
-# Four times the gradient drives more flow, about twice as much: the drag grows faster than
-# the velocity at these Reynolds numbers (k 10 against 5 cm/s in the programme test). (The
-# order of the erosion ratios at 0.15 s is not robust: each resumed specimen is its own packing.)
-flows = {n: harness.summary(os.path.join(out, n))["stages"]["seepage"]["final"]["seepage.flow_rate"]
-         for n in ("strong", "gentle")}
-checks.true("the stronger gradient drives at least 1.4 times the flow", flows["strong"] > 1.4 * flows["gentle"] > 0,
-            f"({flows['strong']:.3g} vs {flows['gentle']:.3g} m3/s)")
+rows = harness.check_quick_campaign(checks, out)
 checks.true("table: the specimen before erosion has no erosion ratio", rows["intact"]["final_erosion_ratio"] == "")
 phis = [float(rows[n]["peak_friction_angle_100kPa"]) for n in rows]
 checks.true("table: peak friction angles of a dense sand", all(25 < p < 70 for p in phis), f"({phis})")

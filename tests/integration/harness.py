@@ -76,6 +76,29 @@ def quick_programme(args):
     return path
 
 
+def check_quick_campaign(checks, out):
+    """What a finished campaign of quick_programme's three specimens must show: a completed
+    row per specimen in campaign.csv, each erosion ratio its run's and between 0 and 1,
+    and four times the gradient driving more flow, about twice as much (the drag grows
+    faster than the velocity at these Reynolds numbers; k 10 against 5 cm/s in the
+    programme test; the order of the erosion ratios at 0.15 s is not robust: each
+    resumed specimen is its own packing). Returns the table's rows."""
+    import csv
+    with open(os.path.join(out, "campaign.csv")) as f:
+        rows = {r["specimen"]: r for r in csv.DictReader(f)}
+    checks.true("table: a completed row per specimen", sorted(rows) == ["gentle", "intact", "strong"]
+                and all(r["status"] == "completed" for r in rows.values()))
+    seepage = {n: summary(os.path.join(out, n))["stages"]["seepage"]["final"] for n in ("strong", "gentle")}
+    for name, final in seepage.items():
+        ratio = float(rows[name]["final_erosion_ratio"]) if name in rows else None
+        checks.true(f"table: {name}'s erosion ratio is its run's, between 0 and 1",
+                    ratio == final["erosion.ratio"] and 0 < ratio < 1, f"({ratio} vs {final['erosion.ratio']})")
+    flows = {n: final["seepage.flow_rate"] for n, final in seepage.items()}
+    checks.true("the stronger gradient drives at least 1.4 times the flow", flows["strong"] > 1.4 * flows["gentle"] > 0,
+                f"({flows['strong']:.3g} vs {flows['gentle']:.3g} m3/s)")
+    return rows
+
+
 def reference_name(args, scene):
     """Each fluid solver keeps its own reference summary of a scene."""
     return f"{scene}_{args.solver}" if args.solver else scene

@@ -8,7 +8,6 @@ own array task; the table has a row per specimen with its run's erosion ratio; t
 stronger gradient drives more flow; the figures and table3.md are written by the
 analysis job, which ran after the array. Skipped (77) where the packages are missing
 (scripts/packages-optional.txt) or the daemons do not start."""
-import csv
 import os
 import shutil
 import socket
@@ -141,17 +140,7 @@ try:
             log = f.read()
         checks.true(f"{name}: run once, from the prepared specimen", log.count("info run ") == 1
                     and "after its stage prepare" in log and "stage generate (" not in log)
-    with open(os.path.join(out, "campaign.csv")) as f:
-        rows = {r["specimen"]: r for r in csv.DictReader(f)}
-    checks.true("the analysis job's table: a completed row per specimen", sorted(rows) == ["gentle", "intact", "strong"]
-                and all(r["status"] == "completed" for r in rows.values()))
-    for name in ("strong", "gentle"):
-        own = harness.summary(os.path.join(out, name))["stages"]["seepage"]["final"]["erosion.ratio"]
-        checks.true(f"table: {name}'s erosion ratio is its run's", float(rows[name]["final_erosion_ratio"]) == own)
-    flows = {n: harness.summary(os.path.join(out, n))["stages"]["seepage"]["final"]["seepage.flow_rate"]
-             for n in ("strong", "gentle")}
-    checks.true("the stronger gradient drives at least 1.4 times the flow", flows["strong"] > 1.4 * flows["gentle"] > 0,
-                f"({flows['strong']:.3g} vs {flows['gentle']:.3g} m3/s)")
+    harness.check_quick_campaign(checks, out)  # the analysis job's table
     table = os.path.join(out, "table3.md")
     checks.true("the analysis job wrote the figures and table3.md after the array",
                 all(os.path.getsize(os.path.join(out, f)) > 0 for f in ("fig05_erosion.png", "table3.md"))
