@@ -182,8 +182,14 @@ TEST(StageSections, EachActionReadsItsOwnSectionAndAnUnknownStageKeyListsThem) {
   const auto& shear = c.stages.back();
   ASSERT_TRUE(shear.has("loading"));
   EXPECT_FALSE(shear.has("until"));
-  // The resolved case holds the defaults the action's reader wrote.
-  EXPECT_NE(c.resolved_yaml.find("axis: z"), std::string::npos);
+  // The resolved case holds the default the action's reader wrote, and reads back with it.
+  const std::string loading = "loading: {strain_rate: 0.4, axis: z}";
+  const Case bare = load_case(kQuick, {"stages[4].loading={strain_rate: 0.4}"});
+  EXPECT_NE(bare.resolved_yaml.find(loading), std::string::npos) << bare.resolved_yaml;
+  const fs::path resolved = fs::temp_directory_path() / fmt::format("cfddem-resolved-{}.yaml", ::getpid());
+  std::ofstream(resolved) << bare.resolved_yaml;
+  EXPECT_NE(load_case(resolved).resolved_yaml.find(loading), std::string::npos);
+  fs::remove(resolved);
   const auto unknown = error_of({"stages[4].shake={amplitude: 1}"});
   EXPECT_NE(unknown.find("unknown key 'stages[4].shake'"), std::string::npos) << unknown;
   EXPECT_NE(unknown.find("loading"), std::string::npos) << unknown;
