@@ -104,8 +104,8 @@ void measure(std::size_t particles, int repeats, const fs::path& self) {
   std::vector<double> exchange, sync;
   for (int i = 0; i < repeats + repeats / 10; ++i) {
     auto t0 = Clock::now();
-    dem.call(protocol::Request::advance(1), timeout, alive);
-    fluid.call(protocol::Request::advance(1), timeout, alive);
+    dem.call(protocol::Request::advance(1, 1e-5), timeout, alive);
+    fluid.call(protocol::Request::advance(1, 1e-5), timeout, alive);
     auto t1 = Clock::now();
     dem.call(protocol::Request::read_state(), timeout, alive);
     fluid.call(protocol::Request::read_state(), timeout, alive);

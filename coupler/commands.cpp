@@ -1,4 +1,5 @@
 #include "commands.hpp"
+#include "cost_estimate.hpp"
 
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -51,6 +52,7 @@ json findings_json(const std::vector<Finding>& findings) {
                    {"value", f.value},
                    {"limit", std::isinf(f.limit) ? json() : json(f.limit)},
                    {"ok", f.ok},
+                   {"kind", f.stability ? "stability" : "accuracy"},
                    {"explanation", f.explanation}});
   return out;
 }
@@ -61,7 +63,8 @@ void print_findings(const std::vector<Finding>& findings, spdlog::logger& log) {
     if (f.ok)
       log.info("{}: {:.3g} ({}) ok; {}", f.name, f.value, limit, f.explanation);
     else
-      log.warn("{}: {:.3g} ({}) NOT OK; {}", f.name, f.value, limit, f.explanation);
+      log.warn("{}: {:.3g} ({}) NOT OK{}; {}", f.name, f.value, limit, f.stability ? "" : " for accuracy",
+               f.explanation);
   }
 }
 
@@ -139,7 +142,29 @@ int exec_script(const std::string& name, const std::vector<std::string>& argumen
   return 2;
 }
 
-int check_case(const fs::path& case_path, const std::vector<std::string>& overrides) {
+std::string duration_text(double seconds) {
+  if (seconds < 120) return fmt::format("{:.3g} s", seconds);
+  if (seconds < 7200) return fmt::format("{:.3g} min", seconds / 60);
+  if (seconds < 2 * 86400) return fmt::format("{:.3g} h", seconds / 3600);
+  return fmt::format("{:.3g} days", seconds / 86400);
+}
+
+// Per stage and in total: DEM steps, particle-steps, wall time and core-hours.
+void print_cost(const Case& c, const DemRates& rates, spdlog::logger& log) {
+  log.info("cost at {:.3g} particle-steps/s per DEM core dry, {:.3g} with fluid, measured on {}:", rates.dry,
+           rates.with_fluid, rates.measured_on);
+  double particle_steps = 0, wall = 0, core_hours = 0;
+  for (const auto& s : estimate_cost(c, rates)) {
+    log.info("  stage {}{}: {:.4g} DEM steps x {:.0f} particles = {:.4g} particle-steps, {}, {:.3g} core-h",
+             s.stage, s.runs > 1 ? fmt::format(" (x {} pressures)", s.runs) : "", s.steps, s.particles,
+             s.particle_steps, duration_text(s.wall_seconds), s.core_hours);
+    particle_steps += s.particle_steps, wall += s.wall_seconds, core_hours += s.core_hours;
+  }
+  log.info("  total: {:.4g} particle-steps, {}, {:.3g} core-h (at most: grains that erode leave)", particle_steps,
+           duration_text(wall), core_hours);
+}
+
+int check_case(const fs::path& case_path, const std::vector<std::string>& overrides, const fs::path& rates) {
   try {
     const Case c = load_case(case_path, overrides);
     check_case_rules(c);
@@ -147,7 +172,8 @@ int check_case(const fs::path& case_path, const std::vector<std::string>& overri
     log->set_pattern("%^%l%$ %v");
     const auto findings = stability_report(c);
     print_findings(findings, *log);
-    return std::all_of(findings.begin(), findings.end(), [](const Finding& f) { return f.ok; }) ? 0 : 1;
+    print_cost(c, load_rates(rates), *log);
+    return std::all_of(findings.begin(), findings.end(), [](const Finding& f) { return f.ok || !f.stability; }) ? 0 : 1;
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;

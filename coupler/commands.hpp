@@ -22,6 +22,9 @@ int resume_run(const std::filesystem::path& run_folder);
 // Subcommands written in Python (coupler/<name>.py, suffusion/analyse.py; installed beside cfddem as
 // cfddem_<name>.py): `render` and `sweep`. Replaces this process with the script.
 int exec_script(const std::string& name, const std::vector<std::string>& arguments);
-int check_case(const std::filesystem::path& case_path, const std::vector<std::string>& overrides);
+// Prints the case's stability figures and its cost estimate at the DEM rates of
+// `rates` (a rate file; empty: the default one, cost_estimate.hpp).
+int check_case(const std::filesystem::path& case_path, const std::vector<std::string>& overrides,
+               const std::filesystem::path& rates = {});
 
 }  // namespace cfddem

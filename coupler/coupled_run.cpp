@@ -127,12 +127,12 @@ CoupledRun::Stage CoupledRun::begin_stage(const StageSpec& spec, int index, cons
   } else {
     peers_.fluid.last = {};
   }
-  const auto steps_of = [&](double s) { return std::max<std::int64_t>(1, std::llround(s / case_.dem.timestep)); };
+  const auto steps_of = [&](double s) { return std::max<std::int64_t>(1, std::llround(s / spec.dem.timestep)); };
   Stage stage{spec,
               label,
               cursor,
               std::move(actions),
-              std::llround(spec.duration / case_.dem.timestep),
+              std::llround(spec.duration / spec.dem.timestep),
               steps_of(spec.output_interval),
               steps_of(spec.snapshot_interval),
               0};
@@ -176,14 +176,14 @@ bool CoupledRun::run_interval(Stage& stage) {
   const std::int64_t steps = std::min<std::int64_t>(stage.chunk, stage.total - cursor.done);
   const bool output_row =
       cursor.done + steps >= std::min(cursor.next_output, cursor.next_snapshot) || cursor.done + steps == stage.total;
-  peers_.call(peers_.dem, protocol::Request::advance(steps));
+  peers_.call(peers_.dem, protocol::Request::advance(steps, steps * stage.spec.dem.timestep));
   const auto dem = peers_.dem_state();
   const WallBox box = wall_box(dem);  // the walls as this interval left them
   std::string why;
   const bool settled = stage.actions.ends_stage({box, dem, nullptr}, why);
   std::optional<observables::FluidState> fluid;
   if (stage.spec.fluid) {
-    peers_.call(peers_.fluid, protocol::Request::advance(steps));
+    peers_.call(peers_.fluid, protocol::Request::advance(steps, steps * stage.spec.dem.timestep));
     fluid = peers_.fluid_state();
   }
   watchdog_.check_interval(stage.spec, stage.actions.wall_speed(), dem, fluid ? &*fluid : nullptr, segment_);

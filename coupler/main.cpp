@@ -51,6 +51,10 @@ int main(int argc, char** argv) {
   check->add_option("--set", options.overrides, "override a case key: key.sub=value (repeatable)")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  std::string rates;
+  check->add_option("--rates", rates,
+                    "DEM rate file for the cost estimate (default $CFDDEM_RATES or ~/.local/share/cfddem/rates.json, "
+                    "written by scripts/measure_rates.py)");
 
   auto* render = app.add_subcommand("render", "pictures of a run from its snapshots, into RUN_FOLDER/pictures");
   render->add_option("run_folder", run_folder, "the run's folder")->required();
@@ -79,7 +83,7 @@ int main(int argc, char** argv) {
     if (*render) return cfddem::exec_script("render", {run_folder});
     for (auto* sub : script_commands)
       if (*sub) return cfddem::exec_script(sub->get_name(), sub->remaining());
-    return cfddem::check_case(case_path, options.overrides);
+    return cfddem::check_case(case_path, options.overrides, rates);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

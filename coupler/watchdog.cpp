@@ -44,7 +44,7 @@ double largest_slip(const Segment& segment) {
 void Watchdog::check_interval(const StageSpec& stage, double wall_speed, const observables::DemState& dem,
                               const observables::FluidState* fluid, const Segment& segment) const {
   const double speed = dem.max_particle_speed;
-  const double limit = 0.1 * 0.5 * case_.dem.smallest_diameter() / case_.dem.timestep;
+  const double limit = 0.1 * 0.5 * case_.dem.smallest_diameter() / stage.dem.timestep;
   if (!std::isfinite(speed) || speed > limit)
     unstable(stage, dem.time,
              fmt::format("a grain moves at {:.3g} m/s, more than a tenth of the smallest radius "

@@ -88,6 +88,10 @@ void DemSession::set_up(const std::string& restart) {
   wall_velocities_ = {};
   screen_open_ = false;
   friction_ = case_.dem.contact.friction;
+  youngs_modulus_ = case_.dem.contact.youngs_modulus;
+  density_scale_ = 1;
+  timestep_ = case_.dem.timestep;
+  clock_ = {0, 0};
   removed_count_.assign(case_.dem.particles.size(), 0.0);
   removed_mass_.assign(case_.dem.particles.size(), 0.0);
   needs_setup_ = true;
@@ -101,7 +105,10 @@ void DemSession::set_up(const std::string& restart) {
 void DemSession::write_checkpoint(const std::string& path) {
   command(fmt::format("write_restart {}", liggghts_path(path + ".tmp")));
   if (!ranks::root()) return;  // LIGGGHTS's rank 0 writes the file
-  const nlohmann::json tallies = {{"removed_count", removed_count_}, {"removed_mass", removed_mass_}};
+  const nlohmann::json tallies = {{"removed_count", removed_count_},
+                                  {"removed_mass", removed_mass_},
+                                  {"time", time()},
+                                  {"density_scale", density_scale_}};
   {
     std::ofstream out(path + ".json.tmp");
     out << tallies.dump() << "\n";
@@ -112,18 +119,24 @@ void DemSession::write_checkpoint(const std::string& path) {
   std::filesystem::rename(path + ".tmp", path);
 }
 
+// The restart file keeps the grains' scaled masses; LIGGGHTS's time and gravity are
+// brought back from beside it (a checkpoint of before they were kept: step x case's step).
 void DemSession::read_checkpoint(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(fmt::format("no restart file {}", path));
+  std::ifstream tallies_file(path + ".json");
+  const auto tallies = tallies_file ? nlohmann::json::parse(tallies_file) : nlohmann::json::object();
   command("clear");
   set_up(path);
-  std::ifstream tallies_file(path + ".json");
-  if (!tallies_file) return;
-  const auto tallies = nlohmann::json::parse(tallies_file);
+  if (tallies.empty()) return;
   removed_count_ = tallies.at("removed_count").get<std::vector<double>>();
   removed_mass_ = tallies.at("removed_mass").get<std::vector<double>>();
   if (removed_count_.size() != case_.dem.particles.size())
     throw std::runtime_error(fmt::format("{}.json: tallies for {} particle groups, the case has {}", path,
                                          removed_count_.size(), case_.dem.particles.size()));
+  if (tallies.contains("time")) clock_ = {tallies.at("time").get<double>(), lmp_->update->ntimestep};
+  density_scale_ = tallies.value("density_scale", 1.0);
+  for (const auto& cmd : gravity_commands(case_.dem, density_scale_)) command(cmd);
+  publish_state();
 }
 
 DemSession::~DemSession() { lammps_close(lmp_); }
@@ -166,6 +179,7 @@ void DemSession::begin_stage(int index) {
     friction_ = stage.friction;
     needs_setup_ = true;
   }
+  apply_dem_settings(stage.dem);
   if (stage.integrate != integrating_) {
     if (stage.integrate) {
       command(fmt::format("fix {} all nve/sphere", kIntegrationFix));
@@ -176,6 +190,29 @@ void DemSession::begin_stage(int index) {
     integrating_ = stage.integrate;
     needs_setup_ = true;
   }
+}
+
+// The stage's own modulus, step and inertia, applied to the specimen as it is.
+void DemSession::apply_dem_settings(const StageDemSpec& dem) {
+  if (dem.youngs_modulus != youngs_modulus_) {
+    for (const auto& cmd : stiffness_commands(case_.dem, dem.youngs_modulus)) command(cmd);
+    youngs_modulus_ = dem.youngs_modulus;
+    needs_setup_ = true;
+  }
+  if (dem.density_scale != density_scale_) {
+    for (const auto& cmd : density_commands(case_.dem, dem.density_scale)) command(cmd);
+    density_scale_ = dem.density_scale;
+    needs_setup_ = true;
+  }
+  if (dem.timestep != timestep_) {
+    clock_ = {time(), lmp_->update->ntimestep};
+    command(fmt::format("timestep {:.9g}", dem.timestep));
+    timestep_ = dem.timestep;
+  }
+}
+
+double DemSession::time() const {
+  return clock_.time + static_cast<double>(lmp_->update->ntimestep - clock_.step) * timestep_;
 }
 
 void DemSession::advance(std::int64_t steps) {
@@ -249,7 +286,7 @@ void DemSession::remove_and_count(const std::string& delete_command) {
   auto tally = [&](double sign) {
     for (int i = 0; i < atom->nlocal; ++i) {
       count[atom->type[i] - 1] += sign;
-      mass[atom->type[i] - 1] += sign * atom->rmass[i];
+      mass[atom->type[i] - 1] += sign * atom->rmass[i] / density_scale_;
     }
   };
   tally(1);
@@ -288,7 +325,7 @@ void DemSession::publish_state() {
   if (!ranks::root()) return;
   h.live_count = live;
   h.dem_step = static_cast<std::uint64_t>(lmp_->update->ntimestep);
-  h.dem_time = static_cast<double>(h.dem_step) * case_.dem.timestep;
+  h.dem_time = time();
 }
 
 void DemSession::set_wall_motion(const nlohmann::json& walls) {
@@ -322,10 +359,10 @@ observables::DemState DemSession::observables() {
   std::vector<double> per_group(case_.dem.particles.size(), 0.0), group_mass(per_group);
   for (int i = 0; i < atom->nlocal; ++i) {
     per_group[atom->type[i] - 1] += 1;
-    group_mass[atom->type[i] - 1] += atom->rmass[i];
+    group_mass[atom->type[i] - 1] += atom->rmass[i] / density_scale_;
     const double* v = atom->v[i];
     const double speed2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-    kinetic += 0.5 * atom->rmass[i] * speed2;
+    kinetic += 0.5 * atom->rmass[i] / density_scale_ * speed2;  // of the true mass
     max_speed = std::max(max_speed, std::sqrt(speed2));
     solid += sphere_volume(atom->radius[i]);
   }

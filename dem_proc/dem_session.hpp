@@ -32,6 +32,8 @@ class DemSession {
   void command(const std::string& text);
   void set_up(const std::string& restart);
   void begin_stage(int index);
+  void apply_dem_settings(const StageDemSpec& dem);
+  double time() const;  // simulated [s]
   void advance(std::int64_t steps);
   void publish_state();
   void set_wall_motion(const nlohmann::json& walls);
@@ -54,6 +56,12 @@ class DemSession {
   WallVelocities wall_velocities_{};
   bool screen_open_ = false;
   double friction_ = 0;  // between grains now
+  double youngs_modulus_ = 0, density_scale_ = 1, timestep_ = 0;  // LIGGGHTS's now
+  // The simulated time at a DEM step, from which it goes on at timestep_ per step.
+  struct Clock {
+    double time;
+    std::int64_t step;
+  } clock_{0, 0};
   std::vector<double> removed_count_, removed_mass_;  // per particle group, cumulative
   // dem/stages.liggghts: the commands each stage began with, under `# stage NAME`, so
   // the DEM side of a stage can be rerun in LIGGGHTS alone (scripts/bench_coupling_overhead.py).

@@ -72,18 +72,41 @@ std::string friction_command(const DemSpec& dem, double friction) {
                      repeated(n * n, friction));
 }
 
+std::vector<std::string> stiffness_commands(const DemSpec& dem, double youngs_modulus) {
+  std::vector<std::string> cmds;
+  // LIGGGHTS refuses Young's moduli outside 5e6 - 1e9 Pa in SI units unless told they are meant.
+  if (youngs_modulus > 1e9) cmds.push_back("hard_particles yes");
+  if (youngs_modulus < 5e6) cmds.push_back("soft_particles yes");
+  cmds.push_back(fmt::format("fix m_E all property/global youngsModulus peratomtype {}",
+                             repeated(dem.particles.size(), youngs_modulus)));
+  return cmds;
+}
+
+std::vector<std::string> gravity_commands(const DemSpec& dem, double density_scale) {
+  const double g = norm(dem.gravity);
+  if (g == 0) return {};
+  return {fmt::format("fix gravity all gravity {:.9g} vector {:.9g} {:.9g} {:.9g}", g / density_scale,
+                      dem.gravity[0] / g, dem.gravity[1] / g, dem.gravity[2] / g)};
+}
+
+std::vector<std::string> density_commands(const DemSpec& dem, double density_scale) {
+  std::vector<std::string> cmds;
+  for (std::size_t gi = 0; gi < dem.particles.size(); ++gi)
+    cmds.push_back(fmt::format("set type {} density {:.9g}", gi + 1, density_scale * dem.particles[gi].density));
+  for (auto& c : gravity_commands(dem, density_scale)) cmds.push_back(c);
+  return cmds;
+}
+
 namespace {
 
 std::vector<std::string> material_commands(const DemSpec& dem) {
   const auto n = dem.particles.size();
   const auto& c = dem.contact;
-  std::vector<std::string> cmds{
-      fmt::format("fix m_E all property/global youngsModulus peratomtype {}", repeated(n, c.youngs_modulus)),
-      fmt::format("fix m_nu all property/global poissonsRatio peratomtype {}", repeated(n, c.poisson_ratio)),
-      fmt::format("fix m_e all property/global coefficientRestitution peratomtypepair {} {}", n,
-                  repeated(n * n, c.restitution)),
-      friction_command(dem, c.friction),
-  };
+  std::vector<std::string> cmds = stiffness_commands(dem, c.youngs_modulus);
+  cmds.push_back(fmt::format("fix m_nu all property/global poissonsRatio peratomtype {}", repeated(n, c.poisson_ratio)));
+  cmds.push_back(fmt::format("fix m_e all property/global coefficientRestitution peratomtypepair {} {}", n,
+                             repeated(n * n, c.restitution)));
+  cmds.push_back(friction_command(dem, c.friction));
   if (c.rolling_friction > 0)
     cmds.push_back(fmt::format("fix m_mur all property/global coefficientRollingFriction peratomtypepair {} {}",
                                n, repeated(n * n, c.rolling_friction)));
@@ -167,17 +190,11 @@ std::vector<std::string> setup_commands(const DemSpec& dem, const std::filesyste
   const NeighbourBins bins = neighbour_bins(dem);
   cmds.push_back(bins.is_default ? std::string("neigh_modify delay 0")
                                  : fmt::format("neigh_modify delay 0 binsize {:.9g}", bins.size));
-  // LIGGGHTS refuses Young's moduli outside 5e6 - 1e9 Pa in SI units unless told they are meant.
-  if (dem.contact.youngs_modulus > 1e9) cmds.push_back("hard_particles yes");
-  if (dem.contact.youngs_modulus < 5e6) cmds.push_back("soft_particles yes");
   for (auto& c : material_commands(dem)) cmds.push_back(c);
   cmds.push_back(fmt::format("pair_style gran {}", contact_model(dem)));
   cmds.push_back("pair_coeff * *");
   cmds.push_back(fmt::format("timestep {:.9g}", dem.timestep));
-  const double g = norm(dem.gravity);
-  if (g > 0)
-    cmds.push_back(fmt::format("fix gravity all gravity {:.9g} vector {:.9g} {:.9g} {:.9g}", g,
-                               dem.gravity[0] / g, dem.gravity[1] / g, dem.gravity[2] / g));
+  for (auto& c : gravity_commands(dem, 1)) cmds.push_back(c);
   for (auto& c : wall_commands(dem, workdir, write_files)) cmds.push_back(c);
   if (restart.empty())
     for (auto& c : group_commands(dem)) cmds.push_back(c);

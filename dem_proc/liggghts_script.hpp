@@ -34,6 +34,12 @@ std::vector<std::string> setup_commands(const DemSpec& dem, const std::filesyste
 // (Re)defines the sliding friction of every pair of grain types and of grains with the
 // walls; LIGGGHTS reads it at its next set-up.
 std::string friction_command(const DemSpec& dem, double friction);
+// The contacts' Young's modulus, for every grain and the walls.
+std::vector<std::string> stiffness_commands(const DemSpec& dem, double youngs_modulus);
+// Gravity on the grains' true mass when their inertia is scaled by `density_scale`.
+std::vector<std::string> gravity_commands(const DemSpec& dem, double density_scale);
+// Every group's density times `density_scale`, and gravity to match.
+std::vector<std::string> density_commands(const DemSpec& dem, double density_scale);
 
 // A path as a LIGGGHTS command takes it: relative to dem_proc's working directory, its own
 // folder in the run folder (ChildOptions::enter_workdir), because LIGGGHTS splits a command

@@ -34,9 +34,9 @@ protocol::Reply handle(FluidSolver& solver, const Case& c, const protocol::Reque
   static const std::map<Command, Handler> table{
       {Command::BeginStage, begin_stage},
       {Command::Advance,
-       [](FluidSolver& solver, const Case& c, const protocol::Request& r) {
-         if (r.steps <= 0) throw std::runtime_error("advance needs a positive number of steps");
-         solver.advance(static_cast<double>(r.steps) * c.dem.timestep);
+       [](FluidSolver& solver, const Case&, const protocol::Request& r) {
+         if (!(r.duration > 0)) throw std::runtime_error("advance needs a positive duration");
+         solver.advance(r.duration);
        }},
       {Command::WriteRestart,
        [](FluidSolver& solver, const Case&, const protocol::Request& r) { solver.save(r.path); }},

@@ -32,20 +32,36 @@ LoadingSpec read_loading(CaseReader& r, const Case&, const StageSpec& stage) {
   return l;
 }
 
+// The grains' mean diameter weighted by their mass: the skeleton's grain.
+double mass_mean_diameter(const DemSpec& dem) {
+  double mass = 0, weighted = 0;
+  for (const auto& g : dem.particles) {
+    const double m = g.density * std::pow(g.diameter, 3) * static_cast<double>(g.count + g.positions.size());
+    mass += m, weighted += m * g.diameter;
+  }
+  return mass > 0 ? weighted / mass : dem.largest_diameter();
+}
+
 // Shear is quasi-static while the inertial number I = strain rate x d / sqrt(p / rho)
-// stays below 1e-3; taken at the largest grain and the lowest confining stress.
+// stays below 1e-3; judged at the largest grain and the lowest confining stress, with the
+// stage's scaled density (a scaled mass raises I as its square root).
 std::vector<Finding> loading_findings(const Case& c, const StageSpec& s) {
   if (!s.servo) return {};
   const auto& loading = *s.section<LoadingSpec>("loading");
   double density = 0;
   for (const auto& g : c.dem.particles) density = std::max(density, g.density);
+  density *= s.dem.density_scale;
   const double stress = s.per_confining_pressure
                             ? *std::min_element(c.confining_pressures.begin(), c.confining_pressures.end())
                             : s.servo->target_stress;
-  const double inertial = std::abs(loading.strain_rate) * c.dem.largest_diameter() / std::sqrt(stress / density);
+  const auto inertial_number = [&](double d) { return std::abs(loading.strain_rate) * d / std::sqrt(stress / density); };
+  const double inertial = inertial_number(c.dem.largest_diameter()), mean_diameter = mass_mean_diameter(c.dem);
   return {{fmt::format("stage {}: inertial number", s.name), inertial, 1e-3, inertial < 1e-3,
-           fmt::format("strain rate {:g} /s, largest grain {:g} m, confining {:g} Pa{}", loading.strain_rate,
-                       c.dem.largest_diameter(), stress,
+           fmt::format("strain rate {:g} /s, largest grain {:g} m, confining {:g} Pa{}; {:.3g} at the mean grain "
+                       "({:.3g} m by mass){}",
+                       loading.strain_rate, c.dem.largest_diameter(), stress,
+                       s.dem.density_scale == 1 ? "" : fmt::format(", density x {:g}", s.dem.density_scale),
+                       inertial_number(mean_diameter), mean_diameter,
                        advice(inertial < kNearLimit * 1e-3, "quasi-static below 1e-3: lower loading.strain_rate"))}};
 }
 

@@ -15,6 +15,7 @@
 #include "cfddem/drag.hpp"
 #include "cfddem/geometry.hpp"
 #include "cfddem/servo.hpp"
+#include "cfddem/stability.hpp"
 #include "cfddem/stage_sections.hpp"
 
 namespace cfddem {
@@ -339,6 +340,40 @@ SeepageSpec read_seepage(CaseReader r) {
   return s;
 }
 
+// `timestep` [s] or `rayleigh_fraction` (of the smallest grain's Rayleigh step with this
+// stage's modulus and density scale), not both; the case's dem.timestep otherwise.
+double read_stage_timestep(CaseReader& r, const DemSpec& dem, const StageDemSpec& s) {
+  if (!r.has("rayleigh_fraction")) return r.positive("timestep", dem.timestep, "a positive number [s]");
+  const double fraction = r.positive("rayleigh_fraction", "a positive fraction of the Rayleigh step");
+  const double step = fraction * smallest_rayleigh_step(dem, s.youngs_modulus, s.density_scale);
+  // The resolved case holds both, the step it makes written beside the fraction.
+  if (r.has("timestep")) {
+    const double given = r.positive("timestep", "a positive number [s]");
+    if (std::abs(given / step - 1) > 1e-6)
+      r.fail("timestep", fmt::format("either timestep or rayleigh_fraction (which makes {:.6g} s)", step),
+             fmt::format("{:g} s", given));
+  }
+  return r.positive("timestep", step, "a positive number [s]");
+}
+
+// A stage's own DEM settings, the case's where it sets none. A scaled density makes
+// fines settle and follow the fluid slower (their drag relaxation time grows with it),
+// so with fluid it is taken only when the stage says so.
+StageDemSpec read_stage_dem(CaseReader r, const DemSpec& dem, bool with_fluid) {
+  StageDemSpec s{};
+  s.youngs_modulus = r.positive("youngs_modulus", dem.contact.youngs_modulus, "a positive modulus [Pa]");
+  s.density_scale = r.positive("density_scale", 1.0, "a positive factor on the grains' inertia");
+  const bool scaled_with_fluid = r.optional<bool>("density_scale_with_fluid", false, "true or false");
+  if (with_fluid && s.density_scale != 1 && !scaled_with_fluid)
+    r.fail("density_scale",
+           "1 in a stage with fluid (a scaled mass changes how the fines settle and follow the flow; "
+           "set density_scale_with_fluid: true to take it anyway)",
+           fmt::format("{}", s.density_scale));
+  s.timestep = read_stage_timestep(r, dem, s);
+  r.done();
+  return s;
+}
+
 // The engine's own keys of a stage.
 StageSpec read_stage(CaseReader& r, const DemSpec& dem, const std::optional<FluidSpec>& fluid, int case_interval,
                      bool branching) {
@@ -355,9 +390,10 @@ StageSpec read_stage(CaseReader& r, const DemSpec& dem, const std::optional<Flui
   s.coupling_interval = r.optional<int>("coupling_interval", case_interval, "a positive whole number of DEM steps");
   if (s.coupling_interval <= 0)
     r.fail("coupling_interval", "a positive whole number of DEM steps", fmt::format("{}", s.coupling_interval));
-  const double exchange_time = s.coupling_interval * dem.timestep;
   s.fluid = r.optional<bool>("fluid", fluid.has_value(), "true or false");
   if (s.fluid && !fluid) r.fail("fluid", "false (the case has no fluid section)", "true");
+  s.dem = read_stage_dem(r.child_or_empty("dem"), dem, s.fluid);
+  const double exchange_time = s.coupling_interval * s.dem.timestep;
   s.integrate = r.optional<bool>("integrate", true, "true or false");
   s.output_interval = r.positive("output_interval", std::max(exchange_time, s.duration / 200),
                                  "a positive number [s]");

@@ -67,9 +67,10 @@ Request Request::begin_stage(int stage, std::map<std::string, double> pressures)
   return r;
 }
 
-Request Request::advance(std::int64_t steps) {
+Request Request::advance(std::int64_t steps, double duration) {
   Request r = of(Command::Advance);
   r.steps = steps;
+  r.duration = duration;
   return r;
 }
 

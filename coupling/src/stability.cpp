@@ -16,6 +16,14 @@ double rayleigh_step(double radius, double density, double youngs_modulus, doubl
   return M_PI * radius * std::sqrt(density / shear_modulus) / (0.1631 * poisson_ratio + 0.8766);
 }
 
+double smallest_rayleigh_step(const DemSpec& dem, double youngs_modulus, double density_scale) {
+  double step = INFINITY;
+  for (const auto& g : dem.particles)
+    step = std::min(step, rayleigh_step(g.diameter / 2, density_scale * g.density, youngs_modulus,
+                                        dem.contact.poisson_ratio));
+  return step;
+}
+
 double terminal_velocity(const DragLaw& law, double diameter, double particle_density,
                          double fluid_density, double viscosity, double gravity) {
   const double volume = M_PI * diameter * diameter * diameter / 6;
@@ -34,16 +42,28 @@ double terminal_velocity(const DragLaw& law, double diameter, double particle_de
 
 namespace {
 
-Finding rayleigh_finding(const Case& c) {
-  double dt_r = INFINITY;
-  for (const auto& g : c.dem.particles)
-    dt_r = std::min(dt_r, rayleigh_step(g.diameter / 2, g.density, c.dem.contact.youngs_modulus,
-                                        c.dem.contact.poisson_ratio));
-  const double ratio = c.dem.timestep / dt_r;
-  return {"DEM step / Rayleigh step of the smallest particle", ratio, 0.3, ratio <= 0.3,
-          fmt::format("dt_DEM = {:.3g} s, Rayleigh step = {:.3g} s{}", c.dem.timestep, dt_r,
-                      advice(ratio <= kNearLimit * 0.3, "keep the ratio at 0.1 to 0.2 (lower dem.timestep or "
-                                           "dem.contact.youngs_modulus)"))};
+Finding rayleigh_finding(const std::string& where, double timestep, double youngs_modulus, double density_scale,
+                         const DemSpec& dem, const char* keys) {
+  const double dt_r = smallest_rayleigh_step(dem, youngs_modulus, density_scale);
+  const double ratio = timestep / dt_r;
+  return {where + "DEM step / Rayleigh step of the smallest particle", ratio, 0.3, ratio <= 0.3,
+          fmt::format("dt_DEM = {:.3g} s, Rayleigh step = {:.3g} s (E = {:.3g} Pa{}){}", timestep, dt_r,
+                      youngs_modulus, density_scale == 1 ? "" : fmt::format(", density x {:g}", density_scale),
+                      advice(ratio <= kNearLimit * 0.3, fmt::format("keep the ratio at 0.1 to 0.2 ({})", keys)))};
+}
+
+// The case's own settings, and each stage that sets its own.
+std::vector<Finding> rayleigh_findings(const Case& c) {
+  const DemSpec& dem = c.dem;
+  std::vector<Finding> out{rayleigh_finding("", dem.timestep, dem.contact.youngs_modulus, 1, dem,
+                                            "lower dem.timestep or dem.contact.youngs_modulus")};
+  for (const auto& s : c.stages)
+    if (s.dem.timestep != dem.timestep || s.dem.youngs_modulus != dem.contact.youngs_modulus ||
+        s.dem.density_scale != 1)
+      out.push_back(rayleigh_finding(fmt::format("stage {}: ", s.name), s.dem.timestep, s.dem.youngs_modulus,
+                                     s.dem.density_scale, dem,
+                                     "lower the stage's dem.timestep or dem.rayleigh_fraction"));
+  return out;
 }
 
 // The fastest fluid speed the case can plausibly produce: inflow, the settling speed of
@@ -130,6 +150,28 @@ Finding bins_finding(const Case& c) {
                       advice(per_particle <= kNearLimit * limit, "raise dem.bin_size, or leave it out for dem_proc's choice"))};
 }
 
+// The stiffness number kappa = (E / p)^(2/3) of a stage holding a stress p: the contacts'
+// overlap relative to the grain is about kappa^-1. Below 1,000 the grains' compliance,
+// not their arrangement, shapes the stress-strain curve. Taken at the highest stress.
+std::vector<Finding> stiffness_findings(const Case& c) {
+  std::vector<Finding> out;
+  constexpr double kLimit = 1000;
+  for (const auto& s : c.stages) {
+    if (!s.servo) continue;
+    const double stress = s.per_confining_pressure
+                              ? *std::max_element(c.confining_pressures.begin(), c.confining_pressures.end())
+                              : s.servo->target_stress;
+    const double kappa = std::pow(s.dem.youngs_modulus / stress, 2.0 / 3.0);
+    out.push_back({fmt::format("stage {}: stiffness number (E/p)^(2/3)", s.name), kappa, kLimit, kappa >= kLimit,
+                   fmt::format("E = {:.3g} Pa at {:.3g} Pa{}", s.dem.youngs_modulus, stress,
+                               advice(kappa >= kLimit / kNearLimit,
+                                      "rigid grains need 1,000 or more: raise the stage's dem.youngs_modulus "
+                                      "(and lower its time step with it) where strength is the result")),
+                   false});
+  }
+  return out;
+}
+
 // What each stage's action sections say (the inertial number of a strain loading, ...).
 std::vector<Finding> section_findings(const Case& c) {
   std::vector<Finding> out;
@@ -145,8 +187,10 @@ std::vector<Finding> section_findings(const Case& c) {
 }  // namespace
 
 std::vector<Finding> stability_report(const Case& c) {
-  std::vector<Finding> findings{rayleigh_finding(c), bins_finding(c)};
+  std::vector<Finding> findings = rayleigh_findings(c);
+  findings.push_back(bins_finding(c));
   for (auto& f : section_findings(c)) findings.push_back(f);
+  for (auto& f : stiffness_findings(c)) findings.push_back(f);
   if (c.fluid) {
     auto more = fluid_findings(c);
     findings.insert(findings.end(), more.begin(), more.end());

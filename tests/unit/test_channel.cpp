@@ -31,7 +31,7 @@ TEST(Channel, RequestAndReplyCarryCommandsAndValues) {
       return reply;
     });
   });
-  const auto reply = client.call(protocol::Request::advance(77), 5s, nothing);
+  const auto reply = client.call(protocol::Request::advance(77, 77e-5), 5s, nothing);
   EXPECT_DOUBLE_EQ(reply.values.at("steps_seen"), 77);
   EXPECT_EQ(reply.profiles.at("z").size(), 2u);
   client.call(protocol::Request::shutdown(), 5s, nothing);

@@ -13,6 +13,7 @@
 #include "cfddem/neighbour_bins.hpp"
 #include "cfddem/stability.hpp"
 #include "cfddem/stage_sections.hpp"
+#include "cost_estimate.hpp"
 #include "results.hpp"
 #include "run_folder.hpp"
 #include "specimen.hpp"
@@ -28,6 +29,13 @@ namespace {
 
 const fs::path kQuick = fs::path(CFDDEM_SOURCE_DIR) / "cases/quick/specimen.yaml";
 const fs::path kSettling = fs::path(CFDDEM_SOURCE_DIR) / "cases/validation/settling.yaml";
+
+// The resolved case as a file of its own, as the run folder keeps it.
+fs::path write_case(const std::string& yaml) {
+  const fs::path file = fs::temp_directory_path() / fmt::format("cfddem-resolved-{}.yaml", ::getpid());
+  std::ofstream(file) << yaml;
+  return file;
+}
 
 // A cube of side `side` whose six walls all carry `stress` (compression positive).
 observables::DemState cube(double side, double stress) {
@@ -232,6 +240,80 @@ TEST(StabilityReport, SaysWhatToChangeOnlyWhereALimitIsCrossed) {
   EXPECT_EQ(rayleigh.explanation.find("lower dem.timestep"), std::string::npos) << rayleigh.explanation;
   EXPECT_NE(finding(load_case(kSettling, {"dem.timestep=1e-3"}), rayleigh.name).explanation.find("lower dem.timestep"),
             std::string::npos);
+}
+
+// A stage's own E, step and density scale: the stage's exchange, check's Rayleigh figure
+// for it (the step a fraction of the Rayleigh step makes is written into the resolved
+// case), and the refusal of a scaled density with fluid unless asked for.
+TEST(StageDemSettings, AStageJudgedWithItsOwnModulusStepAndDensity) {
+  const Case c = load_case(kQuick, {"stages[4].dem={youngs_modulus: 1.0e10, rayleigh_fraction: 0.15}",
+                                    "stages[3].dem={youngs_modulus: 1.0e10, timestep: 1.0e-6, density_scale: 4}"});
+  const StageSpec &consolidate = c.stages[3], &shear = c.stages[4];
+  const double rayleigh = smallest_rayleigh_step(c.dem, 1e10, 1);
+  EXPECT_NEAR(rayleigh, 2.02e-5 * std::sqrt(2e8 / 1e10), 0.01e-5 * std::sqrt(2e8 / 1e10));
+  EXPECT_DOUBLE_EQ(shear.dem.timestep, 0.15 * rayleigh);
+  EXPECT_DOUBLE_EQ(c.exchange_time(shear), 100 * 0.15 * rayleigh);
+  EXPECT_EQ(c.stages[0].dem.timestep, c.dem.timestep);
+  const fs::path resolved = write_case(c.resolved_yaml);
+  const Case again = load_case(resolved);
+  fs::remove(resolved);
+  EXPECT_DOUBLE_EQ(again.stages[4].dem.timestep, shear.dem.timestep);
+
+  std::map<std::string, Finding> by_name;
+  for (const auto& f : stability_report(c)) by_name[f.name] = f;
+  EXPECT_NEAR(by_name.at("stage shear: DEM step / Rayleigh step of the smallest particle").value, 0.15, 1e-12);
+  // Four times the density: the Rayleigh step twice as long.
+  EXPECT_NEAR(by_name.at("stage consolidate: DEM step / Rayleigh step of the smallest particle").value,
+              1e-6 / (2 * rayleigh), 1e-9);
+  EXPECT_EQ(by_name.count("stage prepare: DEM step / Rayleigh step of the smallest particle"), 0u);
+  // (E / p)^(2/3) at the highest confining pressure, an accuracy bound only.
+  const auto& stiffness = by_name.at("stage shear: stiffness number (E/p)^(2/3)");
+  EXPECT_NEAR(stiffness.value, std::pow(1e10 / 4e5, 2.0 / 3.0), 1e-9);
+  EXPECT_FALSE(stiffness.ok);
+  EXPECT_FALSE(stiffness.stability);
+  EXPECT_TRUE(by_name.at("stage shear: inertial number").ok);
+
+  const auto refused = [&](std::vector<std::string> overrides) {
+    try {
+      load_case(kQuick, overrides);
+    } catch (const CaseError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const auto with_fluid = refused({"stages[2].dem={density_scale: 10}"});
+  EXPECT_NE(with_fluid.find("stages[2].dem.density_scale"), std::string::npos) << with_fluid;
+  EXPECT_NE(with_fluid.find("density_scale_with_fluid"), std::string::npos) << with_fluid;
+  EXPECT_EQ(refused({"stages[2].dem={density_scale: 10, density_scale_with_fluid: true}"}), "");
+  EXPECT_NE(refused({"stages[4].dem={rayleigh_fraction: 0.1, timestep: 1.0e-5}"}).find("either timestep"),
+            std::string::npos);
+}
+
+// steps x particles / rate per stage, the per-pressure stages once per pressure, the
+// core-hours counting the fluid's process in the stages with fluid.
+TEST(CostEstimate, ParticleStepsOverTheRate) {
+  const Case c = load_case(kQuick, {"stages[4].dem={timestep: 1.0e-6}"});
+  const DemRates rates{4e6, 2e6, "test"};
+  const auto cost = estimate_cost(c, rates);
+  ASSERT_EQ(cost.size(), 5u);
+  const double particles = static_cast<double>(c.dem.capacity());
+  const auto& seepage = cost[2];
+  EXPECT_DOUBLE_EQ(seepage.steps, std::round(0.3 / 4e-6));
+  EXPECT_DOUBLE_EQ(seepage.wall_seconds, seepage.steps * particles / 2e6);
+  EXPECT_DOUBLE_EQ(seepage.core_hours, 2 * seepage.wall_seconds / 3600);
+  const auto& shear = cost[4];
+  EXPECT_EQ(shear.runs, 3);
+  EXPECT_DOUBLE_EQ(shear.steps, std::round(0.375 / 1e-6));
+  EXPECT_DOUBLE_EQ(shear.particle_steps, 3 * shear.steps * particles);
+  EXPECT_DOUBLE_EQ(shear.core_hours, shear.particle_steps / 4e6 / 3600);
+
+  const fs::path file = fs::temp_directory_path() / fmt::format("cfddem-rates-{}.json", ::getpid());
+  std::ofstream(file) << R"({"dry": 3e6, "with_fluid": 1e6, "measured_on": "here"})";
+  EXPECT_DOUBLE_EQ(load_rates(file).with_fluid, 1e6);
+  std::ofstream(file) << R"({"dry": 3e6})";
+  EXPECT_THROW(load_rates(file), std::runtime_error);
+  fs::remove(file);
+  EXPECT_THROW(load_rates(file), std::runtime_error);  // named, but not there
 }
 
 TEST(NeighbourBins, AFewPerParticleInASparseBoxAndLiggghtsOwnInADenseOne) {

@@ -68,6 +68,11 @@ class DemProc : public ::testing::Test {
     return client_->call(r, 60s, [this] { process_->check_alive(); });
   }
 
+  // `steps` DEM steps of `dt` each (the fluid's duration, which dem_proc does not take).
+  protocol::Reply advance(std::int64_t steps, double dt = kDt) {
+    return call(protocol::Request::advance(steps, static_cast<double>(steps) * dt));
+  }
+
   double vz() const { return segment_->slots().velocity[2]; }
   double z() const { return segment_->slots().position[2]; }
   void fluid_force(double fz, double drag, double fluid_vz) {
@@ -95,7 +100,7 @@ TEST_F(DemProc, PublishesTheParticleBeforeTheFirstInterval) {
 
 TEST_F(DemProc, ExplicitForceActsAtEveryStep) {
   fluid_force(2 * kMass * kG, 0, 0);  // twice the weight upwards: net acceleration +g
-  call(protocol::Request::advance(1000));
+  advance(1000);
   // Velocity Verlet: the first half-kick of an interval still uses the force of the
   // step before it (here the weight alone), so the new force acts for N - 1/2 steps.
   EXPECT_NEAR(vz(), kG * 999 * kDt, 1e-6 * kG * 1000 * kDt);
@@ -104,9 +109,9 @@ TEST_F(DemProc, ExplicitForceActsAtEveryStep) {
 TEST_F(DemProc, ImplicitDragRelaxesTowardsTheFluidVelocity) {
   const double tau = 2e-3, fluid_vz = 0.1;
   fluid_force(kMass * kG, kMass / tau, fluid_vz);  // weight balanced, drag K (u_f - v)
-  call(protocol::Request::advance(200));
+  advance(200);
   EXPECT_NEAR(vz(), fluid_vz * (1 - std::exp(-1.0)), 5e-3 * fluid_vz);
-  call(protocol::Request::advance(2000));
+  advance(2000);
   EXPECT_NEAR(vz(), fluid_vz, 1e-4 * fluid_vz);
 }
 
@@ -118,12 +123,12 @@ class DemProcOnFloor : public DemProc {
 };
 
 TEST_F(DemProcOnFloor, MovingFloorCarriesTheGrainAndFeelsItsWeight) {
-  call(protocol::Request::advance(5000));
+  advance(5000);
   EXPECT_NEAR(z(), 0.001, 2e-5);
   // The roof moves too, and is then changed alone: each wall keeps its own velocity.
   call(protocol::Request::set_wall_motion({{"z_min", {0.0, 0.0, 0.1}}, {"z_max", {0.0, 0.0, -0.3}}}));
   call(protocol::Request::set_wall_motion({{"z_max", {0.0, 0.0, -0.2}}}));
-  const auto reply = call(protocol::Request::advance(5000));
+  const auto reply = advance(5000);
   EXPECT_NEAR(reply.values.at("wall_position.z_max"), 0.15 - 0.2 * 5000 * kDt, 1e-9);
   EXPECT_NEAR(reply.values.at("wall_position.x_min"), 0.0, 1e-12);
   EXPECT_NEAR(vz(), 0.1, 0.01);
@@ -131,7 +136,7 @@ TEST_F(DemProcOnFloor, MovingFloorCarriesTheGrainAndFeelsItsWeight) {
   EXPECT_NEAR(std::abs(reply.values.at("wall_force.z_min.z")), kMass * kG, 0.1 * kMass * kG);
   EXPECT_NEAR(reply.values.at("wall_position.z_min"), 0.1 * 5000 * kDt, 1e-9);
   call(protocol::Request::set_wall_motion({{"z_min", {0.0, 0.0, 0.0}}}));
-  call(protocol::Request::advance(20000));  // thrown up at 0.1 m/s, it lands on the stopped floor
+  advance(20000);  // thrown up at 0.1 m/s, it lands on the stopped floor
   EXPECT_NEAR(z(), 0.001 + 0.1 * 5000 * kDt, 2e-5);
   EXPECT_NEAR(vz(), 0.0, 1e-3);
   EXPECT_THROW(call(protocol::Request::set_wall_motion({{"roof", {0.0, 0.0, 1.0}}})), std::runtime_error);
@@ -148,7 +153,7 @@ class DemProcOnSoftFloor : public DemProc {
 // At rest on the floor the grain's weight is the Hertz force of its overlap with the
 // wall (the wall of the same material): m g = 4/3 E* sqrt(R) d^(3/2), E* = E / (2 (1 - nu^2)).
 TEST_F(DemProcOnSoftFloor, AGrainSofterThanLiggghtsFloorRestsAtItsHertzOverlap) {
-  call(protocol::Request::advance(20000));
+  advance(20000);
   const double e_star = 1.0e6 / (2 * (1 - 0.3 * 0.3)), radius = 0.001;
   const double overlap = std::pow(3 * kMass * kG / (4 * e_star * std::sqrt(radius)), 2.0 / 3.0);
   EXPECT_NEAR(radius - z(), overlap, 0.02 * overlap);
@@ -156,15 +161,15 @@ TEST_F(DemProcOnSoftFloor, AGrainSofterThanLiggghtsFloorRestsAtItsHertzOverlap) 
 }
 
 TEST_F(DemProc, RestartContinuesWhereTheRunWas) {
-  call(protocol::Request::advance(500));
+  advance(500);
   const std::string restart = (dir_ / "dem" / "state.restart").string();
   call(protocol::Request::write_restart(restart));
-  call(protocol::Request::advance(500));
+  advance(500);
   const double z_continued = z(), v_continued = vz();
   call(protocol::Request::read_restart(restart));
   EXPECT_EQ(segment_->header().dem_step, 500u);
   call(protocol::Request::begin_stage(0));
-  call(protocol::Request::advance(500));
+  advance(500);
   EXPECT_NEAR(z(), z_continued, 1e-9);
   EXPECT_NEAR(vz(), v_continued, 1e-9);
 }
@@ -185,13 +190,67 @@ TEST_F(DemProc, LiggghtsErrorReachesTheCouplerWithItsOwnMessage) {
 
 TEST_F(DemProcOnFloor, RestartKeepsTheWallsWhereTheyWere) {
   call(protocol::Request::set_wall_motion({{"z_max", {0.0, 0.0, -0.2}}, {"x_min", {0.05, 0.0, 0.0}}}));
-  call(protocol::Request::advance(5000));
+  advance(5000);
   call(protocol::Request::set_wall_motion({{"z_max", {0.0, 0.0, 0.0}}, {"x_min", {0.0, 0.0, 0.0}}}));
-  const auto before = call(protocol::Request::advance(100));
+  const auto before = advance(100);
   const std::string restart = (dir_ / "dem" / "walls.restart").string();
   call(protocol::Request::write_restart(restart));
   const auto after = call(protocol::Request::read_restart(restart));
   for (const char* f : {"x_min", "x_max", "z_min", "z_max"})
     EXPECT_NEAR(after.values.at(fmt::format("wall_position.{}", f)), before.values.at(fmt::format("wall_position.{}", f)), 1e-12) << f;
   EXPECT_NEAR(after.values.at("wall_position.z_max"), 0.15 - 0.2 * 5000 * kDt, 1e-9);
+}
+
+// Three stages on one grain resting on the floor: the case's soft contacts, then 8 times
+// stiffer at half the step, then the same with 100 times the inertia.
+class DemProcStageSettings : public DemProc {
+  std::vector<std::string> overrides() const override {
+    return {"dem.particles[0].positions=[[0.015, 0.015, 0.0011]]", "dem.contact.restitution=0.1",
+            "stages=[{name: soft, duration: 0.2, fluid: false},"
+            " {name: stiff, duration: 0.2, fluid: false, dem: {youngs_modulus: 8.0e7, timestep: 5.0e-6}},"
+            " {name: heavy, duration: 0.2, fluid: false,"
+            "  dem: {youngs_modulus: 8.0e7, timestep: 5.0e-6, density_scale: 100}}]"};
+  }
+};
+
+// The Hertz overlap of the weight follows the stage's E as E^(-2/3); the floor carries
+// the grain's weight whatever E and the inertia, and the clock runs at each stage's step.
+TEST_F(DemProcStageSettings, AStageTakesItsOwnStiffnessStepAndInertia) {
+  const auto rest = [&](int stage, std::int64_t steps, double dt) {
+    call(protocol::Request::begin_stage(stage));
+    return advance(steps, dt);
+  };
+  const double weight = kMass * kG, radius = 0.001;
+  const auto soft = rest(0, 20000, kDt);
+  const double soft_overlap = radius - z();
+  const double e_star = 1.0e7 / (2 * (1 - 0.3 * 0.3));
+  EXPECT_NEAR(soft_overlap, std::pow(3 * weight / (4 * e_star * std::sqrt(radius)), 2.0 / 3.0), 0.02 * soft_overlap);
+  EXPECT_NEAR(soft.values.at("wall_force.z_min.z"), -weight, 0.01 * weight);
+
+  const auto stiff = rest(1, 40000, 5e-6);
+  EXPECT_NEAR((radius - z()) / soft_overlap, std::pow(8.0, -2.0 / 3.0), 0.02);
+  EXPECT_NEAR(stiff.values.at("wall_force.z_min.z"), -weight, 0.01 * weight);
+  EXPECT_NEAR(stiff.values.at("time"), 0.2 + 40000 * 5e-6, 1e-9);
+
+  const double stiff_overlap = radius - z();
+  const auto heavy = rest(2, 40000, 5e-6);
+  EXPECT_NEAR(radius - z(), stiff_overlap, 0.02 * stiff_overlap);
+  EXPECT_NEAR(heavy.values.at("wall_force.z_min.z"), -weight, 0.01 * weight);
+  EXPECT_NEAR(heavy.values.at("mass.grain"), kMass, 1e-9 * kMass);
+}
+
+// A checkpoint keeps the clock and the scaled inertia: taken back, the grain still rests.
+TEST_F(DemProcStageSettings, ACheckpointKeepsTheClockAndTheInertia) {
+  call(protocol::Request::begin_stage(2));
+  advance(40000, 5e-6);
+  const std::string restart = (dir_ / "dem" / "heavy.restart").string();
+  call(protocol::Request::write_restart(restart));
+  const double resting = z();
+  const auto back = call(protocol::Request::read_restart(restart));
+  EXPECT_NEAR(back.values.at("time"), 0.2, 1e-9);
+  call(protocol::Request::begin_stage(2));
+  const auto after = advance(20000, 5e-6);
+  EXPECT_NEAR(after.values.at("time"), 0.3, 1e-9);
+  EXPECT_NEAR(z(), resting, 1e-7);
+  EXPECT_NEAR(after.values.at("mass.grain"), kMass, 1e-9 * kMass);
 }

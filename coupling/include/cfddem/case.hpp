@@ -148,6 +148,17 @@ struct SeepageSpec {
   Face inlet, outlet;
 };
 
+// The DEM's numerical settings for one stage (stage key `dem`; the case's `dem` values
+// where the stage sets none). dem_proc applies them as the stage begins, to the
+// specimen it continues from.
+struct StageDemSpec {
+  double youngs_modulus;  // of the contacts [Pa]
+  double timestep;        // [s]
+  // The grains' inertia is this times their mass, their weight is not (gravity acts on
+  // the true mass): a quasi-static stage may run at larger steps.
+  double density_scale;   // [-]
+};
+
 struct StageSpec {
   std::string name;
   double duration;           // simulated time [s]
@@ -163,6 +174,7 @@ struct StageSpec {
   // Sliding friction between grains (and with the walls) in this stage, e.g. low while
   // a specimen is packed to a dense state; the contact's friction otherwise.
   double friction;
+  StageDemSpec dem;
   // Its servo's target is the confining pressure of each branch (case
   // `confining_pressures`): the stage runs once per pressure.
   bool per_confining_pressure;
@@ -215,7 +227,7 @@ struct Case {
   std::string resolved_yaml; // the complete case with every default filled in
 
   double exchange_time() const { return coupling_interval * dem.timestep; }
-  double exchange_time(const StageSpec& s) const { return s.coupling_interval * dem.timestep; }
+  double exchange_time(const StageSpec& s) const { return s.coupling_interval * s.dem.timestep; }
   // The segment's particle slots and fluid cells for this case.
   std::uint64_t segment_slots() const;
   std::uint64_t segment_cells() const;

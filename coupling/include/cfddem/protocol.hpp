@@ -125,7 +125,7 @@ enum class Role { Dem, Fluid };
 enum class Command {
   BeginStage,     // stage: index into the case's stages; pressures: {face: Pa} for the fluid
   ReadContacts,   // returns contact statistics and writes the contacts' arrays
-  Advance,        // steps: DEM steps of this interval
+  Advance,        // steps: DEM steps of this interval; duration: its simulated time [s]
   ReadState,      // returns observables only
   SetWallMotion,  // walls: {name: [vx, vy, vz]}
   WriteRestart,   // path
@@ -148,13 +148,14 @@ struct Request {
   Command command = Command::ReadState;
   int stage = -1;
   std::int64_t steps = 0;
+  double duration = 0;  // [s] the DEM's steps take the stage's step each, the fluid takes the time
   std::string path;
   nlohmann::json walls = nlohmann::json::object();
   // Pressure faces whose value the coupler sets for this stage (a seepage's inlet).
   std::map<std::string, double> pressures;
 
   static Request begin_stage(int stage, std::map<std::string, double> pressures = {});
-  static Request advance(std::int64_t steps);
+  static Request advance(std::int64_t steps, double duration);
   static Request read_state() { return {}; }
   static Request read_contacts() { return of(Command::ReadContacts); }
   static Request set_wall_motion(nlohmann::json walls);
@@ -182,6 +183,7 @@ inline void to_json(nlohmann::json& j, const Request& r) {
   j = {{"command", command_name(r.command)},
        {"stage", r.stage},
        {"steps", r.steps},
+       {"duration", r.duration},
        {"path", r.path},
        {"walls", r.walls},
        {"pressures", r.pressures}};
@@ -190,6 +192,7 @@ inline void from_json(const nlohmann::json& j, Request& r) {
   r.command = command_from_name(j.at("command").get<std::string>());
   r.stage = j.value("stage", -1);
   r.steps = j.value("steps", std::int64_t{0});
+  r.duration = j.value("duration", 0.0);
   r.path = j.value("path", std::string{});
   r.walls = j.value("walls", nlohmann::json::object());
   r.pressures = j.value("pressures", std::map<std::string, double>{});

@@ -15,6 +15,9 @@ struct Finding {
   double limit;             // where trouble starts
   bool ok;
   std::string explanation;  // what it means and what to change
+  // A stability limit: past it `cfddem check` exits 1. An accuracy bound only warns
+  // (the run is sound, its result may depend on the setting).
+  bool stability = true;
 };
 
 // What to change, said only where a figure is near its limit or past it (`far_inside`
@@ -24,6 +27,8 @@ inline constexpr double kNearLimit = 0.8;  // of a limit from below, 1 / of one 
 
 // Rayleigh time step of a sphere [s]: pi r sqrt(rho/G) / (0.1631 nu + 0.8766).
 double rayleigh_step(double radius, double density, double youngs_modulus, double poisson_ratio);
+// The smallest over the case's grains at this modulus and density scale.
+double smallest_rayleigh_step(const DemSpec& dem, double youngs_modulus, double density_scale);
 
 // Settling speed of a sphere alone in still fluid (n = 1) from the drag law [m/s].
 double terminal_velocity(const DragLaw& law, double diameter, double particle_density,
