@@ -30,6 +30,7 @@ struct CoupledRun::Stage {
   std::int64_t chunk;  // DEM steps per call: the coupling interval, or one output row to the next
   Clock::time_point started = Clock::now(), next_live = Clock::now();
   bool settled = false;
+  std::string ended_by = "duration";  // or the stage action whose rule ended it
 };
 
 CoupledRun::CoupledRun(const Case& c, const RunFolder& folder, std::shared_ptr<spdlog::logger> log,
@@ -180,7 +181,7 @@ bool CoupledRun::run_interval(Stage& stage) {
   const auto dem = peers_.dem_state();
   const WallBox box = wall_box(dem);  // the walls as this interval left them
   std::string why;
-  const bool settled = stage.actions.ends_stage({box, dem, nullptr}, why);
+  const bool settled = stage.actions.ends_stage({box, dem, nullptr}, stage.ended_by, why);
   std::optional<observables::FluidState> fluid;
   if (stage.spec.fluid) {
     peers_.call(peers_.fluid, protocol::Request::advance(steps, steps * stage.spec.dem.timestep));
@@ -193,7 +194,9 @@ bool CoupledRun::run_interval(Stage& stage) {
   }
   cursor.done += steps;
   if (output_row || settled) output(stage, box, settled);
-  if (settled) log_->info("  {} settled at t = {:.4g} s ({})", stage.label, segment_.header().dem_time, why);
+  if (settled)
+    log_->info("  {} ended by its {} rule at t = {:.4g} s ({})", stage.label, stage.ended_by,
+               segment_.header().dem_time, why);
   return settled;
 }
 
@@ -239,7 +242,7 @@ json CoupledRun::finish(const Stage& stage) {
   summary["dem_wall_time"] = peers_.dem.busy_seconds;
   summary["fluid_wall_time"] = peers_.fluid.busy_seconds;
   summary["steps"] = stage.cursor.done;
-  summary["ended_by"] = stage.cursor.done < stage.total ? "until" : "duration";
+  summary["ended_by"] = stage.ended_by;
   stage.actions.summarise(results_, summary);
   return summary;
 }

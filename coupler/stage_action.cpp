@@ -39,11 +39,11 @@ nlohmann::json StageActionList::halt_walls() const {
   return walls;
 }
 
-bool StageActionList::ends_stage(const RowInputs& now, std::string& why) {
+bool StageActionList::ends_stage(const RowInputs& now, std::string& by, std::string& why) {
   bool ends = false;
   for (const auto& [name, a] : actions_) {
     std::string reason;
-    if (a->ends_stage(now, reason) && !ends) ends = true, why = reason;
+    if (a->ends_stage(now, reason) && !ends) ends = true, by = name, why = reason;
   }
   return ends;
 }

@@ -76,8 +76,9 @@ class StageActionList {
   double wall_speed() const;
   nlohmann::json move_walls(const WallBox& box, double interval);
   nlohmann::json halt_walls() const;
-  // Every action is asked every interval (a rule counts the intervals it has seen).
-  bool ends_stage(const RowInputs& now, std::string& why);
+  // Every action is asked every interval (a rule counts the intervals it has seen); the
+  // first that ends the stage gives its name (`by`) and why.
+  bool ends_stage(const RowInputs& now, std::string& by, std::string& why);
   void record(const RowInputs& in, Observables& row);
   void summarise(const Results& results, nlohmann::ordered_json& summary) const;
   // {action name: its state}, and back.

@@ -29,4 +29,29 @@ checks.true("closed again: the fines in transit counted once, then nothing more 
 checks.true("the shared memory holds only the particles left",
             closed["particles.volume"][-1] < pour["particles.volume"][-1] - 0.5 * fine0 * np.pi / 6 * 0.002 ** 3)
 checks.reference("screen", {"removed_fines": float(removed[-1])}, 0.1)
+
+# The sieve again, up to 1 s, ended by the end of its erosion: not while the fines are
+# still on their way to the screen, nor while they pour through it; within a row of the
+# first moment the last window's erosion fell below the rate, after it had been above.
+rate, window = 0.2, 0.02
+rc, err, until = harness.run(args, "cases/validation/screen.yaml", args.work + "_until", "stages[1].duration=1.0",
+                             "stages[1].output_interval=0.002",
+                             f"stages[1].until_erosion_stops={{rate: {rate}, window: {window}}}")
+checks.true("the run with the erosion end rule completes", rc == 0, err[-400:])
+if rc == 0:
+    sieved = harness.summary(until)["stages"]["sieve"]
+    rows = harness.series(until, "sieve")
+    # The rule looks once per row (no fluid, no moving walls), from the first after the start.
+    t, ratio = rows["dem.time"][1:], rows["erosion.ratio"][1:]
+    back = np.searchsorted(t, t - window + 1e-9, side="right") - 1  # the last row a window back
+    windowed = np.where(back >= 0, (ratio - ratio[np.maximum(back, 0)]) / np.maximum(t - t[np.maximum(back, 0)], 1e-12),
+                        np.nan)
+    started = np.nonzero(windowed >= rate)[0]
+    stopped = [i for i in range(len(t)) if started.size and i > started[0] and windowed[i] < rate]
+    checks.true("the stage ended by its erosion rule, before its 1 s", sieved["ended_by"] == "until_erosion_stops"
+                and t[-1] < rows["dem.time"][0] + 0.9, f"({sieved['ended_by']} at {t[-1]:.3f} s)")
+    checks.true("it did not end before the erosion had started and stopped",
+                bool(started.size) and bool(stopped) and t[-1] >= t[stopped[0]] - 1e-9 and t[-1] <= t[stopped[0]] + 0.002 + 1e-9,
+                f"(ended at {t[-1]:.4f} s, rows say it stopped at {t[stopped[0]] if stopped else float('nan'):.4f} s)")
+    checks.near("by then nearly all it would erode by the end of 0.2 s", ratio[-1], sieve["erosion.ratio"][-1], 0.05)
 checks.finish()

@@ -1,0 +1,85 @@
+#!/usr/bin/python3
+"""Tables of a convergence study (docs/convergence.md): the triaxial results and the
+erosion of every run folder given, one row per run and shear or seepage stage, with the
+settings that differ between the runs (from each run's resolved case), and the change
+from the previous row of the same stage.
+
+    python3 scripts/convergence.py RUN [RUN ...] [--chart FILE.png --x KEY]
+
+A chart plots the peak friction angle of each shear stage against KEY (a resolved-case
+key such as stages.4.dem.youngs_modulus), on a log axis."""
+import argparse
+import json
+import pathlib
+
+import matplotlib
+import yaml
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def flatten(node, prefix=""):
+    if isinstance(node, dict):
+        return {k: v for key, child in node.items() for k, v in flatten(child, f"{prefix}{key}.").items()}
+    if isinstance(node, list):
+        return {k: v for i, child in enumerate(node) for k, v in flatten(child, f"{prefix}{i}.").items()}
+    return {prefix[:-1]: node}
+
+
+def load(run):
+    case = flatten(yaml.safe_load((run / "case.yaml").read_text()))
+    return case, json.loads((run / "summary.json").read_text())
+
+
+def differing(cases):
+    keys = sorted({k for c in cases for k in c})
+    return [k for k in keys if len({json.dumps(c.get(k)) for c in cases}) > 1 and "seed" not in k]
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("runs", nargs="+", type=pathlib.Path)
+    p.add_argument("--chart", type=pathlib.Path)
+    p.add_argument("--x", help="the resolved-case key along the chart's axis")
+    args = p.parse_args()
+    loaded = [(run, *load(run)) for run in args.runs if (run / "summary.json").exists()]
+    keys = differing([c for _, c, _ in loaded])
+    short = [k.replace("stages.", "s").replace(".dem.", ".") for k in keys]
+    print("| " + " | ".join(short + ["stage", "peak phi [deg]", "d peak", "residual phi [deg]",
+                                     "strain at peak", "dilation", "erosion ratio", "wall [s]"]) + " |")
+    print("|" + " --- |" * (len(keys) + 8))
+    previous, curves = {}, {}
+    for run, case, summary in loaded:
+        for label, stage in summary["stages"].items():
+            tri, erosion = stage.get("triaxial"), stage.get("final", {}).get("erosion.ratio")
+            if not tri and not (label.startswith("seepage") and erosion is not None):
+                continue
+            peak = tri["peak_friction_angle"] if tri else None
+            change = "" if peak is None or label not in previous else f"{peak - previous[label]:+.2f}"
+            if peak is not None:
+                previous[label] = peak
+                if args.x:
+                    curves.setdefault(label, []).append((float(case[args.x]), peak))
+            cells = [f"{case.get(k)}" for k in keys] + [label]
+            cells += [f"{peak:.2f}", change, f"{tri['residual_friction_angle']:.2f}", f"{tri['axial_strain_at_peak']:.4f}",
+                      f"{tri['largest_contraction'] - tri['final_volumetric_strain']:.4f}", ""] if tri else \
+                     ["", "", "", "", "", f"{erosion:.4f}"]
+            cells.append(f"{stage['wall_time']:.0f}")
+            print("| " + " | ".join(cells) + " |")
+    if args.chart and curves:
+        fig, ax = plt.subplots(figsize=(6, 4))
+        for label, points in sorted(curves.items()):
+            points.sort()
+            ax.plot([x for x, _ in points], [y for _, y in points], "o-", label=label)
+        ax.set_xscale("log")
+        ax.set_xlabel(args.x)
+        ax.set_ylabel("peak friction angle [deg]")
+        ax.legend()
+        ax.grid(alpha=0.3)
+        fig.tight_layout()
+        fig.savefig(args.chart, dpi=120)
+
+
+if __name__ == "__main__":
+    main()
