@@ -46,27 +46,37 @@ def main():
     loaded = [(run, *load(run)) for run in args.runs if (run / "summary.json").exists()]
     keys = differing([c for _, c, _ in loaded])
     short = [k.replace("stages.", "s").replace(".dem.", ".") for k in keys]
-    print("| " + " | ".join(short + ["stage", "peak phi [deg]", "d peak", "residual phi [deg]",
-                                     "strain at peak", "dilation", "erosion ratio", "wall [s]"]) + " |")
-    print("|" + " --- |" * (len(keys) + 8))
-    previous, curves = {}, {}
+    shear_rows, seepage_rows, previous, curves = [], [], {}, {}
     for run, case, summary in loaded:
+        settings = [f"{case.get(k)}" for k in keys]
         for label, stage in summary["stages"].items():
-            tri, erosion = stage.get("triaxial"), stage.get("final", {}).get("erosion.ratio")
-            if not tri and not (label.startswith("seepage") and erosion is not None):
-                continue
-            peak = tri["peak_friction_angle"] if tri else None
-            change = "" if peak is None or label not in previous else f"{peak - previous[label]:+.2f}"
-            if peak is not None:
+            tri, final = stage.get("triaxial"), stage.get("final", {})
+            if tri:
+                peak = tri["peak_friction_angle"]
+                change = f"{peak - previous[label]:+.2f}" if label in previous else ""
                 previous[label] = peak
                 if args.x:
                     curves.setdefault(label, []).append((float(case[args.x]), peak))
-            cells = [f"{case.get(k)}" for k in keys] + [label]
-            cells += [f"{peak:.2f}", change, f"{tri['residual_friction_angle']:.2f}", f"{tri['axial_strain_at_peak']:.4f}",
-                      f"{tri['largest_contraction'] - tri['final_volumetric_strain']:.4f}", ""] if tri else \
-                     ["", "", "", "", "", f"{erosion:.4f}"]
-            cells.append(f"{stage['wall_time']:.0f}")
-            print("| " + " | ".join(cells) + " |")
+                shear_rows.append(settings + [label, f"{peak:.2f}", change, f"{tri['residual_friction_angle']:.2f}",
+                                              f"{tri['axial_strain_at_peak']:.4f}",
+                                              f"{tri['largest_contraction'] - tri['final_volumetric_strain']:.4f}",
+                                              f"{stage['wall_time']:.0f}"])
+            elif "seepage.permeability_cm_per_s" in final:
+                seepage_rows.append(settings + [label, f"{final['erosion.ratio']:.4f}",
+                                                f"{final['seepage.permeability_cm_per_s']:.3f}",
+                                                f"{final['specimen.void_ratio_measured']:.4f}", stage["ended_by"],
+                                                f"{stage['wall_time']:.0f}"])
+    for head, rows in (("peak phi [deg] | d peak | residual phi [deg] | strain at peak | dilation | wall [s]",
+                        shear_rows),
+                       ("erosion ratio | permeability [cm/s] | void ratio (inner box) | ended by | wall [s]",
+                        seepage_rows)):
+        if not rows:
+            continue
+        cols = " | ".join(short + ["stage"]) + " | " + head
+        print(f"| {cols} |\n|" + " --- |" * (cols.count("|") + 1))
+        for row in rows:
+            print("| " + " | ".join(row) + " |")
+        print()
     if args.chart and curves:
         fig, ax = plt.subplots(figsize=(6, 4))
         for label, points in sorted(curves.items()):

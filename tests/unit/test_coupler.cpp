@@ -168,6 +168,38 @@ TEST(UntilRule, ItsCountSurvivesACheckpoint) {
   EXPECT_TRUE(taken_up->ends_stage({start, still, nullptr}, why));
 }
 
+// Fines that have not reached the screen yet do not end the stage; pouring through it
+// they do not either; once the last window's erosion is below the rate it ends, and a
+// checkpoint in between keeps what the rule has seen.
+TEST(ErosionEndRule, EndsOnceErosionThatStartedHasStopped) {
+  const Case c = load_case(kQuick, {"stages[2].until_erosion_stops={rate: 0.01, window: 0.02}"});
+  const StageSpec& seepage = c.stages[2];
+  const WallBox start = wall_box(cube(0.1, 1e4));
+  const double fines = 1.0;  // kg at the start
+  const auto at = [&](double time, double eroded) {
+    observables::DemState s;
+    s.time = time;
+    s.groups["coarse"] = {};
+    s.groups["fine"] = {0, fines - eroded, 0, eroded};
+    return s;
+  };
+  // Eroded mass: nothing for 0.03 s, then 5 % of the fines per second for 0.03 s, then nothing.
+  const auto eroded = [](double t) { return 0.05 * std::clamp(t - 0.03, 0.0, 0.03); };
+  const auto rule = action("until_erosion_stops", c, seepage, start);
+  std::string why;
+  for (double t = 0; t < 0.0735; t += 0.002) EXPECT_FALSE(rule->ends_stage({start, at(t, eroded(t)), nullptr}, why)) << t;
+  const auto taken_up = action("until_erosion_stops", c, seepage, start);
+  taken_up->restore(nlohmann::json::parse(rule->state().dump()), {});
+  // Over the window back from t the rate is (0.004 - 0.05 t) / 0.02 once erosion ended at
+  // 0.06 s: 0.0125 at 0.075 s, 0.0075 at 0.077 s.
+  EXPECT_FALSE(taken_up->ends_stage({start, at(0.075, eroded(0.075)), nullptr}, why));
+  EXPECT_TRUE(taken_up->ends_stage({start, at(0.077, eroded(0.077)), nullptr}, why));
+  EXPECT_NE(why.find("below 0.01"), std::string::npos) << why;
+  // Erosion that never starts leaves the stage its duration.
+  const auto calm = action("until_erosion_stops", c, seepage, start);
+  for (double t2 = 0; t2 < 0.3; t2 += 0.002) EXPECT_FALSE(calm->ends_stage({start, at(t2, 0), nullptr}, why));
+}
+
 TEST(StageActions, EachStageGetsTheActionsItsKeysAskFor) {
   const Case c = load_case(kQuick);
   const WallBox start = wall_box(cube(0.1, 1e5));
@@ -194,8 +226,7 @@ TEST(StageSections, EachActionReadsItsOwnSectionAndAnUnknownStageKeyListsThem) {
   const std::string loading = "loading: {strain_rate: 0.4, axis: z}";
   const Case bare = load_case(kQuick, {"stages[4].loading={strain_rate: 0.4}"});
   EXPECT_NE(bare.resolved_yaml.find(loading), std::string::npos) << bare.resolved_yaml;
-  const fs::path resolved = fs::temp_directory_path() / fmt::format("cfddem-resolved-{}.yaml", ::getpid());
-  std::ofstream(resolved) << bare.resolved_yaml;
+  const fs::path resolved = write_case(bare.resolved_yaml);
   EXPECT_NE(load_case(resolved).resolved_yaml.find(loading), std::string::npos);
   fs::remove(resolved);
   const auto unknown = error_of({"stages[4].shake={amplitude: 1}"});
