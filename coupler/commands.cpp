@@ -160,8 +160,9 @@ void print_cost(const Case& c, const DemRates& rates, spdlog::logger& log) {
              s.particle_steps, duration_text(s.wall_seconds), s.core_hours);
     particle_steps += s.particle_steps, wall += s.wall_seconds, core_hours += s.core_hours;
   }
-  log.info("  total: {:.4g} particle-steps, {}, {:.3g} core-h (at most: grains that erode leave)", particle_steps,
-           duration_text(wall), core_hours);
+  log.info("  total: {:.4g} particle-steps, {}, {:.3g} core-h (at most: an end rule may end a stage sooner, "
+           "eroded grains leave)",
+           particle_steps, duration_text(wall), core_hours);
 }
 
 int check_case(const fs::path& case_path, const std::vector<std::string>& overrides, const fs::path& rates) {

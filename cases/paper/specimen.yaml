@@ -5,9 +5,12 @@
 # 140 h per specimen on 22 cores; this case is the full programme for a machine and a
 # week that can afford it. cases/quick is the same sequence at a size that runs in
 # minutes. Parameters the paper does not give, chosen here and kept in this file:
-# - E = 1e10 Pa: with the paper's 5e-7 s step that is 0.18 of the fine grains'
-#   Rayleigh step (cfddem check prints it); Poisson 0.25; restitution 0.3 (in water);
-#   friction 0.5; rolling resistance 0.1 (epsd2, the paper's elasto-plastic model).
+# - contacts: Poisson 0.25; restitution 0.3 (in water); friction 0.5; rolling
+#   resistance 0.1 (epsd2, the paper's elasto-plastic model). Young's modulus per stage,
+#   each at 0.2 of the fine grains' Rayleigh step, as docs/convergence.md measured each
+#   stage needs: generation and preparation 2e8 Pa (4e-6 s; they only pack), seepage
+#   3.2e9 Pa (1e-6 s), consolidation and shear 1.28e10 Pa (5e-7 s, the paper's step;
+#   the paper's 5e-7 s implies E of order 1e10 throughout).
 # - coarse count: the grains that alone fill the 90 x 90 x 135 mm specimen at a void
 #   ratio of 0.75, the same for every fines content (the paper fixes the coarse count).
 # - generation and preparation without friction, to a dense state; preparation by the
@@ -15,12 +18,16 @@
 #   would let water bypass the specimen).
 # - seepage downwards, through the bottom wall opened into a screen that holds the
 #   coarse grains; fines 6 mm past it are removed and counted.
-# - shear: 0.01 /s for 20 s, i.e. 20 % axial strain (inertial number 2e-5 at 100 kPa).
+# - seepage: the paper's 30 s at most; it ends once less than 0.1 % of the initial fines
+#   leave per second over 0.5 s (`until_erosion_stops`).
+# - shear: 0.4 /s for 0.5 s, i.e. 20 % axial strain (inertial number 7.9e-4 at 100 kPa,
+#   below the quasi-static 1e-3; the paper sheared at 0.01 /s for 20 s; on the quick
+#   specimen 1.6 /s moved the peak by 0.2 degree from 0.4 /s, docs/convergence.md).
 name: paper_specimen
 dem:
-  timestep: 5.0e-7
+  timestep: 4.0e-6
   domain: {min: [0, 0, 0], max: [0.09, 0.09, 0.4]}   # tall: room to place the grains loose
-  contact: {youngs_modulus: 1.0e10, poisson_ratio: 0.25, restitution: 0.3, friction: 0.5, rolling_friction: 0.1}
+  contact: {youngs_modulus: 2.0e8, poisson_ratio: 0.25, restitution: 0.3, friction: 0.5, rolling_friction: 0.1}
   particles:
     - name: coarse
       diameter: 0.012
@@ -59,15 +66,19 @@ stages:
     snapshot_interval: 2.5    # ParaView snapshots (results.xmf)
     screen: true
     seepage: {hydraulic_gradient: 3.2, flow_direction: down}
+    until_erosion_stops: {rate: 0.001, window: 0.5}
+    dem: {youngs_modulus: 3.2e9, rayleigh_fraction: 0.2}
   - name: consolidate
     duration: 2.0
     fluid: false
     servo: {controller: adaptive, target_stress: confining, max_wall_speed: 0.05, gain: 0.5}
     until: {stress_tolerance: 0.005, kinetic_energy_ratio: 1.0e-6}
+    dem: {youngs_modulus: 1.28e10, rayleigh_fraction: 0.2}
   - name: shear
-    duration: 20
-    output_interval: 0.05
+    duration: 0.5
+    output_interval: 0.0025
     fluid: false
     servo: {controller: adaptive, target_stress: confining, max_wall_speed: 0.05, gain: 0.5,
             walls: [x_min, x_max, y_min, y_max]}
-    loading: {axis: z, strain_rate: 0.01}
+    loading: {axis: z, strain_rate: 0.4}
+    dem: {youngs_modulus: 1.28e10, rayleigh_fraction: 0.2}

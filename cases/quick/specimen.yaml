@@ -1,13 +1,16 @@
 # One gap-graded specimen through the paper's whole programme, reduced to run in
-# about a minute: generate, prepare, seepage (erosion through the bottom screen),
+# about ten minutes on one core: generate, prepare, seepage (erosion through the bottom screen),
 # then at 100, 200 and 400 kPa isotropic consolidation and drained triaxial shear.
 # The grains are the paper's (coarse 12 mm, fine 2 mm, 2720 kg/m3); the specimen is
 # 3 x 3 x 4 coarse diameters instead of 7.5 x 7.5 x 11, and every stage is shorter.
 # Parameters the paper does not give, chosen here:
-# - contacts: E = 2e8 Pa (for a DEM step of 4e-6 s at 0.2 of the fine grains'
-#   Rayleigh step; the paper's 5e-7 s step implies E of order 1e10; at 1e8 Pa the
-#   contacts' own compliance hid the dilation of shear), Poisson 0.3, restitution 0.3
-#   (grains in water), friction 0.5, rolling resistance 0.05 (epsd2).
+# - contacts: Poisson 0.3, restitution 0.3 (grains in water), friction 0.5, rolling
+#   resistance 0.05 (epsd2); Young's modulus per stage, each at 0.2 of the fine grains'
+#   Rayleigh step (docs/convergence.md measured what each stage needs on this specimen):
+#   generation and preparation 2e8 Pa (4e-6 s; they only pack the specimen), seepage
+#   3.2e9 Pa (1e-6 s; the erosion ratio is 12 % lower at 2e8 Pa and the same within
+#   0.2 % at 1.28e10 Pa), consolidation and shear 1.28e10 Pa (5e-7 s, as the paper's
+#   step; every factor 4 below moved the peak friction angle by 2.6-4 degrees).
 # - generation and preparation without friction, for a dense specimen; the grains'
 #   friction from seepage on.
 # - seepage downwards (the paper does not say), with the bottom wall as the screen.
@@ -58,11 +61,13 @@ stages:
     snapshot_interval: 0.05   # ParaView snapshots (results.xmf) every 0.05 s of seepage
     screen: true
     seepage: {hydraulic_gradient: 3.2, flow_direction: down}
+    dem: {youngs_modulus: 3.2e9, rayleigh_fraction: 0.2}
   - name: consolidate
     duration: 0.3
     fluid: false
     servo: {controller: adaptive, target_stress: confining, max_wall_speed: 0.1, gain: 0.5}
     until: {stress_tolerance: 0.005, kinetic_energy_ratio: 1.0e-6}
+    dem: {youngs_modulus: 1.28e10, rayleigh_fraction: 0.2}
   - name: shear
     duration: 0.375         # 15 % axial strain at 0.4 /s (inertial number 7.9e-4 at 100 kPa)
     fluid: false
@@ -70,3 +75,4 @@ stages:
     servo: {controller: adaptive, target_stress: confining, max_wall_speed: 0.3, gain: 0.5,
             walls: [x_min, x_max, y_min, y_max]}
     loading: {axis: z, strain_rate: 0.4}
+    dem: {youngs_modulus: 1.28e10, rayleigh_fraction: 0.2}

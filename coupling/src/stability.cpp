@@ -152,12 +152,14 @@ Finding bins_finding(const Case& c) {
 
 // The stiffness number kappa = (E / p)^(2/3) of a stage holding a stress p: the contacts'
 // overlap relative to the grain is about kappa^-1. Below 1,000 the grains' compliance,
-// not their arrangement, shapes the stress-strain curve. Taken at the highest stress.
+// not their arrangement, shapes the stress-strain curve. Taken at the highest stress, in
+// the stages whose stress-strain response is a result: those at the confining pressures
+// and those that load the specimen (not a preparation that only packs it).
 std::vector<Finding> stiffness_findings(const Case& c) {
   std::vector<Finding> out;
   constexpr double kLimit = 1000;
   for (const auto& s : c.stages) {
-    if (!s.servo) continue;
+    if (!s.servo || !(s.per_confining_pressure || s.has("loading"))) continue;
     const double stress = s.per_confining_pressure
                               ? *std::max_element(c.confining_pressures.begin(), c.confining_pressures.end())
                               : s.servo->target_stress;

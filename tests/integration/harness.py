@@ -53,7 +53,13 @@ def run_scene(args, case, *overrides):
 # (a CTest fixture) and started from at the end of its preparation by the programme and
 # campaign tests: generated and prepared once instead of once per run.
 QUICK_CASE = "cases/quick/specimen.yaml"
-QUICK_INTACT = ["stages[2].skip=true", "confining_pressures=[100000]", "stages[4].duration=0.3"]
+# The tests drive the machinery (fixtures, campaigns, resumes, branches) on the quick
+# specimen with the soft contacts it is packed with in every stage: its seepage's and
+# shear's own settings cost 4 and 8 times the steps, and what they change is measured in
+# docs/convergence.md, not here.
+QUICK_SOFT = {f"stages[{i}].dem": {"youngs_modulus": 2.0e8, "timestep": 4.0e-6} for i in (2, 3, 4)}
+QUICK_SOFT_ARGS = [f"{key}={json.dumps(value)}" for key, value in QUICK_SOFT.items()]
+QUICK_INTACT = ["stages[2].skip=true", "confining_pressures=[100000]", "stages[4].duration=0.3"] + QUICK_SOFT_ARGS
 
 
 def prepared_specimen(args):
@@ -65,7 +71,7 @@ def quick_programme(args):
     """A campaign programme of three quick specimens from the fixture's preparation (short
     seepage at i = 3.2 and 0.8, one before erosion; shear at 100 kPa); returns its path."""
     import yaml
-    short = {"stages[2].duration": 0.15, "stages[4].duration": 0.1, "confining_pressures": [100000]}
+    short = {"stages[2].duration": 0.15, "stages[4].duration": 0.1, "confining_pressures": [100000], **QUICK_SOFT}
     path = os.path.join(args.work, "programme.yaml")
     with open(path, "w") as f:
         yaml.safe_dump({"case": os.path.join(args.root, QUICK_CASE), "specimens": [

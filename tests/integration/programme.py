@@ -19,7 +19,7 @@ import harness
 
 args = harness.arguments()
 case = harness.QUICK_CASE
-shear = ["stages[4].duration=0.3"]  # 12 % axial strain
+shear = ["stages[4].duration=0.3"] + harness.QUICK_SOFT_ARGS  # 12 % axial strain
 # 0.15 s of seepage: in this small specimen the fines that can pass the coarse grains'
 # constrictions are all gone by about 0.3 s at either gradient; before that the stronger
 # flow has taken more of them.
