@@ -329,7 +329,7 @@ TEST(CostEstimate, ParticleStepsOverTheRate) {
   ASSERT_EQ(cost.size(), 5u);
   const double particles = static_cast<double>(c.dem.capacity());
   const auto& seepage = cost[2];
-  EXPECT_DOUBLE_EQ(seepage.steps, std::round(0.3 / 4e-6));
+  EXPECT_DOUBLE_EQ(seepage.steps, std::round(0.3 / c.stages[2].dem.timestep));
   EXPECT_DOUBLE_EQ(seepage.wall_seconds, seepage.steps * particles / 2e6);
   EXPECT_DOUBLE_EQ(seepage.core_hours, 2 * seepage.wall_seconds / 3600);
   const auto& shear = cost[4];
