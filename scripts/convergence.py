@@ -7,7 +7,9 @@ from the previous row of the same stage.
     python3 scripts/convergence.py RUN [RUN ...] [--chart FILE.png --x KEY]
 
 A chart plots the peak friction angle of each shear stage against KEY (a resolved-case
-key such as stages.4.dem.youngs_modulus), on a log axis."""
+key such as stages.4.dem.youngs_modulus), on a log axis; `--x stiffness_number` plots it
+against (E / p)^(2/3), E the shear's modulus and p its confining pressure (from its
+label, NAME_<p>kPa)."""
 import argparse
 import json
 import pathlib
@@ -37,6 +39,14 @@ def differing(cases):
     return [k for k in keys if len({json.dumps(c.get(k)) for c in cases}) > 1 and "seed" not in k]
 
 
+def chart_x(key, case, label):
+    if key != "stiffness_number":
+        return float(case[key])
+    stage = next(i for i in range(len(case)) if label.startswith(str(case.get(f"stages.{i}.name")) + "_"))
+    pressure = float(label.rsplit("_", 1)[1].removesuffix("kPa")) * 1e3
+    return (float(case[f"stages.{stage}.dem.youngs_modulus"]) / pressure) ** (2 / 3)
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("runs", nargs="+", type=pathlib.Path)
@@ -56,7 +66,7 @@ def main():
                 change = f"{peak - previous[label]:+.2f}" if label in previous else ""
                 previous[label] = peak
                 if args.x:
-                    curves.setdefault(label, []).append((float(case[args.x]), peak))
+                    curves.setdefault(label, []).append((chart_x(args.x, case, label), peak))
                 shear_rows.append(settings + [label, f"{peak:.2f}", change, f"{tri['residual_friction_angle']:.2f}",
                                               f"{tri['axial_strain_at_peak']:.4f}",
                                               f"{tri['largest_contraction'] - tri['final_volumetric_strain']:.4f}",
@@ -83,7 +93,7 @@ def main():
             points.sort()
             ax.plot([x for x, _ in points], [y for _, y in points], "o-", label=label)
         ax.set_xscale("log")
-        ax.set_xlabel(args.x)
+        ax.set_xlabel("stiffness number (E/p)^(2/3)" if args.x == "stiffness_number" else args.x)
         ax.set_ylabel("peak friction angle [deg]")
         ax.legend()
         ax.grid(alpha=0.3)
