@@ -19,10 +19,11 @@ the headline difference, a point per variant, a line per combination of the othe
 along the first key). Variants already completed in DIR are not run again.
 
     cfddem sweep cases/quick/specimen.yaml --from runs/quick_specimen --stage prepare \
-        --vary dem.contact.youngs_modulus=2e8,8e8 --vary dem.timestep=4e-6,2e-6 --together
+        --vary stages[4].dem.youngs_modulus=3.2e9,1.28e10 --set stages[4].dem.rayleigh_fraction=0.2
 
 starts every variant from one kept run's checkpoint at the end of a stage, so that the
-specimen is the same for all and only the settings of the stages after it differ."""
+specimen is the same for all and only the settings of the stages after it differ (a
+stage's own `dem` settings take effect as it begins; docs/convergence.md)."""
 import argparse
 import csv
 import itertools
