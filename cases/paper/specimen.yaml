@@ -8,9 +8,10 @@
 # - contacts: Poisson 0.25; restitution 0.3 (in water); friction 0.5; rolling
 #   resistance 0.1 (epsd2, the paper's elasto-plastic model). Young's modulus per stage,
 #   each at 0.2 of the fine grains' Rayleigh step, as docs/convergence.md measured each
-#   stage needs: generation and preparation 2e8 Pa (4e-6 s; they only pack), seepage
-#   3.2e9 Pa (1e-6 s), consolidation and shear 1.28e10 Pa (5e-7 s, the paper's step;
-#   the paper's 5e-7 s implies E of order 1e10 throughout).
+#   stage needs: generation 2e8 Pa (4e-6 s), preparation and seepage 3.2e9 Pa (1e-6 s;
+#   one modulus for both, so that no stiffer contacts meet the prepared specimen between
+#   the fixed walls of seepage), consolidation and shear 1.28e10 Pa (5e-7 s, the paper's
+#   step; the paper's 5e-7 s implies E of order 1e10 throughout).
 # - coarse count: the grains that alone fill the 90 x 90 x 135 mm specimen at a void
 #   ratio of 0.75, the same for every fines content (the paper fixes the coarse count).
 # - generation and preparation without friction, to a dense state; preparation by the
@@ -60,6 +61,7 @@ stages:
     friction: 0
     servo: {controller: adaptive, walls: [z_max], target_stress: 10000, max_wall_speed: 0.4, gain: 0.5}
     until: {stress_tolerance: 0.01, kinetic_energy_ratio: 1.0e-4}
+    dem: {youngs_modulus: 3.2e9, rayleigh_fraction: 0.2}
   - name: seepage
     duration: 30
     output_interval: 0.05

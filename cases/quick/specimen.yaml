@@ -7,10 +7,12 @@
 # - contacts: Poisson 0.3, restitution 0.3 (grains in water), friction 0.5, rolling
 #   resistance 0.05 (epsd2); Young's modulus per stage, each at 0.2 of the fine grains'
 #   Rayleigh step (docs/convergence.md measured what each stage needs on this specimen):
-#   generation and preparation 2e8 Pa (4e-6 s; they only pack the specimen), seepage
-#   3.2e9 Pa (1e-6 s; the erosion ratio is 12 % lower at 2e8 Pa and the same within
-#   0.2 % at 1.28e10 Pa), consolidation and shear 1.28e10 Pa (5e-7 s, as the paper's
-#   step; every factor 4 below moved the peak friction angle by 2.6-4 degrees).
+#   generation 2e8 Pa (4e-6 s; grains falling apart), preparation and seepage 3.2e9 Pa
+#   (1e-6 s; one modulus for both, so that no stiffer contacts meet the prepared
+#   specimen between the fixed walls of seepage; the erosion ratio is 13 % lower at
+#   2e8 Pa and not shown converged), consolidation and shear 1.28e10 Pa (5e-7 s, as the
+#   paper's step; below a stiffness number (E/p)^(2/3) of 1,000 every factor 4 moved the
+#   peak friction angle by 2.3-4 degrees).
 # - generation and preparation without friction, for a dense specimen; the grains'
 #   friction from seepage on.
 # - seepage downwards (the paper does not say), with the bottom wall as the screen.
@@ -56,6 +58,7 @@ stages:
     friction: 0
     servo: {controller: adaptive, walls: [z_max], target_stress: 10000, max_wall_speed: 0.4, gain: 0.5}
     until: {stress_tolerance: 0.01, kinetic_energy_ratio: 1.0e-4}
+    dem: {youngs_modulus: 3.2e9, rayleigh_fraction: 0.2}
   - name: seepage
     duration: 0.3
     snapshot_interval: 0.05   # ParaView snapshots (results.xmf) every 0.05 s of seepage

@@ -54,10 +54,10 @@ def run_scene(args, case, *overrides):
 # campaign tests: generated and prepared once instead of once per run.
 QUICK_CASE = "cases/quick/specimen.yaml"
 # The tests drive the machinery (fixtures, campaigns, resumes, branches) on the quick
-# specimen with the soft contacts it is packed with in every stage: its seepage's and
-# shear's own settings cost 4 and 8 times the steps, and what they change is measured in
+# specimen with the soft contacts of its generation in every stage: the later stages' own
+# settings cost 4 and 8 times the steps, and what they change is measured in
 # docs/convergence.md, not here.
-QUICK_SOFT = {f"stages[{i}].dem": {"youngs_modulus": 2.0e8, "timestep": 4.0e-6} for i in (2, 3, 4)}
+QUICK_SOFT = {f"stages[{i}].dem": {"youngs_modulus": 2.0e8, "timestep": 4.0e-6} for i in (1, 2, 3, 4)}
 QUICK_SOFT_ARGS = [f"{key}={json.dumps(value)}" for key, value in QUICK_SOFT.items()]
 QUICK_INTACT = ["stages[2].skip=true", "confining_pressures=[100000]", "stages[4].duration=0.3"] + QUICK_SOFT_ARGS
 
