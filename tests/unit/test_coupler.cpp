@@ -296,7 +296,7 @@ TEST(StageDemSettings, AStageJudgedWithItsOwnModulusStepAndDensity) {
   // Four times the density: the Rayleigh step twice as long.
   EXPECT_NEAR(by_name.at("stage consolidate: DEM step / Rayleigh step of the smallest particle").value,
               1e-6 / (2 * rayleigh), 1e-9);
-  EXPECT_EQ(by_name.count("stage prepare: DEM step / Rayleigh step of the smallest particle"), 0u);
+  EXPECT_EQ(by_name.count("stage generate: DEM step / Rayleigh step of the smallest particle"), 0u);
   // (E / p)^(2/3) at the highest confining pressure, an accuracy bound only.
   const auto& stiffness = by_name.at("stage shear: stiffness number (E/p)^(2/3)");
   EXPECT_NEAR(stiffness.value, std::pow(1e10 / 4e5, 2.0 / 3.0), 1e-9);
