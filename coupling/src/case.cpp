@@ -341,7 +341,8 @@ SeepageSpec read_seepage(CaseReader r) {
 }
 
 // `timestep` [s] or `rayleigh_fraction` (of the smallest grain's Rayleigh step with this
-// stage's modulus and density scale), not both; the case's dem.timestep otherwise.
+// stage's modulus and density scale); given both, they must agree. The case's
+// dem.timestep otherwise.
 double read_stage_timestep(CaseReader& r, const DemSpec& dem, const StageDemSpec& s) {
   if (!r.has("rayleigh_fraction")) return r.positive("timestep", dem.timestep, "a positive number [s]");
   const double fraction = r.positive("rayleigh_fraction", "a positive fraction of the Rayleigh step");
