@@ -135,7 +135,10 @@ void DemSession::read_checkpoint(const std::string& path) {
                                          removed_count_.size(), case_.dem.particles.size()));
   if (tallies.contains("time")) clock_ = {tallies.at("time").get<double>(), lmp_->update->ntimestep};
   density_scale_ = tallies.value("density_scale", 1.0);
-  for (const auto& cmd : gravity_commands(case_.dem, density_scale_)) command(cmd);
+  if (density_scale_ != 1) {
+    for (const auto& cmd : gravity_commands(case_.dem, density_scale_)) command(cmd);
+    needs_setup_ = true;
+  }
   publish_state();
 }
 
@@ -208,6 +211,7 @@ void DemSession::apply_dem_settings(const StageDemSpec& dem) {
     clock_ = {time(), lmp_->update->ntimestep};
     command(fmt::format("timestep {:.9g}", dem.timestep));
     timestep_ = dem.timestep;
+    needs_setup_ = true;  // the integrator takes the step at its set-up
   }
 }
 

@@ -254,3 +254,19 @@ TEST_F(DemProcStageSettings, ACheckpointKeepsTheClockAndTheInertia) {
   EXPECT_NEAR(z(), resting, 1e-7);
   EXPECT_NEAR(after.values.at("mass.grain"), kMass, 1e-9 * kMass);
 }
+
+// A stage that changes only the step: the grain falls from rest at g N dt with the new
+// step (LIGGGHTS's integrator takes it, not only dem_proc's clock).
+class DemProcStepOnly : public DemProc {
+  std::vector<std::string> overrides() const override {
+    return {"stages=[{name: fine_step, duration: 0.01, fluid: false},"
+            " {name: coarse_step, duration: 0.02, fluid: false, dem: {timestep: 2.0e-5}}]"};
+  }
+};
+
+TEST_F(DemProcStepOnly, TheIntegratorTakesTheStagesStep) {
+  call(protocol::Request::begin_stage(1));
+  const auto reply = advance(1000, 2e-5);
+  EXPECT_NEAR(vz(), -kG * 1000 * 2e-5, 1e-6);
+  EXPECT_NEAR(reply.values.at("time"), 0.02, 1e-12);
+}
