@@ -121,3 +121,32 @@ TEST(DragParameters, TheResolvedCaseHoldsEveryParameterTheLawUsed) {
   EXPECT_NEAR(law->coefficient({1e-3, 1.0, 0.1, 1000, 1e-3}), 5 * 3 * M_PI * 1e-3 * 1e-3, 1e-15);
   std::filesystem::remove(resolved);
 }
+
+// A fixed bed carries the drag as -n grad p (model A), so the bed's drag per volume over
+// n is Ergun's pressure gradient at the superficial velocity n u.
+TEST(Gidaspow, FixedBedGivesErgunsPressureGradient) {
+  const auto law = cfddem::make_drag_law("gidaspow");
+  const double n = 0.4, u = 0.05, superficial = n * u;
+  const double grains_per_volume = (1 - n) / (M_PI * std::pow(kD, 3) / 6);
+  const double gradient = grains_per_volume * law->coefficient({kD, n, u, kRho, kMu}) * u / n;
+  const double ergun = 150 * std::pow(1 - n, 2) * kMu * superficial / (std::pow(n, 3) * kD * kD) +
+                       1.75 * (1 - n) * kRho * superficial * superficial / (std::pow(n, 3) * kD);
+  EXPECT_NEAR(gradient / ergun, 1.0, 1e-9);
+}
+
+TEST(Gidaspow, ALoneGrainAtLowReynoldsFeelsStokes) {
+  const auto law = cfddem::make_drag_law("gidaspow");
+  EXPECT_NEAR(law->coefficient({kD, 1.0, 1e-9, kRho, kMu}) / (3 * M_PI * kMu * kD), 1.0, 1e-4);  // Re = 2e-6
+}
+
+TEST(Gidaspow, TakesErgunsConstantsAsParameters) {
+  const auto standard = cfddem::make_drag_law("gidaspow");
+  const auto macdonald = cfddem::make_drag_law({"gidaspow", {{"viscous_coefficient", 180}, {"inertial_coefficient", 0}}});
+  // At vanishing slip only the viscous term is left: the ratio of the constants.
+  EXPECT_NEAR(macdonald->coefficient({kD, 0.4, 1e-12, kRho, kMu}) / standard->coefficient({kD, 0.4, 1e-12, kRho, kMu}),
+              1.2, 1e-6);
+  // Above the switch porosity (0.95 here) Wen and Yu's law does not see Ergun's constants.
+  const auto late = cfddem::make_drag_law({"gidaspow", {{"switch_porosity", 0.95}, {"viscous_coefficient", 180}}});
+  EXPECT_GT(late->coefficient({kD, 0.9, 0.01, kRho, kMu}), 1.1 * standard->coefficient({kD, 0.9, 0.01, kRho, kMu}));
+  EXPECT_THROW(cfddem::make_drag_law({"gidaspow", {{"switch_porosity", 1.5}}}), std::invalid_argument);
+}
