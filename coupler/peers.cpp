@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "cfddem/fluid_solvers.hpp"
 #include "stop_signals.hpp"
 
 namespace fs = std::filesystem;
@@ -30,17 +31,13 @@ fs::path find_launcher(const std::string& word, const char* key) {
   throw CaseError(fmt::format("{}: '{}' is not an executable (neither a path nor on PATH)", key, word));
 }
 
-std::string fluid_executable(const Case& c) { return "cfd_" + c.fluid->solver; }
-
 }  // namespace
 
-fs::path find_executable(const std::string& name) {
+fs::path find_executable(const std::string& name, const std::string& when_missing) {
   const fs::path p = own_directory() / name;
   if (::access(p.c_str(), X_OK) != 0)
     throw CaseError(fmt::format("the executable {} was not found (looked in {}){}", name, own_directory().string(),
-                                name == "cfd_openfoam" ? ": it is built only where OpenFOAM's headers were found; "
-                                                         "the build's configure step printed why they were not"
-                                                       : ""));
+                                when_missing.empty() ? "" : ": " + when_missing));
   return p;
 }
 
@@ -53,7 +50,7 @@ void find_children(const Case& c) {
   if (!c.dem_process.launcher.empty()) find_launcher(c.dem_process.launcher[0], "processes.dem.launcher");
   if (c.dem_process.ranks > 1) find_launcher("mpirun", "processes.dem.ranks");
   if (!any_fluid_stage(c)) return;
-  find_executable(fluid_executable(c));
+  find_executable(fluid_executable(c.fluid->solver), fluid_solver(c.fluid->solver).when_missing);
   if (!c.fluid_process.launcher.empty()) find_launcher(c.fluid_process.launcher[0], "processes.fluid.launcher");
   if (c.fluid_process.ranks > 1) find_launcher("mpirun", "processes.fluid.ranks");
 }
@@ -63,7 +60,7 @@ Peers::Peers(const Case& c, const RunFolder& folder, Segment& segment) : case_(c
 void Peers::start() {
   start_peer(dem, "dem_proc", "dem", protocol::Role::Dem, case_.dem_process);
   if (any_fluid_stage(case_))
-    start_peer(fluid, fluid_executable(case_), "cfd", protocol::Role::Fluid, case_.fluid_process);
+    start_peer(fluid, fluid_executable(case_.fluid->solver), "cfd", protocol::Role::Fluid, case_.fluid_process);
 }
 
 // The coupler binds each child's endpoint (a socket in the run folder, or with TCP a port

@@ -19,8 +19,9 @@
 
 namespace cfddem {
 
-// An executable installed beside cfddem (throws CaseError naming it when it is not there).
-std::filesystem::path find_executable(const std::string& name);
+// An executable installed beside cfddem (throws CaseError naming it, and `when_missing`,
+// when it is not there).
+std::filesystem::path find_executable(const std::string& name, const std::string& when_missing = "");
 // The child executables the case needs and their launchers (throws naming a missing one).
 void find_children(const Case& c);
 bool any_fluid_stage(const Case& c);

@@ -56,7 +56,7 @@ std::string solution_dict(const FluidSpec& f) {
       "    p {{ solver {}; preconditioner DIC; smoother GaussSeidel; tolerance 1e-12; relTol 0; }}\n"
       "    U {{ solver {}; preconditioner DILU; smoother GaussSeidel; tolerance 1e-12; relTol 0; }}\n}}\n\n"
       "PISO\n{{\n    nCorrectors {};\n    nNonOrthogonalCorrectors 0;\n    pRefCell 0;\n    pRefValue 0;\n}}\n",
-      f.pressure_solver, f.velocity_solver, kPisoCorrectors);
+      f.options.at("pressure_solver"), f.options.at("velocity_solver"), kPisoCorrectors);
 }
 
 std::string block_mesh_dict(const FluidSpec& f) {

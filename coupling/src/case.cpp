@@ -13,6 +13,7 @@
 
 #include "cfddem/case_reader.hpp"
 #include "cfddem/drag.hpp"
+#include "cfddem/fluid_solvers.hpp"
 #include "cfddem/geometry.hpp"
 #include "cfddem/servo.hpp"
 #include "cfddem/stability.hpp"
@@ -231,14 +232,17 @@ void read_boundaries(CaseReader r, Boundaries& b) {
   r.done();
 }
 
-// OpenFOAM judges the names itself (its error lists the ones it knows); only a bare word
-// may go into its dictionary.
-std::string read_foam_solver(CaseReader& r, const std::string& key, const std::string& fallback) {
-  const char* expected = "an OpenFOAM linear solver name such as PCG or GAMG (letters and digits)";
-  const auto name = r.optional<std::string>(key, fallback, expected);
-  if (name.empty() || !std::all_of(name.begin(), name.end(), [](unsigned char c) { return std::isalnum(c); }))
-    r.fail(key, expected, fmt::format("'{}'", name));
-  return name;
+// A fluid solver's own section: words it judges itself, so only bare words pass.
+std::map<std::string, std::string> read_solver_words(CaseReader r, const FluidSolverInfo& solver) {
+  std::map<std::string, std::string> out;
+  for (const auto& [key, word] : solver.words) {
+    const auto value = r.optional<std::string>(key, word.fallback, word.expected.c_str());
+    if (value.empty() || !std::all_of(value.begin(), value.end(), [](unsigned char c) { return std::isalnum(c); }))
+      r.fail(key, word.expected, fmt::format("'{}'", value));
+    out[key] = value;
+  }
+  r.done();
+  return out;
 }
 
 // `drag: NAME`, or `drag: {law: NAME, PARAMETER: number, ...}` for a law with parameters of
@@ -272,9 +276,16 @@ DragSpec read_drag(CaseReader& r) {
   return d;
 }
 
+std::vector<std::string> decomposing_solvers() {
+  std::vector<std::string> out;
+  for (const auto& name : fluid_solver_names())
+    if (fluid_solver(name).decomposes) out.push_back(name);
+  return out;
+}
+
 FluidSpec read_fluid(CaseReader r, const DemSpec& dem) {
   FluidSpec f{};
-  f.solver = r.choice("solver", "native", {"native", "openfoam"});
+  f.solver = r.choice("solver", "native", fluid_solver_names());
   f.density = r.positive("density", 1000.0, "a positive number [kg/m3]");
   f.viscosity = r.positive("viscosity", 1.0e-3, "a positive number [Pa s]");
   f.domain = r.box("domain", dem.domain);
@@ -292,10 +303,14 @@ FluidSpec read_fluid(CaseReader r, const DemSpec& dem) {
     r.fail("porosity_floor", "a number in (0, 1)", fmt::format("{}", f.porosity_floor));
   f.no_slip_walls = r.choice("walls", "no_slip", {"no_slip", "slip"}) == "no_slip";
   read_boundaries(r.child_or_empty("boundaries"), f.boundaries);
-  CaseReader foam = r.child_or_empty("openfoam");
-  f.pressure_solver = read_foam_solver(foam, "pressure_solver", "PCG");
-  f.velocity_solver = read_foam_solver(foam, "velocity_solver", "PBiCGStab");
-  foam.done();
+  // Every solver's section is judged (a case may switch solvers with --set); the
+  // chosen one's options are kept.
+  for (const auto& name : fluid_solver_names()) {
+    const auto solver = fluid_solver(name);
+    if (solver.words.empty() && !r.has(name)) continue;
+    auto words = read_solver_words(r.child_or_empty(name), solver);
+    if (name == f.solver) f.options = std::move(words);
+  }
   r.done();
   return f;
 }
@@ -589,9 +604,10 @@ Case load_case(const std::filesystem::path& path, const std::vector<std::string>
     if (process->ranks > 1 && c.transport.kind == "tcp")
       processes.fail(name, "ranks: 1 with transport kind tcp (the ranks share the arrays through shared memory)",
                      fmt::format("ranks: {}", process->ranks));
-  if (c.fluid_process.ranks > 1 && (!c.fluid || c.fluid->solver != "openfoam"))
-    processes.fail("fluid", "ranks: 1 unless fluid.solver is openfoam (its mesh is decomposed; the native solver "
-                   "runs on one process)", fmt::format("ranks: {}", c.fluid_process.ranks));
+  if (c.fluid_process.ranks > 1 && (!c.fluid || !fluid_solver(c.fluid->solver).decomposes))
+    processes.fail("fluid", fmt::format("ranks: 1 unless fluid.solver is {} (a solver that decomposes its mesh)",
+                                        fmt::join(decomposing_solvers(), " or ")),
+                   fmt::format("ranks: {}", c.fluid_process.ranks));
   processes.done();
   if (top.has("confining_pressures")) {
     c.confining_pressures = top.required<std::vector<double>>("confining_pressures", "a list of positive stresses [Pa]");

@@ -114,7 +114,7 @@ struct Boundary {
 using Boundaries = std::array<Boundary, 6>;  // indexed by Face
 
 struct FluidSpec {
-  std::string solver;        // executable name of the fluid process, e.g. native
+  std::string solver;        // a registered fluid solver (fluid_solvers.hpp), e.g. native
   double density;            // [kg/m3]
   double viscosity;          // dynamic [Pa s]
   Box domain;
@@ -125,8 +125,8 @@ struct FluidSpec {
   double porosity_floor;     // [-]
   bool no_slip_walls;
   Boundaries boundaries;
-  std::string pressure_solver;  // OpenFOAM's linear solver names, for fluid.solver openfoam
-  std::string velocity_solver;
+  // The solver's own options (`fluid.<solver>`, fluid_solvers.hpp), defaults included.
+  std::map<std::string, std::string> options;
 
   std::uint64_t cell_count() const { return static_cast<std::uint64_t>(cells[0]) * cells[1] * cells[2]; }
 };

@@ -151,7 +151,8 @@ class CaseReader {
   }
 
   [[noreturn]] void unknown(const std::string& key, const std::vector<std::string>& known) const {
-    throw CaseError(fmt::format("{}: unknown key '{}' (known keys here: {})", file_, join(key), fmt::join(known, ", ")));
+    throw CaseError(fmt::format("{}: unknown key '{}' (known keys here: {})", file_, join(key),
+                                known.empty() ? "none" : fmt::format("{}", fmt::join(known, ", "))));
   }
 
   [[noreturn]] void fail(const std::string& key, const std::string& expected,
