@@ -101,6 +101,21 @@ TEST(Case, SeveralFluidRanksOnlyForADecomposableSolverOverSharedMemory) {
   EXPECT_EQ(error_of(kSettling, {"fluid.solver=openfoam", "processes.fluid.ranks=2"}), "");
 }
 
+// A solver's own section holds the words it declared, defaults included; only bare words
+// pass, a key it did not declare is refused, an unknown solver lists the registered ones.
+TEST(Case, AFluidSolverReadsItsOwnSection) {
+  const auto c = cfddem::load_case(kSettling, {"fluid.solver=openfoam", "fluid.openfoam.pressure_solver=GAMG"});
+  EXPECT_EQ(c.fluid->options.at("pressure_solver"), "GAMG");
+  EXPECT_EQ(c.fluid->options.at("velocity_solver"), "PBiCGStab");
+  EXPECT_TRUE(cfddem::load_case(kSettling, {}).fluid->options.empty());
+  auto e = error_of(kSettling, {"fluid.solver=openfoam", "fluid.openfoam.pressure_solver='PCG; rm'"});
+  EXPECT_NE(e.find("fluid.openfoam.pressure_solver: expected an OpenFOAM linear solver name"), std::string::npos) << e;
+  e = error_of(kSettling, {"fluid.native.tolerance=1e-6"});
+  EXPECT_NE(e.find("unknown key 'fluid.native.tolerance' (known keys here: none)"), std::string::npos) << e;
+  e = error_of(kSettling, {"fluid.solver=lattice_boltzmann"});
+  EXPECT_NE(e.find("expected one of native, openfoam"), std::string::npos) << e;
+}
+
 TEST(Case, LargeSpecimensAreSortedInMemoryByDefault) {
   EXPECT_EQ(load_case(kSettling).dem.sort_interval, 0);
   EXPECT_EQ(load_case(fs::path(CFDDEM_SOURCE_DIR) / "cases/benchmark/paper_dense.yaml").dem.sort_interval, 1000);
