@@ -1,5 +1,4 @@
 #include "native_solver.hpp"
-#include "substeps.hpp"
 
 #include "field_report.hpp"
 #include "state_file.hpp"
@@ -13,12 +12,7 @@
 namespace cfddem::cfd {
 
 NativeSolver::NativeSolver(const Case& c, Segment& segment)
-    : spec_(*c.fluid),
-      grid_(grid_of(*c.fluid)),
-      n_(c.fluid->cells),
-      h_(grid_.spacing),
-      bc_(c.fluid->boundaries),
-      particles_(c, segment, grid_) {
+    : GridSolver(c, segment), n_(c.fluid->cells), h_(grid_.spacing) {
   cells_ = grid_.count();
   for (int d = 0; d < 3; ++d) {
     Index3 s = n_;
@@ -46,8 +40,7 @@ void NativeSolver::begin_stage(const StageSpec& stage) {
   bc_ = stage.boundaries;
   particles_.map_particles();
   porosity_ = particles_.porosity();
-  fluid_ = cell_fields();
-  particles_.publish(fluid_, pressure_, time_);
+  publish();
 }
 
 Vec3 NativeSolver::cell_velocity(int c) const {
@@ -83,16 +76,12 @@ CellFields NativeSolver::cell_fields() const {
   return f;
 }
 
-void NativeSolver::advance(double duration) {
-  particles_.map_particles();
-  const std::vector<double> eps_start = porosity_;
-  const std::vector<double> eps_end = particles_.porosity();
-  particles_.drag_sources(fluid_, drag_);
-  last_step_ = run_substeps(duration, spec_.timestep, eps_start, eps_end,
-                            [&](double dt, const auto& before, const auto& after) { substep(dt, before, after); });
-  porosity_ = eps_end;
+void NativeSolver::end_interval(const std::vector<double>& porosity, double duration) {
+  porosity_ = porosity;
   time_ += duration;
-  check_finite();
+}
+
+void NativeSolver::publish() {
   fluid_ = cell_fields();
   particles_.publish(fluid_, pressure_, time_);
 }
@@ -112,8 +101,7 @@ void NativeSolver::load(const std::string& path) {
   time_ = time[0];
   last_step_ = time[1];
   particles_.map_particles();
-  fluid_ = cell_fields();
-  particles_.publish(fluid_, pressure_, time_);
+  publish();
 }
 
 void NativeSolver::substep(double dt, const std::vector<double>& eps_old, const std::vector<double>& eps_new) {

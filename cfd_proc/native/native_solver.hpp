@@ -15,22 +15,25 @@
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
-#include "cfddem/segment.hpp"
-#include "fluid_solver.hpp"
-#include "particle_coupling.hpp"
+#include "grid_solver.hpp"
 
 namespace cfddem::cfd {
 
-class NativeSolver final : public FluidSolver {
+class NativeSolver final : public GridSolver {
  public:
   NativeSolver(const Case& c, Segment& segment);
   void begin_stage(const StageSpec& stage) override;
-  void advance(double duration) override;
   void observe(observables::FluidState& state, observables::FluidProfiles& profiles) const override;
   void save(const std::string& path) const override;
   void load(const std::string& path) override;
 
  private:
+  std::vector<double> porosity_now() const override { return porosity_; }
+  void substep(double dt, const std::vector<double>& eps_old, const std::vector<double>& eps_new) override;
+  void end_interval(const std::vector<double>& porosity, double duration) override;
+  void check_finite() const override;
+  void publish() override;
+
   using Index3 = std::array<int, 3>;
 
   int cell(const Index3& c) const { return grid_.index(c[0], c[1], c[2]); }
@@ -48,7 +51,6 @@ class NativeSolver final : public FluidSolver {
   }
   const Boundary& boundary(int axis, bool max_side) const { return bc_[2 * axis + (max_side ? 1 : 0)]; }
 
-  void substep(double dt, const std::vector<double>& eps_old, const std::vector<double>& eps_new);
   void predict(double dt, const std::vector<double>& eps);
   void solve_pressure(double dt, const std::vector<double>& eps_old, const std::vector<double>& eps_new);
   void correct();
@@ -57,25 +59,17 @@ class NativeSolver final : public FluidSolver {
   Vec3 cell_velocity(int c) const;
   Vec3 cell_pressure_gradient(const Index3& c) const;
   CellFields cell_fields() const;
-  void check_finite() const;
 
-  const FluidSpec& spec_;
-  StructuredGrid grid_;
   Index3 n_;
   Vec3 h_;
   int cells_;
-  Boundaries bc_;
-  ParticleCoupling particles_;
 
   std::array<std::vector<double>, 3> velocity_;   // interstitial, at faces
   std::array<std::vector<double>, 3> diag_;       // a_f of the last predictor
   std::array<std::vector<double>, 3> source_;     // H_f of the last predictor
   std::vector<double> pressure_;                  // above hydrostatic, at cells
   std::vector<double> porosity_;                  // at cells
-  DragSources drag_;
-  CellFields fluid_;  // as the particles see it, since the last solve or stage start
   double time_ = 0;
-  double last_step_ = 0;
 
   // The pressure equation: a sparse Cholesky factorisation on small grids, conjugate
   // gradients with an incomplete Cholesky preconditioner on large ones, where the

@@ -11,7 +11,6 @@
 #include "field_report.hpp"
 #include "foam_case.hpp"
 #include "state_file.hpp"
-#include "substeps.hpp"
 
 namespace cfddem::cfd {
 
@@ -122,11 +121,7 @@ void unpack(GeoField& field, const std::vector<double>& values, const std::strin
 }  // namespace
 
 OpenFoamSolver::OpenFoamSolver(const Case& c, Segment& segment, const std::string& workdir)
-    : spec_(*c.fluid),
-      grid_(grid_of(*c.fluid)),
-      bc_(c.fluid->boundaries),
-      particles_(c, segment, grid_),
-      foam_(std::make_unique<FoamState>()) {
+    : GridSolver(c, segment), foam_(std::make_unique<FoamState>()) {
   const std::string folder = workdir + "/openfoam";
   const LaunchRank launched = launch_rank();
   if (launched.rank == 0) {  // the other ranks wait for it in OpenFOAM's start of MPI
@@ -255,8 +250,7 @@ void OpenFoamSolver::begin_stage(const StageSpec& stage) {
   });
 }
 
-void OpenFoamSolver::set_drag_sources() {
-  particles_.drag_sources(fluid_, drag_);
+void OpenFoamSolver::take_drag_sources() {
   auto& K = foam_->drag->primitiveFieldRef();
   auto& Kv = foam_->drag_velocity->primitiveFieldRef();
   for (int c = 0; c < grid_.count(); ++c) {
@@ -266,25 +260,22 @@ void OpenFoamSolver::set_drag_sources() {
   }
 }
 
-void OpenFoamSolver::advance(double duration) {
-  foam_call([&] {
-    particles_.map_particles();
-    std::vector<double> eps_start(grid_.count());
-    const auto& now = foam_->porosity->primitiveField();
-    for (int c = 0; c < grid_.count(); ++c) eps_start[c] = local(c) ? now[foam_cell_[c]] : 1.0;
-    const std::vector<double> eps_end = particles_.porosity();
-    set_drag_sources();
-    last_step_ = run_substeps(duration, spec_.timestep, eps_start, eps_end,
-                              [&](double dt, const auto&, const auto& eps) {
-                                foam_->time->setDeltaT(dt);
-                                ++*foam_->time;
-                                set_porosity(eps);
-                                update_inlets();
-                                piso_step();
-                              });
-    check_finite();
-    publish();
-  });
+void OpenFoamSolver::guarded(const std::function<void()>& part) const { foam_call(part); }
+
+// The cells of another rank's part hold 1: this rank neither has nor writes them.
+std::vector<double> OpenFoamSolver::porosity_now() const {
+  std::vector<double> eps(grid_.count());
+  const auto& now = foam_->porosity->primitiveField();
+  for (int c = 0; c < grid_.count(); ++c) eps[c] = local(c) ? now[foam_cell_[c]] : 1.0;
+  return eps;
+}
+
+void OpenFoamSolver::substep(double dt, const std::vector<double>&, const std::vector<double>& porosity_after) {
+  foam_->time->setDeltaT(dt);
+  ++*foam_->time;
+  set_porosity(porosity_after);
+  update_inlets();
+  piso_step();
 }
 
 // The fluid as the particles see it, on every rank; rank 0 writes the forces and cells.

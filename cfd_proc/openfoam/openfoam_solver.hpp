@@ -15,20 +15,17 @@
 #include <string>
 #include <vector>
 
-#include "cfddem/segment.hpp"
-#include "fluid_solver.hpp"
-#include "particle_coupling.hpp"
+#include "grid_solver.hpp"
 #include "plain_working_directory.hpp"
 
 namespace cfddem::cfd {
 
-class OpenFoamSolver final : public FluidSolver {
+class OpenFoamSolver final : public GridSolver {
  public:
   // Writes and meshes the OpenFOAM case in `workdir`/openfoam.
   OpenFoamSolver(const Case& c, Segment& segment, const std::string& workdir);
   ~OpenFoamSolver() override;
   void begin_stage(const StageSpec& stage) override;
-  void advance(double duration) override;
   void observe(observables::FluidState& state, observables::FluidProfiles& profiles) const override;
   void save(const std::string& path) const override;
   void load(const std::string& path) override;
@@ -36,31 +33,29 @@ class OpenFoamSolver final : public FluidSolver {
  private:
   struct FoamState;  // OpenFOAM's objects, kept out of this header
 
+  std::vector<double> porosity_now() const override;
+  void take_drag_sources() override;
+  void substep(double dt, const std::vector<double>& porosity_before,
+               const std::vector<double>& porosity_after) override;
+  void check_finite() const override;
+  void publish() override;
+  void guarded(const std::function<void()>& part) const override;
+
   bool local(int cell) const;  // a grid cell of this rank's part of the mesh
   void complete(std::vector<double>& values) const;
   // A part without MPI that may fail on one rank alone: then it fails on all.
   void on_every_rank(const std::function<void()>& local_part) const;
-  void publish();
   void apply_boundaries();
   void set_porosity(const std::vector<double>& eps);
   void update_inlets();
   void piso_step();
-  void set_drag_sources();
   CellFields cell_fields() const;
   std::vector<double> cell_pressure() const;
   void write_fields() const;
-  void check_finite() const;
 
   PlainWorkingDirectory working_directory_;  // first: OpenFOAM's tools and the case are made in it
-  const FluidSpec& spec_;
-  StructuredGrid grid_;
-  Boundaries bc_;
-  ParticleCoupling particles_;
-  DragSources drag_;
-  CellFields fluid_;  // as the particles see it, since the last solve or stage start
   std::unique_ptr<FoamState> foam_;
   std::vector<int> foam_cell_;  // OpenFOAM's cell label of each grid cell (-1: another rank's)
-  double last_step_ = 0;
 };
 
 }  // namespace cfddem::cfd
