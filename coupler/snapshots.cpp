@@ -179,61 +179,67 @@ std::string data_item(const std::string& h5, const std::string& path, const std:
                      dims, number, precision, h5, path);
 }
 
-std::string attribute(const std::string& name, const char* kind, const char* centre, const std::string& item) {
-  return fmt::format("        <Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"{}\">{}</Attribute>\n", name, kind,
-                     centre, item);
+// An array of a snapshot's group, as ParaView reads it: a scalar (width 1) or a vector.
+struct Field {
+  const char* name;
+  int width;
+  const char* number;
+  int precision;
+};
+
+std::string dimensions(const std::string& count, int width) {
+  return width == 1 ? count : fmt::format("{} {}", count, width);
+}
+
+// One uniform grid: its topology and geometry (`shape`), then an attribute per field of
+// the group at `group`, `count` elements each, centred on nodes or cells.
+std::string grid(const std::string& name, const std::string& shape, const std::string& h5, const std::string& group,
+                 const std::string& count, const char* centre, std::initializer_list<Field> fields) {
+  std::string xml = fmt::format("      <Grid Name=\"{}\" GridType=\"Uniform\">\n{}", name, shape);
+  for (const Field& f : fields)
+    xml += fmt::format("        <Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"{}\">{}</Attribute>\n", f.name,
+                       f.width == 1 ? "Scalar" : "Vector", centre,
+                       data_item(h5, group + f.name, dimensions(count, f.width), f.number, f.precision));
+  return xml + "      </Grid>\n";
 }
 
 std::string particles_grid(const Entry& e, const std::string& h5) {
   const std::string p = e.path + "/particles/";
-  const std::string n = std::to_string(e.particles), n3 = fmt::format("{} 3", e.particles);
-  return fmt::format(
-             "      <Grid Name=\"particles\" GridType=\"Uniform\">\n"
-             "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" "
-             "NodesPerElement=\"1\">{}</Topology>\n"
-             "        <Geometry GeometryType=\"XYZ\">{}</Geometry>\n",
-             n, data_item(h5, p + "vertices", n, "Int", 4), data_item(h5, p + "position", n3, "Float", 8)) +
-         attribute("radius", "Scalar", "Node", data_item(h5, p + "radius", n, "Float", 8)) +
-         attribute("type", "Scalar", "Node", data_item(h5, p + "type", n, "Int", 4)) +
-         attribute("id", "Scalar", "Node", data_item(h5, p + "id", n, "Int", 4)) +
-         attribute("velocity", "Vector", "Node", data_item(h5, p + "velocity", n3, "Float", 8)) +
-         attribute("fluid_force", "Vector", "Node", data_item(h5, p + "fluid_force", n3, "Float", 8)) +
-         "      </Grid>\n";
+  const std::string n = std::to_string(e.particles);
+  const std::string shape = fmt::format(
+      "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" NodesPerElement=\"1\">{}</Topology>\n"
+      "        <Geometry GeometryType=\"XYZ\">{}</Geometry>\n",
+      n, data_item(h5, p + "vertices", n, "Int", 4), data_item(h5, p + "position", dimensions(n, 3), "Float", 8));
+  return grid("particles", shape, h5, p, n, "Node",
+              {{"radius", 1, "Float", 8}, {"type", 1, "Int", 4}, {"id", 1, "Int", 4}, {"velocity", 3, "Float", 8},
+               {"fluid_force", 3, "Float", 8}});
 }
 
+// Each contact a line between its grains' positions.
 std::string contacts_grid(const Entry& e, const std::string& h5) {
   const std::string c = e.path + "/contacts/";
-  const std::string m = std::to_string(e.contacts), m2 = fmt::format("{} 2", e.contacts);
-  return fmt::format(
-             "      <Grid Name=\"contacts\" GridType=\"Uniform\">\n"
-             "        <Topology TopologyType=\"Polyline\" NumberOfElements=\"{}\" NodesPerElement=\"2\">{}</Topology>\n"
-             "        <Geometry GeometryType=\"XYZ\">{}</Geometry>\n",
-             m, data_item(h5, c + "connectivity", m2, "Int", 4),
-             data_item(h5, e.path + "/particles/position", fmt::format("{} 3", e.particles), "Float", 8)) +
-         attribute("normal_force", "Scalar", "Cell", data_item(h5, c + "normal_force", m, "Float", 8)) +
-         attribute("class", "Scalar", "Cell", data_item(h5, c + "class", m, "Int", 4)) +
-         attribute("strong", "Scalar", "Cell", data_item(h5, c + "strong", m, "UChar", 1)) + "      </Grid>\n";
+  const std::string m = std::to_string(e.contacts);
+  const std::string shape = fmt::format(
+      "        <Topology TopologyType=\"Polyline\" NumberOfElements=\"{}\" NodesPerElement=\"2\">{}</Topology>\n"
+      "        <Geometry GeometryType=\"XYZ\">{}</Geometry>\n",
+      m, data_item(h5, c + "connectivity", dimensions(m, 2), "Int", 4),
+      data_item(h5, e.path + "/particles/position", dimensions(std::to_string(e.particles), 3), "Float", 8));
+  return grid("contacts", shape, h5, c, m, "Cell",
+              {{"normal_force", 1, "Float", 8}, {"class", 1, "Int", 4}, {"strong", 1, "UChar", 1}});
 }
 
 std::string fluid_grid(const Entry& e, const std::string& h5, const FluidSpec& f) {
-  const std::string d = e.path + "/fluid/";
   const auto& n = f.cells;
   const Vec3 lo = f.domain.min, size = f.domain.size();
-  const std::string cells = fmt::format("{} {} {}", n[2], n[1], n[0]);
-  return fmt::format(
-             "      <Grid Name=\"fluid\" GridType=\"Uniform\">\n"
-             "        <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"{} {} {}\"/>\n"
-             "        <Geometry GeometryType=\"ORIGIN_DXDYDZ\">"
-             "<DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">{:.12g} {:.12g} "
-             "{:.12g}</DataItem>"
-             "<DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">{:.12g} {:.12g} "
-             "{:.12g}</DataItem>"
-             "</Geometry>\n",
-             n[2] + 1, n[1] + 1, n[0] + 1, lo[2], lo[1], lo[0], size[2] / n[2], size[1] / n[1], size[0] / n[0]) +
-         attribute("porosity", "Scalar", "Cell", data_item(h5, d + "porosity", cells, "Float", 8)) +
-         attribute("pressure", "Scalar", "Cell", data_item(h5, d + "pressure", cells, "Float", 8)) +
-         attribute("velocity", "Vector", "Cell", data_item(h5, d + "velocity", cells + " 3", "Float", 8)) +
-         "      </Grid>\n";
+  const char* vector3 = "<DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">";
+  const std::string shape = fmt::format(
+      "        <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"{} {} {}\"/>\n"
+      "        <Geometry GeometryType=\"ORIGIN_DXDYDZ\">{}{:.12g} {:.12g} {:.12g}</DataItem>"
+      "{}{:.12g} {:.12g} {:.12g}</DataItem></Geometry>\n",
+      n[2] + 1, n[1] + 1, n[0] + 1, vector3, lo[2], lo[1], lo[0], vector3, size[2] / n[2], size[1] / n[1],
+      size[0] / n[0]);
+  return grid("fluid", shape, h5, e.path + "/fluid/", fmt::format("{} {} {}", n[2], n[1], n[0]), "Cell",
+              {{"porosity", 1, "Float", 8}, {"pressure", 1, "Float", 8}, {"velocity", 3, "Float", 8}});
 }
 
 }  // namespace
