@@ -203,29 +203,30 @@ std::string grid(const std::string& name, const std::string& shape, const std::s
   return xml + "      </Grid>\n";
 }
 
-std::string particles_grid(const Entry& e, const std::string& h5) {
-  const std::string p = e.path + "/particles/";
-  const std::string n = std::to_string(e.particles);
+// Grains (a vertex each) or contacts (a line between two grains each) over the grains'
+// positions: `elements` of `nodes` nodes, listed in the group's array `connectivity`.
+std::string point_grid(const Entry& e, const std::string& h5, const std::string& group, const char* topology,
+                       std::size_t elements, int nodes, const char* connectivity, const char* centre,
+                       std::initializer_list<Field> fields) {
+  const std::string path = e.path + "/" + group + "/";
+  const std::string count = std::to_string(elements);
   const std::string shape = fmt::format(
-      "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" NodesPerElement=\"1\">{}</Topology>\n"
+      "        <Topology TopologyType=\"{}\" NumberOfElements=\"{}\" NodesPerElement=\"{}\">{}</Topology>\n"
       "        <Geometry GeometryType=\"XYZ\">{}</Geometry>\n",
-      n, data_item(h5, p + "vertices", n, "Int", 4), data_item(h5, p + "position", dimensions(n, 3), "Float", 8));
-  return grid("particles", shape, h5, p, n, "Node",
-              {{"radius", 1, "Float", 8}, {"type", 1, "Int", 4}, {"id", 1, "Int", 4}, {"velocity", 3, "Float", 8},
-               {"fluid_force", 3, "Float", 8}});
+      topology, count, nodes, data_item(h5, path + connectivity, dimensions(count, nodes), "Int", 4),
+      data_item(h5, e.path + "/particles/position", dimensions(std::to_string(e.particles), 3), "Float", 8));
+  return grid(group, shape, h5, path, count, centre, fields);
 }
 
-// Each contact a line between its grains' positions.
+std::string particles_grid(const Entry& e, const std::string& h5) {
+  return point_grid(e, h5, "particles", "Polyvertex", e.particles, 1, "vertices", "Node",
+                    {{"radius", 1, "Float", 8}, {"type", 1, "Int", 4}, {"id", 1, "Int", 4},
+                     {"velocity", 3, "Float", 8}, {"fluid_force", 3, "Float", 8}});
+}
+
 std::string contacts_grid(const Entry& e, const std::string& h5) {
-  const std::string c = e.path + "/contacts/";
-  const std::string m = std::to_string(e.contacts);
-  const std::string shape = fmt::format(
-      "        <Topology TopologyType=\"Polyline\" NumberOfElements=\"{}\" NodesPerElement=\"2\">{}</Topology>\n"
-      "        <Geometry GeometryType=\"XYZ\">{}</Geometry>\n",
-      m, data_item(h5, c + "connectivity", dimensions(m, 2), "Int", 4),
-      data_item(h5, e.path + "/particles/position", dimensions(std::to_string(e.particles), 3), "Float", 8));
-  return grid("contacts", shape, h5, c, m, "Cell",
-              {{"normal_force", 1, "Float", 8}, {"class", 1, "Int", 4}, {"strong", 1, "UChar", 1}});
+  return point_grid(e, h5, "contacts", "Polyline", e.contacts, 2, "connectivity", "Cell",
+                    {{"normal_force", 1, "Float", 8}, {"class", 1, "Int", 4}, {"strong", 1, "UChar", 1}});
 }
 
 std::string fluid_grid(const Entry& e, const std::string& h5, const FluidSpec& f) {
