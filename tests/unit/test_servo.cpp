@@ -53,6 +53,44 @@ TEST(AdaptiveServo, HoldsTheTargetWhileTheSpecimenSwells) {
   }
 }
 
+// A stiff specimen that swells faster than the servo can follow (each interval's swelling
+// is 20 times the target's stress), then stops and goes 100 times softer, as a stiff
+// granular specimen does past its peak, still carrying a tenth of the target on the wall:
+// the outward speed the servo learnt is no longer needed, and the stress must come back.
+// (Kept as a sum of stress errors, that speed grew a hundredfold when the stiffness it
+// learnt fell, and the wall left at its speed limit for good.)
+TEST(AdaptiveServo, ForgetsASteadySpeedOnceTheSpecimenStopsPushing) {
+  const double area = 1e-3, interval = 1e-4, target = 2e4, floor = 0.1 * target * area;
+  auto servo = cfddem::make_servo("adaptive", {target, 0.05, 0.5});
+  const double stiff = 1e10, swell = 4e-8;  // [N/m], [m per update]
+  const int settle = 1000, dilation = 4000;
+  double x = 0, x_stop = 0, f_stop = 0;
+  for (int i = 0; i < dilation + 3000; ++i) {
+    double f;
+    if (i < dilation) {
+      const double travel = x + swell * std::max(0, i - settle) - 1e-4;
+      f = travel > 0 ? stiff * travel : 0.0;
+      x_stop = x;
+      f_stop = f;
+    } else {
+      f = std::max(floor, f_stop + stiff / 100 * (x - x_stop));
+    }
+    if (i == dilation - 1) ASSERT_GT(f / area, 10 * target) << "the dilation overloads the wall";
+    if (i > dilation + 1000) ASSERT_NEAR(f / area, target, 0.01 * target) << "update " << i;
+    x += servo->velocity({f, x, area}, interval) * interval;
+  }
+}
+
+// A checkpoint of the earlier form (the integral as a sum of stress errors) continues
+// as it would have: the same speed at the next update.
+TEST(AdaptiveServo, AnEarlierCheckpointKeepsItsSteadySpeed) {
+  auto servo = cfddem::make_servo("adaptive", {2e4, 0.05, 0.5});
+  servo->restore({{"stiffness", 1e6}, {"has_last", true}, {"last_force", 20.0}, {"last_position", 0.0},
+                  {"last_area", 1e-3}, {"last_error", 0.0}, {"integral", -400.0}});
+  // At the target: the steady speed alone, gain A / (k dt) times the sum, 0.5 1e-3 / 100 (-400).
+  EXPECT_NEAR(servo->velocity({20.0, 0.0, 1e-3}, 1e-4), -2e-3, 1e-12);
+}
+
 TEST(AdaptiveServo, ApproachesAtTheSpeedLimitBeforeContact) {
   auto servo = cfddem::make_servo("adaptive", {1e4, 0.05, 0.5});
   EXPECT_DOUBLE_EQ(servo->velocity({0.0, 0.0, 1e-3}, 1e-4), 0.05);
