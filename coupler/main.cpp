@@ -20,6 +20,25 @@ namespace {
   std::fflush(nullptr);
   std::_Exit(status);
 }
+
+// Subcommands written in Python (coupler/<name>.py, suffusion/analyse.py) parse their own arguments.
+std::vector<CLI::App*> add_script_commands(CLI::App& app) {
+  const std::vector<std::pair<std::string, std::string>> scripts{
+      {"sweep", "run a case over combinations of key values and chart cost against accuracy (cfddem sweep --help)"},
+      {"campaign",
+       "run every specimen of a programme, resume interrupted ones, then figures and tables over all "
+       "(cfddem campaign --help); --slurm writes a job array instead"},
+      {"analyse", "the paper's figures and table3.md from a run folder or a folder of runs"}};
+  std::vector<CLI::App*> out;
+  for (const auto& [name, help] : scripts) {
+    auto* sub = app.add_subcommand(name, help);
+    sub->prefix_command();
+    sub->set_help_flag();  // --help is the script's own
+    out.push_back(sub);
+  }
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -59,20 +78,7 @@ int main(int argc, char** argv) {
   auto* render = app.add_subcommand("render", "pictures of a run from its snapshots, into RUN_FOLDER/pictures");
   render->add_option("run_folder", run_folder, "the run's folder")->required();
 
-  // Subcommands written in Python (coupler/<name>.py, suffusion/analyse.py) parse their own arguments.
-  const std::vector<std::pair<std::string, std::string>> scripts{
-      {"sweep", "run a case over combinations of key values and chart cost against accuracy (cfddem sweep --help)"},
-      {"campaign",
-       "run every specimen of a programme, resume interrupted ones, then figures and tables over all "
-       "(cfddem campaign --help); --slurm writes a job array instead"},
-      {"analyse", "the paper's figures and table3.md from a run folder or a folder of runs"}};
-  std::vector<CLI::App*> script_commands;
-  for (const auto& [name, help] : scripts) {
-    auto* sub = app.add_subcommand(name, help);
-    sub->prefix_command();
-    sub->set_help_flag();  // --help is the script's own
-    script_commands.push_back(sub);
-  }
+  const auto script_commands = add_script_commands(app);
 
   CLI11_PARSE(app, argc, argv);
   // The commands end their own failures in order; this is the last guard against
