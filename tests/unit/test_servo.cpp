@@ -57,8 +57,8 @@ TEST(AdaptiveServo, HoldsTheTargetWhileTheSpecimenSwells) {
 // is 20 times the target's stress), then stops and goes 100 times softer, as a stiff
 // granular specimen does past its peak, still carrying a tenth of the target on the wall:
 // the outward speed the servo learnt is no longer needed, and the stress must come back.
-// (Kept as a sum of stress errors, that speed grew a hundredfold when the stiffness it
-// learnt fell, and the wall left at its speed limit for good.)
+// (When the stiffness it learnt fell, that speed grew a hundredfold with it, and the wall
+// left at its speed limit for good.)
 TEST(AdaptiveServo, ForgetsASteadySpeedOnceTheSpecimenStopsPushing) {
   const double area = 1e-3, interval = 1e-4, target = 2e4, floor = 0.1 * target * area;
   auto servo = cfddem::make_servo("adaptive", {target, 0.05, 0.5});
@@ -79,16 +79,6 @@ TEST(AdaptiveServo, ForgetsASteadySpeedOnceTheSpecimenStopsPushing) {
     if (i > dilation + 1000) ASSERT_NEAR(f / area, target, 0.01 * target) << "update " << i;
     x += servo->velocity({f, x, area}, interval) * interval;
   }
-}
-
-// A checkpoint of the earlier form (the integral as a sum of stress errors) continues
-// as it would have: the same speed at the next update.
-TEST(AdaptiveServo, AnEarlierCheckpointKeepsItsSteadySpeed) {
-  auto servo = cfddem::make_servo("adaptive", {2e4, 0.05, 0.5});
-  servo->restore({{"stiffness", 1e6}, {"has_last", true}, {"last_force", 20.0}, {"last_position", 0.0},
-                  {"last_area", 1e-3}, {"last_error", 0.0}, {"integral", -400.0}});
-  // At the target: the steady speed alone, gain A / (k dt) times the sum, 0.5 1e-3 / 100 (-400).
-  EXPECT_NEAR(servo->velocity({20.0, 0.0, 1e-3}, 1e-4), -2e-3, 1e-12);
 }
 
 TEST(AdaptiveServo, ApproachesAtTheSpeedLimitBeforeContact) {

@@ -1,6 +1,5 @@
 #include <algorithm>
 #include <cmath>
-#include <optional>
 
 #include "cfddem/servo.hpp"
 
@@ -26,10 +25,7 @@ class AdaptiveServo final : public ServoController {
   bool has_last_ = false;
   WallReading last_{};
   double last_error_ = 0;  // [Pa]
-  double steady_speed_ = 0;  // [m/s] the integral of the stress error, as the speed it gives
-  // A checkpoint of the earlier form keeps the sum of the stress errors [Pa]; it becomes
-  // a speed once the interval is known.
-  std::optional<double> error_sum_;
+  double integral_ = 0;    // sum of past stress errors [Pa]
 };
 
 constexpr double kSmoothing = 0.3;       // weight of a new stiffness sample
@@ -45,26 +41,27 @@ double AdaptiveServo::velocity(const WallReading& wall, double interval) {
     const double dx = wall.position - last_.position;
     const double df = wall.force - last_.force;
     // From first contact on: a secant from zero force still bounds the stiffness.
-    if (std::abs(dx) > kSmallestStep && wall.force > 0 && df / dx > 0)
-      stiffness_ = stiffness_ > 0 ? (1 - kSmoothing) * stiffness_ + kSmoothing * df / dx : df / dx;
+    if (std::abs(dx) > kSmallestStep && wall.force > 0 && df / dx > 0) {
+      const double learnt = stiffness_ > 0 ? (1 - kSmoothing) * stiffness_ + kSmoothing * df / dx : df / dx;
+      // The integral's speed goes as its sum over the stiffness: a specimen that went
+      // soft (past its peak) must not make a steady speed learnt against it grow, or
+      // the wall leaves at its speed limit for good.
+      if (learnt < stiffness_) integral_ *= learnt / stiffness_;
+      stiffness_ = learnt;
+    }
   }
   last_ = wall;
   last_error_ = error;
   has_last_ = true;
   // Until the first contact has shown the stiffness, approach as fast as allowed.
   if (stiffness_ <= 0) return error > 0 ? settings_.max_speed : -settings_.max_speed;
-  if (error_sum_) steady_speed_ = settings_.gain * wall.area / (stiffness_ * interval) * *error_sum_;
-  error_sum_.reset();
-  if (wall.force <= 0) steady_speed_ = 0;  // nothing to hold against: forget the steady speed
+  if (wall.force <= 0) integral_ = 0;  // nothing to hold against: forget the steady speed
   // Proportional-integral on the stress, scaled by the stiffness: the integral carries
   // the steady wall speed that a deforming specimen needs, without a lasting error.
-  // The integral is kept as the speed it gives: a stiffness learnt anew then changes how
-  // fast it follows the error, not the speed it has already learnt.
-  const double step = settings_.gain * wall.area / (stiffness_ * interval) * error;  // [m/s]
-  const double wanted = step + kIntegralShare * (steady_speed_ + step);
+  const double scale = wall.area / (stiffness_ * interval);
+  const double wanted = settings_.gain * scale * (error + kIntegralShare * (integral_ + error));
   const double speed = std::clamp(wanted, -settings_.max_speed, settings_.max_speed);
-  if (speed == wanted && wall.force > 0)  // no wind-up while the speed is limited
-    steady_speed_ = std::clamp(steady_speed_ + step, -settings_.max_speed, settings_.max_speed);
+  if (speed == wanted && wall.force > 0) integral_ += error;  // no wind-up while the speed is limited
   return speed;
 }
 
@@ -72,7 +69,7 @@ nlohmann::json AdaptiveServo::state() const {
   return {{"stiffness", stiffness_},   {"has_last", has_last_},
           {"last_force", last_.force}, {"last_position", last_.position},
           {"last_area", last_.area},   {"last_error", last_error_},
-          {"steady_speed", steady_speed_}};
+          {"integral", integral_}};
 }
 
 void AdaptiveServo::restore(const nlohmann::json& s) {
@@ -80,8 +77,7 @@ void AdaptiveServo::restore(const nlohmann::json& s) {
   has_last_ = s.at("has_last");
   last_ = {s.at("last_force"), s.at("last_position"), s.at("last_area")};
   last_error_ = s.at("last_error");
-  if (s.contains("steady_speed")) steady_speed_ = s.at("steady_speed");
-  else error_sum_ = s.at("integral").get<double>();
+  integral_ = s.at("integral");
 }
 
 const Registration<ServoControllers> registration{
