@@ -14,7 +14,8 @@ class ServoWalls final : public StageAction {
  public:
   explicit ServoWalls(const ServoSpec& spec) : spec_(spec) {
     for (std::size_t i = 0; i < spec_.walls.size(); ++i)
-      controllers_.push_back(make_servo(spec_.controller, {spec_.target_stress, spec_.max_wall_speed, spec_.gain}));
+      controllers_.push_back(make_servo(spec_.controller, {spec_.target_stress, spec_.max_wall_speed, spec_.gain},
+                                        spec_.controller_parameters));
   }
 
   bool moves_walls() const override { return true; }

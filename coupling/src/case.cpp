@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <functional>
 #include <set>
 
 #include <arpa/inet.h>
@@ -245,35 +246,55 @@ std::map<std::string, std::string> read_solver_words(CaseReader r, const FluidSo
   return out;
 }
 
-// `drag: NAME`, or `drag: {law: NAME, PARAMETER: number, ...}` for a law with parameters of
-// its own; the resolved case holds every parameter the law used, defaults included.
-DragSpec read_drag(CaseReader& r) {
-  DragSpec d;
-  const bool bare = !r.has("drag") || r.raw("drag").IsScalar();
+// A model chosen by name with parameters of its own (a drag law, a servo controller).
+struct NamedModel {
+  std::string name;
+  std::map<std::string, double> parameters;
+};
+// Makes the model from its name and given parameters and gives every parameter it used;
+// throws std::invalid_argument on one it does not have.
+using ModelCheck = std::function<std::map<std::string, double>(const NamedModel&)>;
+
+// `KEY: NAME`, or `KEY: {NAME_KEY: NAME, PARAMETER: number, ...}`; the resolved case holds
+// every parameter the model used, defaults included.
+NamedModel read_named_model(CaseReader& r, const std::string& key, const std::string& name_key,
+                            const std::string& fallback, const std::vector<std::string>& names,
+                            const ModelCheck& used_by) {
+  NamedModel m;
+  const bool bare = !r.has(key) || r.raw(key).IsScalar();
   std::optional<CaseReader> section;
   if (bare) {
-    d.law = r.choice("drag", "di_felice", drag_law_names());
+    m.name = r.choice(key, fallback, names);
   } else {
-    section.emplace(r.child("drag"));
-    d.law = section->choice("law", "di_felice", drag_law_names());
-    d.parameters = section->numbers("law");
+    section.emplace(r.child(key));
+    m.name = section->choice(name_key, fallback, names);
+    m.parameters = section->numbers(name_key);
   }
   std::map<std::string, double> used;
   try {
-    make_drag_law(d, &used);
+    used = used_by(m);
   } catch (const std::invalid_argument& e) {
-    r.fail("drag", "a drag law's own parameters", e.what());
+    r.fail(key, "the model's own parameters", e.what());
   }
-  if (used.empty()) return d;
+  if (used.empty()) return m;
   if (!section) {
-    r.raw("drag") = YAML::Node(YAML::NodeType::Map);
-    r.raw("drag")["law"] = d.law;
-    section.emplace(r.child("drag"));
-    section->choice("law", d.law, drag_law_names());
+    r.raw(key) = YAML::Node(YAML::NodeType::Map);
+    r.raw(key)[name_key] = m.name;
+    section.emplace(r.child(key));
+    section->choice(name_key, m.name, names);
   }
   section->set(used);
-  d.parameters = used;
-  return d;
+  m.parameters = used;
+  return m;
+}
+
+DragSpec read_drag(CaseReader& r) {
+  auto m = read_named_model(r, "drag", "law", "di_felice", drag_law_names(), [](const NamedModel& m) {
+    std::map<std::string, double> used;
+    make_drag_law(DragSpec{m.name, m.parameters}, &used);
+    return used;
+  });
+  return {m.name, m.parameters};
 }
 
 std::vector<std::string> decomposing_solvers() {
@@ -324,7 +345,14 @@ void check_fluid_boundaries(const Boundaries& b, const std::string& file, const 
 // `target_stress: confining` marks a stage that runs once per confining pressure.
 ServoSpec read_servo(CaseReader r, bool& per_confining_pressure, bool branching) {
   ServoSpec s{};
-  s.controller = r.choice("controller", "adaptive", servo_names());
+  // Its parameters are judged against settings of the right kind; the stage's own follow.
+  const auto controller = read_named_model(r, "controller", "name", "adaptive", servo_names(), [](const NamedModel& m) {
+    std::map<std::string, double> used;
+    make_servo(m.name, {1, 1, 0.5}, m.parameters, &used);
+    return used;
+  });
+  s.controller = controller.name;
+  s.controller_parameters = controller.parameters;
   const auto all = face_names();
   for (const auto& name : r.optional<std::vector<std::string>>("walls", all, "a list of wall names")) {
     const auto face = face_from_name(name);

@@ -13,6 +13,7 @@ using cfddem::load_case;
 namespace {
 
 const fs::path kSettling = fs::path(CFDDEM_SOURCE_DIR) / "cases/validation/settling.yaml";
+const fs::path kQuick = fs::path(CFDDEM_SOURCE_DIR) / "cases/quick/specimen.yaml";
 
 std::string error_of(const fs::path& path, const std::vector<std::string>& overrides) {
   try {
@@ -101,6 +102,21 @@ TEST(Case, SeveralFluidRanksOnlyForADecomposableSolverOverSharedMemory) {
   EXPECT_EQ(error_of(kSettling, {"fluid.solver=openfoam", "processes.fluid.ranks=2"}), "");
 }
 
+// A servo controller's parameters, like a drag law's: the resolved case holds every
+// parameter the controller used, defaults included, in the shortest form that reads back.
+TEST(Case, AServoControllerTakesItsOwnParameters) {
+  const auto c = cfddem::load_case(kQuick, {"stages[3].servo.controller={name: adaptive, smoothing: 0.5}"});
+  EXPECT_EQ(c.stages[3].servo->controller, "adaptive");
+  EXPECT_EQ(c.stages[3].servo->controller_parameters.size(), 3u);
+  EXPECT_DOUBLE_EQ(c.stages[3].servo->controller_parameters.at("smoothing"), 0.5);
+  EXPECT_NE(c.resolved_yaml.find("controller: {name: adaptive, smoothing: 0.5, integral_share: 1, learning_error: 0.05}"),
+            std::string::npos)
+      << c.resolved_yaml;
+  EXPECT_EQ(cfddem::load_case(kQuick, {}).stages[3].servo->controller_parameters.at("smoothing"), 0.3);
+  const auto e = error_of(kQuick, {"stages[3].servo.controller={name: adaptive, gain: 0.5}"});
+  EXPECT_NE(e.find("servo controller adaptive has no parameter 'gain'"), std::string::npos) << e;
+}
+
 // A solver's own section holds the words it declared, defaults included; only bare words
 // pass, a key it did not declare is refused, an unknown solver lists the registered ones.
 TEST(Case, AFluidSolverReadsItsOwnSection) {
@@ -166,7 +182,6 @@ stages: [{name: pour, duration: 0.1}]
 }
 
 namespace {
-const fs::path kQuick = fs::path(CFDDEM_SOURCE_DIR) / "cases/quick/specimen.yaml";
 }
 
 TEST(Case, CoarseSkeletonCountIsTheSameForEveryFinesContent) {

@@ -1,4 +1,6 @@
 #include <cmath>
+#include <map>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -19,9 +21,10 @@ struct ModelSpecimen {
 };
 
 // Runs the servo for `updates` intervals; returns the stresses it produced.
-std::vector<double> drive(const ModelSpecimen& m, double target, int updates) {
+std::vector<double> drive(const ModelSpecimen& m, double target, int updates,
+                          const std::map<std::string, double>& parameters = {}) {
   const double area = 1e-3, interval = 1e-4;
-  auto servo = cfddem::make_servo("adaptive", {target, 0.05, 0.5});
+  auto servo = cfddem::make_servo("adaptive", {target, 0.05, 0.5}, parameters);
   std::vector<double> stress;
   double x = 0;
   for (int i = 0; i < updates; ++i) {
@@ -89,6 +92,27 @@ TEST(AdaptiveServo, ApproachesAtTheSpeedLimitBeforeContact) {
 TEST(AdaptiveServo, BacksOffWhenOverloaded) {
   auto servo = cfddem::make_servo("adaptive", {1e4, 0.05, 0.5});
   EXPECT_LT(servo->velocity({100.0, 0.0, 1e-3}, 1e-4), 0.0);  // 1e5 Pa against 1e4 wanted
+}
+
+// Without its integral (integral_share 0) the servo is proportional only and lags a
+// swelling specimen by the stress that makes the swelling speed, v k dt / (gain A) with
+// the stiffness it learnt (200 Pa at the true one); with it, it holds the target.
+TEST(AdaptiveServo, TakesItsOwnParameters) {
+  const ModelSpecimen swelling{1e7, 1.0, 1e-4, 1e-8};
+  EXPECT_GT(drive(swelling, 2e4, 6000, {{"integral_share", 0.0}}).back() - 2e4, 100);
+  EXPECT_LT(std::abs(drive(swelling, 2e4, 6000).back() - 2e4), 5);
+  std::map<std::string, double> used;
+  cfddem::make_servo("adaptive", {2e4, 0.05, 0.5}, {{"smoothing", 0.5}}, &used);
+  EXPECT_EQ(used, (std::map<std::string, double>{{"integral_share", 1.0}, {"learning_error", 0.05}, {"smoothing", 0.5}}));
+  try {
+    cfddem::make_servo("adaptive", {2e4, 0.05, 0.5}, {{"smothing", 0.5}});
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("servo controller adaptive has no parameter 'smothing' (its parameters: "
+                                         "integral_share, learning_error, smoothing)"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(ServoRegistry, UnknownNameListsTheValidOnes) {

@@ -138,6 +138,7 @@ struct ServoSpec {
   double target_stress;      // [Pa], compression positive
   double max_wall_speed;     // [m/s]
   double gain;               // fraction of the stress error closed per interval
+  std::map<std::string, double> controller_parameters;  // the controller's own, defaults included
 };
 
 // Seepage through the specimen along z: the fluid's z faces become inlet and outlet

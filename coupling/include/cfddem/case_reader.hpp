@@ -130,7 +130,7 @@ class CaseReader {
   // Writes `values` into this section (the model's parameters with their defaults).
   void set(const std::map<std::string, double>& values) {
     for (const auto& [key, value] : values) {
-      node_[key] = value;
+      node_[key] = YAML::Load(fmt::format("{}", value));  // 0.05, not 0.050000000000000003
       used_.insert(key);
     }
   }

@@ -3,6 +3,7 @@
 // controller, which turns the stress the wall carries into the wall's inward speed.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -35,11 +36,16 @@ class ServoController {
   virtual void restore(const nlohmann::json& state) = 0;
 };
 
-// The controllers by name; each registers itself in its own file under src/servo/.
-using ServoControllers = Registry<ServoController, const ServoSettings&>;
+// The controllers by name; each registers itself in its own file under src/servo/ and
+// reads its own parameters (`controller: {name: NAME, PARAMETER: number}`).
+using ServoControllers = Registry<ServoController, const ServoSettings&, ModelParameters&>;
 ServoControllers& servo_controllers();
-// Throws std::invalid_argument listing the valid names when `name` is unknown.
-std::unique_ptr<ServoController> make_servo(const std::string& name, const ServoSettings& settings);
+// Throws std::invalid_argument listing the valid names when `name` is unknown, or the
+// controller's own when a parameter is not one of them; `used` gets every parameter it
+// used, defaults included.
+std::unique_ptr<ServoController> make_servo(const std::string& name, const ServoSettings& settings,
+                                            const std::map<std::string, double>& parameters = {},
+                                            std::map<std::string, double>* used = nullptr);
 std::vector<std::string> servo_names();
 
 }  // namespace cfddem

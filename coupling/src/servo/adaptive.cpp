@@ -12,15 +12,27 @@ namespace {
 // are stable for soft and stiff specimens: each update closes `gain` of the stress
 // error, and the integral holds the target while the specimen deforms under the wall.
 // Until the wall has first touched the specimen it approaches at the largest speed.
+// Parameters: integral_share (1: the integral gain as a share of the proportional one),
+// smoothing (0.3: the weight of a new stiffness sample) and learning_error (0.05: the
+// stiffness is learnt only while the stress error is this share of the target).
 class AdaptiveServo final : public ServoController {
  public:
-  explicit AdaptiveServo(const ServoSettings& s) : settings_(s) {}
+  AdaptiveServo(const ServoSettings& s, ModelParameters& p)
+      : settings_(s),
+        integral_share_(p.number("integral_share", 1.0)),
+        smoothing_(p.number("smoothing", 0.3)),
+        learning_error_(p.number("learning_error", 0.05)) {
+    if (!(integral_share_ >= 0 && smoothing_ > 0 && smoothing_ <= 1 && learning_error_ >= 0))
+      throw std::invalid_argument(
+          "servo controller adaptive needs integral_share >= 0, smoothing in (0, 1], learning_error >= 0");
+  }
   double velocity(const WallReading& wall, double interval) override;
   nlohmann::json state() const override;
   void restore(const nlohmann::json& state) override;
 
  private:
   ServoSettings settings_;
+  double integral_share_, smoothing_, learning_error_;
   double stiffness_ = 0;  // [N/m], 0 until measured
   bool has_last_ = false;
   WallReading last_{};
@@ -28,21 +40,18 @@ class AdaptiveServo final : public ServoController {
   double integral_ = 0;    // sum of past stress errors [Pa]
 };
 
-constexpr double kSmoothing = 0.3;       // weight of a new stiffness sample
 constexpr double kSmallestStep = 1e-12;  // [m] below this a secant is noise
-constexpr double kLearningError = 0.05;  // learn the stiffness only while the error is this large
-constexpr double kIntegralShare = 1.0;   // integral gain as a share of the proportional gain
 
 double AdaptiveServo::velocity(const WallReading& wall, double interval) {
   const double error = settings_.target_stress - wall.force / wall.area;
   // Learn the stiffness from large corrections only: near the target, the specimen's
   // own deformation (dilation in shear) moves the force as much as the wall does.
-  if (has_last_ && std::abs(last_error_) > kLearningError * settings_.target_stress) {
+  if (has_last_ && std::abs(last_error_) > learning_error_ * settings_.target_stress) {
     const double dx = wall.position - last_.position;
     const double df = wall.force - last_.force;
     // From first contact on: a secant from zero force still bounds the stiffness.
     if (std::abs(dx) > kSmallestStep && wall.force > 0 && df / dx > 0) {
-      const double learnt = stiffness_ > 0 ? (1 - kSmoothing) * stiffness_ + kSmoothing * df / dx : df / dx;
+      const double learnt = stiffness_ > 0 ? (1 - smoothing_) * stiffness_ + smoothing_ * df / dx : df / dx;
       // The integral's speed goes as its sum over the stiffness: a specimen that went
       // soft (past its peak) must not make a steady speed learnt against it grow, or
       // the wall leaves at its speed limit for good.
@@ -59,7 +68,7 @@ double AdaptiveServo::velocity(const WallReading& wall, double interval) {
   // Proportional-integral on the stress, scaled by the stiffness: the integral carries
   // the steady wall speed that a deforming specimen needs, without a lasting error.
   const double scale = wall.area / (stiffness_ * interval);
-  const double wanted = settings_.gain * scale * (error + kIntegralShare * (integral_ + error));
+  const double wanted = settings_.gain * scale * (error + integral_share_ * (integral_ + error));
   const double speed = std::clamp(wanted, -settings_.max_speed, settings_.max_speed);
   if (speed == wanted && wall.force > 0) integral_ += error;  // no wind-up while the speed is limited
   return speed;
@@ -81,7 +90,8 @@ void AdaptiveServo::restore(const nlohmann::json& s) {
 }
 
 const Registration<ServoControllers> registration{
-    servo_controllers(), "adaptive", [](const ServoSettings& s) { return std::make_unique<AdaptiveServo>(s); }};
+    servo_controllers(), "adaptive",
+    [](const ServoSettings& s, ModelParameters& p) { return std::make_unique<AdaptiveServo>(s, p); }};
 
 }  // namespace
 
