@@ -48,6 +48,22 @@ def command_name(pid):
         return None
 
 
+def wait_until(ready, seconds=60):
+    """Polls `ready` until it holds or `seconds` pass: on a loaded machine a run's set-up
+    takes longer than a fixed pause."""
+    deadline = time.time() + seconds
+    while not ready() and time.time() < deadline:
+        time.sleep(0.2)
+
+
+def stage_begun(folder):
+    try:
+        with open(os.path.join(folder, "logs", "coupler.log")) as f:
+            return "stage settle" in f.read()
+    except OSError:
+        return False
+
+
 def kill_during_run(victim, executable, sig=signal.SIGKILL, expected=None, within=5):
     """Sends `sig` to the child `executable` during a run; the coupler must say `expected`."""
     expected = expected or f"{victim} was killed by signal 9"
@@ -61,7 +77,8 @@ def kill_during_run(victim, executable, sig=signal.SIGKILL, expected=None, withi
     while not victim_pid and time.time() < deadline:
         time.sleep(0.5)
         victim_pid = [p for p in pids_with(out) if command_name(p) == executable]
-    time.sleep(1.0)  # let it get into its stride
+    # Into its stride: a checkpoint inside the stage is there to be kept whole.
+    wait_until(lambda: os.path.exists(os.path.join(out, "checkpoints", "in_stage", "coupler.json")))
     checks.true(f"{victim}: found running", bool(victim_pid))
     if not victim_pid:
         coupler.kill()
@@ -110,7 +127,8 @@ def interrupt_run(sig, reference=None):
     deadline = time.time() + 30
     while not any(command_name(p) == "cfd_native" for p in pids_with(out)) and time.time() < deadline:
         time.sleep(0.5)
-    time.sleep(1.0)
+    wait_until(lambda: stage_begun(out))
+    time.sleep(1.0)  # some intervals into the stage
     family = descendants(coupler.pid)
     coupler.send_signal(sig)
     _, err = coupler.communicate(timeout=60)
