@@ -345,7 +345,8 @@ void check_fluid_boundaries(const Boundaries& b, const std::string& file, const 
 // `target_stress: confining` marks a stage that runs once per confining pressure.
 ServoSpec read_servo(CaseReader r, bool& per_confining_pressure, bool branching) {
   ServoSpec s{};
-  // Its parameters are judged against settings of the right kind; the stage's own follow.
+  // A controller is made once to judge its parameters, with placeholder settings (the
+  // stage's own are read below).
   const auto controller = read_named_model(r, "controller", "name", "adaptive", servo_names(), [](const NamedModel& m) {
     std::map<std::string, double> used;
     make_servo(m.name, {1, 1, 0.5}, m.parameters, &used);
