@@ -155,9 +155,8 @@ void print_cost(const Case& c, const DemRates& rates, spdlog::logger& log) {
            rates.with_fluid, rates.measured_on);
   double particle_steps = 0, wall = 0, core_hours = 0;
   for (const auto& s : estimate_cost(c, rates)) {
-    log.info("  stage {}{}: {:.4g} DEM steps x {:.0f} particles = {:.4g} particle-steps, {}, {:.3g} core-h",
-             s.stage, s.runs > 1 ? fmt::format(" (x {} pressures)", s.runs) : "", s.steps, s.particles,
-             s.particle_steps, duration_text(s.wall_seconds), s.core_hours);
+    log.info("  stage {}: {:.4g} DEM steps x {:.0f} particles = {:.4g} particle-steps, {}, {:.3g} core-h", s.stage,
+             s.steps, s.particles, s.particle_steps, duration_text(s.wall_seconds), s.core_hours);
     particle_steps += s.particle_steps, wall += s.wall_seconds, core_hours += s.core_hours;
   }
   log.info("  total: {:.4g} particle-steps, {}, {:.3g} core-h (at most: an end rule may end a stage sooner, "

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "stage_plan.hpp"
+
 namespace cfddem {
 
 namespace fs = std::filesystem;
@@ -42,10 +44,10 @@ DemRates load_rates(const fs::path& path) {
 std::vector<StageCost> estimate_cost(const Case& c, const DemRates& rates) {
   std::vector<StageCost> out;
   const double particles = static_cast<double>(c.dem.capacity());
-  for (const auto& s : c.stages) {
-    StageCost cost{s.name, s.per_confining_pressure ? static_cast<int>(c.confining_pressures.size()) : 1,
-                   std::round(s.duration / s.dem.timestep), particles};
-    cost.particle_steps = cost.runs * cost.steps * particles;
+  for (const auto& planned : plan(c)) {
+    const StageSpec s = planned_spec(c, planned);
+    StageCost cost{planned.label, std::round(s.duration / s.dem.timestep), particles};
+    cost.particle_steps = cost.steps * particles;
     const double core_seconds = cost.particle_steps / (s.fluid ? rates.with_fluid : rates.dry);
     cost.wall_seconds = core_seconds / c.dem_process.ranks;
     const int cores = c.dem_process.ranks + (s.fluid ? c.fluid_process.ranks : 0);

@@ -26,13 +26,13 @@ struct DemRates {
 DemRates load_rates(const std::filesystem::path& path = {});
 std::filesystem::path default_rates_path();
 
+// One stage as the run plans it: a stage run once per confining pressure, once per branch.
 struct StageCost {
-  std::string stage;
-  int runs;                   // 1, or the number of confining pressures it runs at
-  double steps;               // DEM steps of one run of it
+  std::string stage;          // its label, e.g. shear_100kPa
+  double steps;               // DEM steps
   double particles;           // at most: every slot the case fills (eroded grains leave)
-  double particle_steps;      // of all its runs
-  double wall_seconds;        // of all its runs, its DEM ranks sharing the work evenly
+  double particle_steps;
+  double wall_seconds;        // its DEM ranks sharing the work evenly
   double core_hours;          // the DEM's ranks and, with fluid, the fluid's for the wall time
 };
 

@@ -116,7 +116,9 @@ json CoupledRun::run_stage(const StageSpec& spec, int index, const std::string& 
 // (or, taken up, from where a checkpoint inside the stage left it).
 CoupledRun::Stage CoupledRun::begin_stage(const StageSpec& spec, int index, const std::string& label,
                                           const nlohmann::json* resume) {
-  peers_.call(peers_.dem, protocol::Request::begin_stage(index));
+  // A planned branch's servo holds its confining pressure.
+  const double confining = spec.per_confining_pressure ? spec.servo->target_stress : 0.0;
+  peers_.call(peers_.dem, protocol::Request::begin_stage(index, {}, confining));
   StageCursor cursor = resume ? StageCursor::load(*resume) : StageCursor{};
   if (!resume) cursor.start = peers_.dem.last.values;
   const WallBox start = wall_box(observables::read_dem_state(cursor.start, case_.dem.particles));
@@ -242,6 +244,9 @@ json CoupledRun::finish(const Stage& stage) {
   summary["dem_wall_time"] = peers_.dem.busy_seconds;
   summary["fluid_wall_time"] = peers_.fluid.busy_seconds;
   summary["steps"] = stage.cursor.done;
+  // What the stage ran at: a stiffness number gives each branch its own.
+  summary["youngs_modulus"] = stage.spec.dem.youngs_modulus;
+  summary["timestep"] = stage.spec.dem.timestep;
   summary["ended_by"] = stage.ended_by;
   stage.actions.summarise(results_, summary);
   return summary;

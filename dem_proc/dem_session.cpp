@@ -162,7 +162,7 @@ void DemSession::fill_fluid_force(int nlocal, const int* tags, double** force) c
   }
 }
 
-void DemSession::begin_stage(int index) {
+void DemSession::begin_stage(int index, double confining_pressure) {
   if (index < 0 || index >= static_cast<int>(case_.stages.size()))
     throw std::runtime_error(fmt::format("no stage {} in the case", index));
   const StageSpec& stage = case_.stages[index];
@@ -182,7 +182,7 @@ void DemSession::begin_stage(int index) {
     friction_ = stage.friction;
     needs_setup_ = true;
   }
-  apply_dem_settings(stage.dem);
+  apply_dem_settings(stage_dem_at(stage.dem, case_.dem, confining_pressure));
   if (stage.integrate != integrating_) {
     if (stage.integrate) {
       command(fmt::format("fix {} all nve/sphere", kIntegrationFix));
@@ -401,7 +401,7 @@ protocol::Reply DemSession::handle(const protocol::Request& r) {
   using Handler = void (*)(DemSession&, const protocol::Request&, protocol::Reply&);
   static const std::map<Command, Handler> table{
       {Command::BeginStage,
-       [](DemSession& d, const protocol::Request& r, protocol::Reply&) { d.begin_stage(r.stage); }},
+       [](DemSession& d, const protocol::Request& r, protocol::Reply&) { d.begin_stage(r.stage, r.confining_pressure); }},
       {Command::Advance,
        [](DemSession& d, const protocol::Request& r, protocol::Reply&) {
          if (r.steps <= 0) throw std::runtime_error("advance needs a positive number of steps");

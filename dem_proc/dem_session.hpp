@@ -31,7 +31,7 @@ class DemSession {
  private:
   void command(const std::string& text);
   void set_up(const std::string& restart);
-  void begin_stage(int index);
+  void begin_stage(int index, double confining_pressure);
   void apply_dem_settings(const StageDemSpec& dem);
   double time() const;  // simulated [s]
   void advance(std::int64_t steps);

@@ -39,12 +39,14 @@ def differing(cases):
     return [k for k in keys if len({json.dumps(c.get(k)) for c in cases}) > 1 and "seed" not in k]
 
 
-def chart_x(key, case, label):
+def chart_x(key, case, label, stage):
     if key != "stiffness_number":
         return float(case[key])
-    stage = next(i for i in range(len(case)) if label.startswith(str(case.get(f"stages.{i}.name")) + "_"))
     pressure = float(label.rsplit("_", 1)[1].removesuffix("kPa")) * 1e3
-    return (float(case[f"stages.{stage}.dem.youngs_modulus"]) / pressure) ** (2 / 3)
+    if "youngs_modulus" in stage:  # what the stage ran at (a stiffness number gives each branch its own)
+        return (stage["youngs_modulus"] / pressure) ** (2 / 3)
+    index = next(i for i in range(len(case)) if label.startswith(str(case.get(f"stages.{i}.name")) + "_"))
+    return (float(case[f"stages.{index}.dem.youngs_modulus"]) / pressure) ** (2 / 3)
 
 
 def main():
@@ -66,7 +68,7 @@ def main():
                 change = f"{peak - previous[label]:+.2f}" if label in previous else ""
                 previous[label] = peak
                 if args.x:
-                    curves.setdefault(label, []).append((chart_x(args.x, case, label), peak))
+                    curves.setdefault(label, []).append((chart_x(args.x, case, label, stage), peak))
                 shear_rows.append(settings + [label, f"{peak:.2f}", change, f"{tri['residual_friction_angle']:.2f}",
                                               f"{tri['axial_strain_at_peak']:.4f}",
                                               f"{tri['largest_contraction'] - tri['final_volumetric_strain']:.4f}",

@@ -387,10 +387,10 @@ SeepageSpec read_seepage(CaseReader r) {
 // `timestep` [s] or `rayleigh_fraction` (of the smallest grain's Rayleigh step with this
 // stage's modulus and density scale); given both, they must agree. The case's
 // dem.timestep otherwise.
-double read_stage_timestep(CaseReader& r, const DemSpec& dem, const StageDemSpec& s) {
+double read_stage_timestep(CaseReader& r, const DemSpec& dem, StageDemSpec& s) {
   if (!r.has("rayleigh_fraction")) return r.positive("timestep", dem.timestep, "a positive number [s]");
-  const double fraction = r.positive("rayleigh_fraction", "a positive fraction of the Rayleigh step");
-  const double step = fraction * smallest_rayleigh_step(dem, s.youngs_modulus, s.density_scale);
+  s.rayleigh_fraction = r.positive("rayleigh_fraction", "a positive fraction of the Rayleigh step");
+  const double step = s.rayleigh_fraction * smallest_rayleigh_step(dem, s.youngs_modulus, s.density_scale);
   // The resolved case holds both, the step it makes written beside the fraction.
   if (r.has("timestep")) {
     const double given = r.positive("timestep", "a positive number [s]");
@@ -401,12 +401,28 @@ double read_stage_timestep(CaseReader& r, const DemSpec& dem, const StageDemSpec
   return r.positive("timestep", step, "a positive number [s]");
 }
 
+// `stiffness_number` in place of youngs_modulus: each branch's modulus from its own
+// confining pressure, and with it its step, so neither is one number to write down.
+void read_stiffness_number(CaseReader& r, const DemSpec& dem, StageDemSpec& s, double highest_pressure) {
+  s.stiffness_number = r.positive("stiffness_number", "a positive stiffness number (E/p)^(2/3)");
+  if (!(highest_pressure > 0))
+    r.fail("stiffness_number", "a stage run once per confining pressure (servo target_stress: confining)",
+           "a stage without");
+  for (const char* fixed : {"youngs_modulus", "timestep"})
+    if (r.has(fixed))
+      r.fail(fixed, "no value beside stiffness_number (each branch takes its own modulus and step)",
+             YAML::Dump(r.raw(fixed)));
+  s.rayleigh_fraction = r.positive("rayleigh_fraction", "a positive fraction of the Rayleigh step, "
+                                   "which a stiffness number needs");
+  s = stage_dem_at(s, dem, highest_pressure);
+}
+
 // A stage's own DEM settings, the case's where it sets none. A scaled density makes
 // fines settle and follow the fluid slower (their drag relaxation time grows with it),
-// so with fluid it is taken only when the stage says so.
-StageDemSpec read_stage_dem(CaseReader r, const DemSpec& dem, bool with_fluid) {
+// so with fluid it is taken only when the stage says so. `highest_pressure` [Pa]: the
+// highest confining pressure of a stage run once per pressure, 0 for any other.
+StageDemSpec read_stage_dem(CaseReader r, const DemSpec& dem, bool with_fluid, double highest_pressure) {
   StageDemSpec s{};
-  s.youngs_modulus = r.positive("youngs_modulus", dem.contact.youngs_modulus, "a positive modulus [Pa]");
   s.density_scale = r.positive("density_scale", 1.0, "a positive factor on the grains' inertia");
   const bool scaled_with_fluid = r.optional<bool>("density_scale_with_fluid", false, "true or false");
   if (with_fluid && s.density_scale != 1 && !scaled_with_fluid)
@@ -414,14 +430,19 @@ StageDemSpec read_stage_dem(CaseReader r, const DemSpec& dem, bool with_fluid) {
            "1 in a stage with fluid (a scaled mass changes how the fines settle and follow the flow; "
            "set density_scale_with_fluid: true to take it anyway)",
            fmt::format("{}", s.density_scale));
-  s.timestep = read_stage_timestep(r, dem, s);
+  if (r.has("stiffness_number")) {
+    read_stiffness_number(r, dem, s, highest_pressure);
+  } else {
+    s.youngs_modulus = r.positive("youngs_modulus", dem.contact.youngs_modulus, "a positive modulus [Pa]");
+    s.timestep = read_stage_timestep(r, dem, s);
+  }
   r.done();
   return s;
 }
 
 // The engine's own keys of a stage.
 StageSpec read_stage(CaseReader& r, const DemSpec& dem, const std::optional<FluidSpec>& fluid, int case_interval,
-                     bool branching) {
+                     const std::vector<double>& confining_pressures) {
   StageSpec s{};
   // It names files and HDF5 groups, and goes into paths LIGGGHTS takes.
   const char* name_rule = "a stage name of letters, digits, '_', '-' and '.'";
@@ -437,7 +458,10 @@ StageSpec read_stage(CaseReader& r, const DemSpec& dem, const std::optional<Flui
     r.fail("coupling_interval", "a positive whole number of DEM steps", fmt::format("{}", s.coupling_interval));
   s.fluid = r.optional<bool>("fluid", fluid.has_value(), "true or false");
   if (s.fluid && !fluid) r.fail("fluid", "false (the case has no fluid section)", "true");
-  s.dem = read_stage_dem(r.child_or_empty("dem"), dem, s.fluid);
+  if (r.has("servo")) s.servo = read_servo(r.child("servo"), s.per_confining_pressure, !confining_pressures.empty());
+  const double highest_pressure =
+      s.per_confining_pressure ? *std::max_element(confining_pressures.begin(), confining_pressures.end()) : 0.0;
+  s.dem = read_stage_dem(r.child_or_empty("dem"), dem, s.fluid, highest_pressure);
   const double exchange_time = s.coupling_interval * s.dem.timestep;
   s.integrate = r.optional<bool>("integrate", true, "true or false");
   s.output_interval = r.positive("output_interval", std::max(exchange_time, s.duration / 200),
@@ -449,7 +473,6 @@ StageSpec read_stage(CaseReader& r, const DemSpec& dem, const std::optional<Flui
   } else if (r.has("boundaries")) {
     r.fail("boundaries", "no fluid boundaries (the case has no fluid section)", "some");
   }
-  if (r.has("servo")) s.servo = read_servo(r.child("servo"), s.per_confining_pressure, branching);
   if (r.has("seepage")) {
     if (!s.fluid) r.fail("seepage", "a stage with fluid", "a stage without");
     s.seepage = read_seepage(r.child("seepage"));
@@ -560,6 +583,14 @@ void apply_override(YAML::Node root, const std::string& text, const std::string&
 
 }  // namespace
 
+StageDemSpec stage_dem_at(const StageDemSpec& s, const DemSpec& dem, double confining_pressure) {
+  if (!(s.stiffness_number > 0)) return s;
+  StageDemSpec at = s;
+  at.youngs_modulus = confining_pressure * std::pow(s.stiffness_number, 1.5);
+  at.timestep = s.rayleigh_fraction * smallest_rayleigh_step(dem, at.youngs_modulus, s.density_scale);
+  return at;
+}
+
 std::size_t Case::branch_point() const {
   const auto it = std::find_if(stages.begin(), stages.end(), [](const StageSpec& s) { return s.per_confining_pressure; });
   return static_cast<std::size_t>(it - stages.begin());
@@ -648,7 +679,7 @@ Case load_case(const std::filesystem::path& path, const std::vector<std::string>
   for (auto& s : top.list("stages")) {
     // `skip: true` leaves a stage out (e.g. seepage, for the specimen before erosion).
     const bool skip = s.optional<bool>("skip", false, "true or false");
-    StageSpec stage = read_stage(s, c.dem, c.fluid, c.coupling_interval, !c.confining_pressures.empty());
+    StageSpec stage = read_stage(s, c.dem, c.fluid, c.coupling_interval, c.confining_pressures);
     read_action_sections(s, c, stage, sections);
     if (!names.insert(stage.name).second) s.fail("name", "a stage name used once", stage.name);
     if (stage.fluid && !skip) check_fluid_boundaries(stage.boundaries, file, s.path() + ".boundaries");

@@ -163,12 +163,17 @@ std::vector<Finding> stiffness_findings(const Case& c) {
     const double stress = s.per_confining_pressure
                               ? *std::max_element(c.confining_pressures.begin(), c.confining_pressures.end())
                               : s.servo->target_stress;
-    const double kappa = std::pow(s.dem.youngs_modulus / stress, 2.0 / 3.0);
+    // A stiffness number given as the limit makes it to rounding.
+    const double kappa = s.dem.stiffness_number > 0 ? s.dem.stiffness_number
+                                                    : std::pow(s.dem.youngs_modulus / stress, 2.0 / 3.0);
+    const char* raise = s.dem.stiffness_number > 0
+                            ? "rigid grains need 1,000 or more: raise the stage's dem.stiffness_number where "
+                              "strength is the result"
+                            : "rigid grains need 1,000 or more: raise the stage's dem.youngs_modulus (and lower "
+                              "its time step with it) where strength is the result";
     out.push_back({fmt::format("stage {}: stiffness number (E/p)^(2/3)", s.name), kappa, kLimit, kappa >= kLimit,
                    fmt::format("E = {:.3g} Pa at {:.3g} Pa{}", s.dem.youngs_modulus, stress,
-                               advice(kappa >= kLimit / kNearLimit,
-                                      "rigid grains need 1,000 or more: raise the stage's dem.youngs_modulus "
-                                      "(and lower its time step with it) where strength is the result")),
+                               advice(kappa >= kLimit / kNearLimit, raise)),
                    false});
   }
   return out;

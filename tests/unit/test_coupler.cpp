@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "cfddem/case.hpp"
 #include "cfddem/neighbour_bins.hpp"
@@ -279,7 +281,7 @@ TEST(StabilityReport, SaysWhatToChangeOnlyWhereALimitIsCrossed) {
 TEST(StageDemSettings, AStageJudgedWithItsOwnModulusStepAndDensity) {
   const Case c = load_case(kQuick, {"stages[4].dem={youngs_modulus: 1.0e10, rayleigh_fraction: 0.15}",
                                     "stages[3].dem={youngs_modulus: 1.0e10, timestep: 1.0e-6, density_scale: 4}"});
-  const StageSpec &consolidate = c.stages[3], &shear = c.stages[4];
+  const StageSpec& shear = c.stages[4];
   const double rayleigh = smallest_rayleigh_step(c.dem, 1e10, 1);
   EXPECT_NEAR(rayleigh, 2.02e-5 * std::sqrt(2e8 / 1e10), 0.01e-5 * std::sqrt(2e8 / 1e10));
   EXPECT_DOUBLE_EQ(shear.dem.timestep, 0.15 * rayleigh);
@@ -320,23 +322,25 @@ TEST(StageDemSettings, AStageJudgedWithItsOwnModulusStepAndDensity) {
             std::string::npos);
 }
 
-// steps x particles / rate per stage, the per-pressure stages once per pressure, the
-// core-hours counting the fluid's process in the stages with fluid.
+// steps x particles / rate per planned stage, the per-pressure stages once per branch,
+// the core-hours counting the fluid's process in the stages with fluid.
 TEST(CostEstimate, ParticleStepsOverTheRate) {
   const Case c = load_case(kQuick, {"stages[4].dem={timestep: 1.0e-6}"});
   const DemRates rates{4e6, 2e6, "test"};
   const auto cost = estimate_cost(c, rates);
-  ASSERT_EQ(cost.size(), 5u);
+  ASSERT_EQ(cost.size(), 3u + 2 * 3);
   const double particles = static_cast<double>(c.dem.capacity());
   const auto& seepage = cost[2];
   EXPECT_DOUBLE_EQ(seepage.steps, std::round(0.3 / c.stages[2].dem.timestep));
   EXPECT_DOUBLE_EQ(seepage.wall_seconds, seepage.steps * particles / 2e6);
   EXPECT_DOUBLE_EQ(seepage.core_hours, 2 * seepage.wall_seconds / 3600);
-  const auto& shear = cost[4];
-  EXPECT_EQ(shear.runs, 3);
-  EXPECT_DOUBLE_EQ(shear.steps, std::round(0.375 / 1e-6));
-  EXPECT_DOUBLE_EQ(shear.particle_steps, 3 * shear.steps * particles);
-  EXPECT_DOUBLE_EQ(shear.core_hours, shear.particle_steps / 4e6 / 3600);
+  for (const char* label : {"shear_100kPa", "shear_200kPa", "shear_400kPa"}) {
+    const auto shear = std::find_if(cost.begin(), cost.end(), [&](const StageCost& s) { return s.stage == label; });
+    ASSERT_NE(shear, cost.end()) << label;
+    EXPECT_DOUBLE_EQ(shear->steps, std::round(0.375 / 1e-6));
+    EXPECT_DOUBLE_EQ(shear->particle_steps, shear->steps * particles);
+    EXPECT_DOUBLE_EQ(shear->core_hours, shear->particle_steps / 4e6 / 3600);
+  }
 
   const fs::path file = fs::temp_directory_path() / fmt::format("cfddem-rates-{}.json", ::getpid());
   std::ofstream(file) << R"({"dry": 3e6, "with_fluid": 1e6, "measured_on": "here"})";
@@ -345,6 +349,53 @@ TEST(CostEstimate, ParticleStepsOverTheRate) {
   EXPECT_THROW(load_rates(file), std::runtime_error);
   fs::remove(file);
   EXPECT_THROW(load_rates(file), std::runtime_error);  // named, but not there
+}
+
+// A stiffness number (E / p)^(2/3) gives each branch its own modulus and, from its
+// Rayleigh fraction, its own step: the stage holds the highest pressure's for whatever
+// does not know the branch (check's figures), the plan and the cost each branch's own.
+TEST(StageDemSettings, AStiffnessNumberGivesEachBranchItsOwnModulusAndStep) {
+  const Case c = load_case(kQuick, {"stages[4].dem={stiffness_number: 1000, rayleigh_fraction: 0.2}"});
+  const StageDemSpec& shear = c.stages[4].dem;
+  EXPECT_NEAR(shear.youngs_modulus, 4e5 * std::pow(1000, 1.5), 1e-6 * shear.youngs_modulus);
+  const auto at_100 = stage_dem_at(shear, c.dem, 1e5);
+  EXPECT_NEAR(at_100.youngs_modulus, 1e5 * std::pow(1000, 1.5), 1e-6 * at_100.youngs_modulus);
+  EXPECT_DOUBLE_EQ(at_100.timestep, 0.2 * smallest_rayleigh_step(c.dem, at_100.youngs_modulus, 1));
+  EXPECT_NEAR(at_100.timestep / shear.timestep, 2, 1e-9);  // a quarter of the modulus
+  for (const auto& planned : plan(c))
+    if (planned.label == "shear_100kPa") {
+      EXPECT_DOUBLE_EQ(planned_spec(c, planned).dem.timestep, at_100.timestep);
+    }
+  const auto cost = estimate_cost(c, DemRates{4e6, 2e6, "test"});
+  const auto steps = [&](const std::string& label) {
+    return std::find_if(cost.begin(), cost.end(), [&](const StageCost& s) { return s.stage == label; })->steps;
+  };
+  EXPECT_NEAR(steps("shear_400kPa") / steps("shear_100kPa"), 2, 1e-6);
+
+  std::map<std::string, Finding> by_name;
+  for (const auto& f : stability_report(c)) by_name[f.name] = f;
+  EXPECT_NEAR(by_name.at("stage shear: stiffness number (E/p)^(2/3)").value, 1000, 1e-6);
+  EXPECT_NEAR(by_name.at("stage shear: DEM step / Rayleigh step of the smallest particle").value, 0.2, 1e-12);
+
+  const fs::path resolved = write_case(c.resolved_yaml);
+  const Case again = load_case(resolved);
+  fs::remove(resolved);
+  EXPECT_DOUBLE_EQ(again.stages[4].dem.timestep, shear.timestep);
+
+  const auto refusal = [&](std::vector<std::string> overrides) {
+    try {
+      load_case(kQuick, overrides);
+    } catch (const CaseError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(refusal({"stages[2].dem={stiffness_number: 1000, rayleigh_fraction: 0.2}"}).find("once per confining"),
+            std::string::npos);
+  EXPECT_NE(refusal({"stages[4].dem={stiffness_number: 1000, youngs_modulus: 1.0e10, rayleigh_fraction: 0.2}"})
+                .find("stages[4].dem.youngs_modulus"),
+            std::string::npos);
+  EXPECT_NE(refusal({"stages[4].dem={stiffness_number: 1000}"}).find("rayleigh_fraction"), std::string::npos);
 }
 
 TEST(NeighbourBins, AFewPerParticleInASparseBoxAndLiggghtsOwnInADenseOne) {

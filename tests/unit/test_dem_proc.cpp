@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <thread>
 
 #include <fmt/format.h>
@@ -253,6 +254,38 @@ TEST_F(DemProcStageSettings, ACheckpointKeepsTheClockAndTheInertia) {
   EXPECT_NEAR(after.values.at("time"), 0.3, 1e-9);
   EXPECT_NEAR(z(), resting, 1e-7);
   EXPECT_NEAR(after.values.at("mass.grain"), kMass, 1e-9 * kMass);
+}
+
+// A stage run once per confining pressure with its modulus set by a stiffness number:
+// 1e7 Pa at 100 kPa, eight times that at 800 kPa.
+class DemProcBranchStiffness : public DemProc {
+  std::vector<std::string> overrides() const override {
+    return {"dem.particles[0].positions=[[0.015, 0.015, 0.0011]]", "dem.contact.restitution=0.1",
+            "confining_pressures=[1.0e5, 8.0e5]",
+            "stages=[{name: soft, duration: 0.2, fluid: false},"
+            " {name: held, duration: 0.2, fluid: false,"
+            "  servo: {controller: adaptive, walls: [z_max], target_stress: confining, max_wall_speed: 0.1, gain: 0.5},"
+            "  dem: {stiffness_number: 21.544346900318832, rayleigh_fraction: 0.1}}]"};
+  }
+};
+
+// dem_proc takes the branch's modulus and step: the grain's Hertz overlap under its
+// weight goes as E^(-2/3), the clock at the step of 0.1 of each branch's Rayleigh step.
+TEST_F(DemProcBranchStiffness, EachBranchTakesTheModulusOfItsOwnPressure) {
+  const cfddem::Case c = cfddem::load_case(dir_ / "case.yaml");
+  const double weight = kMass * kG, radius = 0.001, e_star = 1.0e7 / (2 * (1 - 0.3 * 0.3));
+  std::map<double, double> overlap;
+  for (double pressure : {1e5, 8e5}) {
+    const auto at = cfddem::stage_dem_at(c.stages[1].dem, c.dem, pressure);
+    const double before = call(protocol::Request::begin_stage(1, {}, pressure)).values.at("time");
+    const auto steps = std::llround(0.2 / at.timestep);
+    const auto reply = advance(steps, at.timestep);
+    EXPECT_NEAR(reply.values.at("time") - before, steps * at.timestep, 1e-9) << pressure;
+    EXPECT_NEAR(reply.values.at("wall_force.z_min.z"), -weight, 0.01 * weight) << pressure;
+    overlap[pressure] = radius - z();
+  }
+  EXPECT_NEAR(overlap[1e5], std::pow(3 * weight / (4 * e_star * std::sqrt(radius)), 2.0 / 3.0), 0.02 * overlap[1e5]);
+  EXPECT_NEAR(overlap[8e5] / overlap[1e5], std::pow(8.0, -2.0 / 3.0), 0.02);
 }
 
 // A stage that changes only the step: the grain falls from rest at g N dt with the new

@@ -158,7 +158,18 @@ struct StageDemSpec {
   // The grains' inertia is this times their mass, their weight is not (gravity acts on
   // the true mass): a quasi-static stage may run at larger steps.
   double density_scale;   // [-]
+  // A stage run once per confining pressure p may set its modulus by the stiffness number
+  // kappa = (E / p)^(2/3) instead, so that every branch's contacts overlap alike; its step
+  // is then rayleigh_fraction of the Rayleigh step at each branch's modulus. 0 where unset;
+  // youngs_modulus and timestep then hold the branch at the highest pressure's (the
+  // stiffest, a safe figure for what does not know the branch).
+  double stiffness_number;   // [-]
+  double rayleigh_fraction;  // [-], 0 where the step was given in seconds
 };
+
+// The stage's DEM settings in the branch at confining pressure p [Pa] (or as they are,
+// where the stage sets no stiffness number).
+StageDemSpec stage_dem_at(const StageDemSpec& s, const DemSpec& dem, double confining_pressure);
 
 struct StageSpec {
   std::string name;

@@ -153,8 +153,10 @@ struct Request {
   nlohmann::json walls = nlohmann::json::object();
   // Pressure faces whose value the coupler sets for this stage (a seepage's inlet).
   std::map<std::string, double> pressures;
+  // [Pa] the branch's, for a stage run once per confining pressure (0: a shared stage).
+  double confining_pressure = 0;
 
-  static Request begin_stage(int stage, std::map<std::string, double> pressures = {});
+  static Request begin_stage(int stage, std::map<std::string, double> pressures = {}, double confining_pressure = 0);
   static Request advance(std::int64_t steps, double duration);
   static Request read_state() { return {}; }
   static Request read_contacts() { return of(Command::ReadContacts); }
@@ -186,7 +188,8 @@ inline void to_json(nlohmann::json& j, const Request& r) {
        {"duration", r.duration},
        {"path", r.path},
        {"walls", r.walls},
-       {"pressures", r.pressures}};
+       {"pressures", r.pressures},
+       {"confining_pressure", r.confining_pressure}};
 }
 inline void from_json(const nlohmann::json& j, Request& r) {
   r.command = command_from_name(j.at("command").get<std::string>());
@@ -196,6 +199,7 @@ inline void from_json(const nlohmann::json& j, Request& r) {
   r.path = j.value("path", std::string{});
   r.walls = j.value("walls", nlohmann::json::object());
   r.pressures = j.value("pressures", std::map<std::string, double>{});
+  r.confining_pressure = j.value("confining_pressure", 0.0);
 }
 inline void to_json(nlohmann::json& j, const Reply& r) {
   j = {{"ok", r.ok}, {"error", r.error}, {"values", r.values}, {"profiles", r.profiles}};
