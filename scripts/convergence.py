@@ -49,6 +49,18 @@ def chart_x(key, case, label, stage):
     return (float(case[f"stages.{index}.dem.youngs_modulus"]) / pressure) ** (2 / 3)
 
 
+def inner_dilation(stages, label, final):
+    """The volumetric strain of the inner box (one measurement inset from the walls) over
+    the shear, from the void ratio the stage run before it ended at: the walls' box also
+    counts the gaps that open where rigid walls meet a shear band."""
+    labels = list(stages)
+    before = stages[labels[labels.index(label) - 1]].get("final", {}) if labels.index(label) > 0 else {}
+    if "specimen.void_ratio_measured" not in before:
+        return ""
+    start = before["specimen.void_ratio_measured"]
+    return f"{(final['specimen.void_ratio_measured'] - start) / (1 + start):.4f}"
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("runs", nargs="+", type=pathlib.Path)
@@ -72,13 +84,15 @@ def main():
                 shear_rows.append(settings + [label, f"{peak:.2f}", change, f"{tri['residual_friction_angle']:.2f}",
                                               f"{tri['axial_strain_at_peak']:.4f}",
                                               f"{tri['largest_contraction'] - tri['final_volumetric_strain']:.4f}",
+                                              inner_dilation(summary["stages"], label, final),
                                               f"{stage['wall_time']:.0f}"])
             elif "seepage.permeability_cm_per_s" in final:
                 seepage_rows.append(settings + [label, f"{final['erosion.ratio']:.4f}",
                                                 f"{final['seepage.permeability_cm_per_s']:.3f}",
                                                 f"{final['specimen.void_ratio_measured']:.4f}", stage["ended_by"],
                                                 f"{stage['wall_time']:.0f}"])
-    for head, rows in (("peak phi [deg] | d peak | residual phi [deg] | strain at peak | dilation | wall [s]",
+    for head, rows in (("peak phi [deg] | d peak | residual phi [deg] | strain at peak | dilation | inner dilation | "
+                        "wall [s]",
                         shear_rows),
                        ("erosion ratio | permeability [cm/s] | void ratio (inner box) | ended by | wall [s]",
                         seepage_rows)):

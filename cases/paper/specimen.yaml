@@ -10,8 +10,11 @@
 #   each at 0.2 of the fine grains' Rayleigh step, as docs/convergence.md measured each
 #   stage needs: generation 2e8 Pa (4e-6 s), preparation and seepage 3.2e9 Pa (1e-6 s;
 #   one modulus for both, so that no stiffer contacts meet the prepared specimen between
-#   the fixed walls of seepage), consolidation and shear 1.28e10 Pa (5e-7 s, the paper's
-#   step; the paper's 5e-7 s implies E of order 1e10 throughout).
+#   the fixed walls of seepage), consolidation and shear at the stiffness number
+#   (E/p)^(2/3) = 1,000 of each branch's pressure p: 3.16e9 Pa at 100 kPa (1e-6 s),
+#   6.3e9 at 200, 1.26e10 at 400 (5e-7 s, the paper's step). On a specimen of 5 x 5 x 7.5
+#   coarse diameters the mean peak friction angle at 1,000 was within 0.2 deg of 2,540
+#   and the peak goes with the number, not E or p alone (docs/convergence.md).
 # - coarse count: the grains that alone fill the 90 x 90 x 135 mm specimen at a void
 #   ratio of 0.75, the same for every fines content (the paper fixes the coarse count).
 # - generation and preparation without friction, to a dense state; preparation by the
@@ -75,7 +78,7 @@ stages:
     fluid: false
     servo: {controller: adaptive, target_stress: confining, max_wall_speed: 0.05, gain: 0.5}
     until: {stress_tolerance: 0.005, kinetic_energy_ratio: 1.0e-6}
-    dem: {youngs_modulus: 1.28e10, rayleigh_fraction: 0.2}
+    dem: {stiffness_number: 1000, rayleigh_fraction: 0.2}
   - name: shear
     duration: 0.5
     output_interval: 0.0025
@@ -83,4 +86,4 @@ stages:
     servo: {controller: adaptive, target_stress: confining, max_wall_speed: 0.05, gain: 0.5,
             walls: [x_min, x_max, y_min, y_max]}
     loading: {axis: z, strain_rate: 0.4}
-    dem: {youngs_modulus: 1.28e10, rayleigh_fraction: 0.2}
+    dem: {stiffness_number: 1000, rayleigh_fraction: 0.2}
