@@ -13,7 +13,7 @@
 #   the fixed walls of seepage), consolidation and shear at the stiffness number
 #   (E/p)^(2/3) = 1,000 of each branch's pressure p: 3.16e9 Pa at 100 kPa (1e-6 s),
 #   6.3e9 at 200, 1.26e10 at 400 (5e-7 s, the paper's step). On a specimen of 5 x 5 x 7.5
-#   coarse diameters the mean peak friction angle at 1,000 was within 0.2 deg of 2,540
+#   coarse diameters the mean peak friction angle at 1,000 was within 0.3 deg of 2,540
 #   and the peak goes with the number, not E or p alone (docs/convergence.md).
 # - coarse count: the grains that alone fill the 90 x 90 x 135 mm specimen at a void
 #   ratio of 0.75, the same for every fines content (the paper fixes the coarse count).
