@@ -30,6 +30,16 @@ using namespace cfddem;
 namespace {
 
 const fs::path kQuick = fs::path(CFDDEM_SOURCE_DIR) / "cases/quick/specimen.yaml";
+
+// The quick case's error with these overrides, empty where it loads.
+std::string refused(const std::vector<std::string>& overrides) {
+  try {
+    load_case(kQuick, overrides);
+  } catch (const CaseError& e) {
+    return e.what();
+  }
+  return {};
+}
 const fs::path kSettling = fs::path(CFDDEM_SOURCE_DIR) / "cases/validation/settling.yaml";
 
 // The resolved case as a file of its own, as the run folder keeps it.
@@ -306,14 +316,6 @@ TEST(StageDemSettings, AStageJudgedWithItsOwnModulusStepAndDensity) {
   EXPECT_FALSE(stiffness.stability);
   EXPECT_TRUE(by_name.at("stage shear: inertial number").ok);
 
-  const auto refused = [&](std::vector<std::string> overrides) {
-    try {
-      load_case(kQuick, overrides);
-    } catch (const CaseError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
   const auto with_fluid = refused({"stages[2].dem={density_scale: 10}"});
   EXPECT_NE(with_fluid.find("stages[2].dem.density_scale"), std::string::npos) << with_fluid;
   EXPECT_NE(with_fluid.find("density_scale_with_fluid"), std::string::npos) << with_fluid;
@@ -382,20 +384,12 @@ TEST(StageDemSettings, AStiffnessNumberGivesEachBranchItsOwnModulusAndStep) {
   fs::remove(resolved);
   EXPECT_DOUBLE_EQ(again.stages[4].dem.timestep, shear.timestep);
 
-  const auto refusal = [&](std::vector<std::string> overrides) {
-    try {
-      load_case(kQuick, overrides);
-    } catch (const CaseError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
-  EXPECT_NE(refusal({"stages[2].dem={stiffness_number: 1000, rayleigh_fraction: 0.2}"}).find("once per confining"),
+  EXPECT_NE(refused({"stages[2].dem={stiffness_number: 1000, rayleigh_fraction: 0.2}"}).find("once per confining"),
             std::string::npos);
-  EXPECT_NE(refusal({"stages[4].dem={stiffness_number: 1000, youngs_modulus: 1.0e10, rayleigh_fraction: 0.2}"})
+  EXPECT_NE(refused({"stages[4].dem={stiffness_number: 1000, youngs_modulus: 1.0e10, rayleigh_fraction: 0.2}"})
                 .find("stages[4].dem.youngs_modulus"),
             std::string::npos);
-  EXPECT_NE(refusal({"stages[4].dem={stiffness_number: 1000}"}).find("rayleigh_fraction"), std::string::npos);
+  EXPECT_NE(refused({"stages[4].dem={stiffness_number: 1000}"}).find("rayleigh_fraction"), std::string::npos);
 }
 
 TEST(NeighbourBins, AFewPerParticleInASparseBoxAndLiggghtsOwnInADenseOne) {
