@@ -1,6 +1,7 @@
 #include "coupled_run.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cstring>
@@ -31,6 +32,7 @@ struct CoupledRun::Stage {
   Clock::time_point started = Clock::now(), next_live = Clock::now();
   bool settled = false;
   std::string ended_by = "duration";  // or the stage action whose rule ended it
+  std::vector<std::string> warnings;   // for its summary
 };
 
 CoupledRun::CoupledRun(const Case& c, const RunFolder& folder, std::shared_ptr<spdlog::logger> log,
@@ -151,10 +153,26 @@ CoupledRun::Stage CoupledRun::begin_stage(const StageSpec& spec, int index, cons
   // The first row is the state the stage starts from.
   peers_.call(peers_.dem, protocol::Request::read_contacts());
   append_row(stage, start);
+  if (spec.screen) warn_if_segregated(stage);
   if (snapshots_.none_yet()) snapshots_.write(segment_, spec.fluid);
   stage.cursor.next_snapshot = stage.snapshot_every;
   stage.cursor.next_progress = stage.total / 10;
   return stage;
+}
+
+// An erosion stage that starts from layers of fines, not from a mixture, measures how a
+// layer drains: said before it runs, and in its summary.
+void CoupledRun::warn_if_segregated(Stage& stage) {
+  const auto deviation = results_.column("specimen.fines_deviation");
+  if (deviation.empty() || !(deviation.back() > kSegregatedDeviation)) return;
+  std::vector<std::string> layers;
+  for (int i = 0; i < case_.dem.measurement_layers; ++i)
+    layers.push_back(fmt::format("{:.3f}", results_.column(fmt::format("specimen.layer.{}.fines_fraction", i)).back()));
+  stage.warnings.push_back(fmt::format(
+      "the specimen is segregated: a layer holds {:.0f} % more or fewer fines than the mean layer (bound {:.0f} %); "
+      "fines mass fraction per layer, bottom first: {}; its erosion is that of layers, not of a mixture",
+      100 * deviation.back(), 100 * kSegregatedDeviation, fmt::join(layers, ", ")));
+  log_->warn("stage {}: {}", stage.label, stage.warnings.back());
 }
 
 // Back where a checkpoint inside the stage left it: its rows and snapshots so far (later
@@ -248,6 +266,7 @@ json CoupledRun::finish(const Stage& stage) {
   summary["youngs_modulus"] = stage.spec.dem.youngs_modulus;
   summary["timestep"] = stage.spec.dem.timestep;
   summary["ended_by"] = stage.ended_by;
+  if (!stage.warnings.empty()) summary["warnings"] = stage.warnings;
   stage.actions.summarise(results_, summary);
   return summary;
 }
@@ -261,6 +280,7 @@ void CoupledRun::append_row(Stage& stage, const WallBox& box) {
   row["time"] = segment_.header().dem_time;
   row["wall_time"] = wall_seconds_since(started_);
   record_specimen(box, segment_, case_.dem, row);
+  record_layers(box, segment_, case_.dem, row);
   const auto dem = peers_.dem_state();
   std::optional<observables::FluidState> fluid;
   if (stage.spec.fluid) fluid = peers_.fluid_state();

@@ -41,6 +41,7 @@ class CoupledRun {
   json run_stage(const StageSpec& spec, int index, const std::string& label, const nlohmann::json* resume);
   Stage begin_stage(const StageSpec& spec, int index, const std::string& label, const nlohmann::json* resume);
   void take_up(Stage& stage, const nlohmann::json& resume);
+  void warn_if_segregated(Stage& stage);
   bool run_interval(Stage& stage);
   void output(Stage& stage, const WallBox& box, bool settled);
   void report_progress(Stage& stage);

@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 
 #include "cfddem/geometry.hpp"
@@ -79,6 +81,47 @@ void record_specimen(const WallBox& box, const Segment& segment, const DemSpec& 
   if (solid_inner > 0) row["specimen.void_ratio_measured"] = inner.volume() / solid_inner - 1;
   if (dem.screen) row["erosion.fines_in_specimen_mass"] = fines_mass;
   for (int a = 0; a < 3; ++a) row[fmt::format("specimen.stress.{}", "xyz"[a])] = box.axis_stress(a);
+}
+
+void record_layers(const WallBox& box, const Segment& segment, const DemSpec& dem, Observables& row) {
+  const auto& s = segment.slots();
+  // Across the whole section, which puts as many fines as it can in each layer, and
+  // inset along z only, away from the looser packing against the end walls.
+  Box inner = box.bounds;
+  inner.min[2] += dem.measurement_inset;
+  inner.max[2] -= dem.measurement_inset;
+  const int n = dem.measurement_layers;
+  const double bottom = inner.min[2], height = (inner.max[2] - inner.min[2]) / n;
+  if (!(height > 0)) return;
+  std::vector<double> solid(n, 0), mass(n, 0), fines_mass(n, 0);
+  for (std::uint64_t k = 0; k < segment.capacity(); ++k) {
+    if (!s.alive[k]) continue;
+    const Vec3 c{s.position[3 * k], s.position[3 * k + 1], s.position[3 * k + 2]};
+    const double r = s.radius[k];
+    const auto group = static_cast<std::size_t>(s.type[k] - 1);
+    const double volume = sphere_volume(r), density = dem.particles[group].density;
+    const int first = std::max(0, static_cast<int>(std::floor((c[2] - r - bottom) / height)));
+    const int last = std::min(n - 1, static_cast<int>(std::floor((c[2] + r - bottom) / height)));
+    for (int i = first; i <= last; ++i) {
+      Box layer = inner;
+      layer.min[2] = bottom + i * height;
+      layer.max[2] = layer.min[2] + height;
+      const double v = volume * sphere_fraction_inside(c, r, layer);
+      solid[i] += v;
+      mass[i] += density * v;
+      if (dem.is_fine(group)) fines_mass[i] += density * v;
+    }
+  }
+  const double layer_volume = inner.volume() / n;
+  const double mean_fines = std::accumulate(fines_mass.begin(), fines_mass.end(), 0.0) / n;
+  double deviation = 0;
+  for (int i = 0; i < n; ++i) {
+    const std::string layer = fmt::format("specimen.layer.{}.", i);
+    row[layer + "fines_fraction"] = mass[i] > 0 ? fines_mass[i] / mass[i] : 0.0;
+    if (solid[i] > 0) row[layer + "void_ratio"] = layer_volume / solid[i] - 1;
+    if (mean_fines > 0) deviation = std::max(deviation, std::abs(fines_mass[i] / mean_fines - 1));
+  }
+  if (mean_fines > 0) row["specimen.fines_deviation"] = deviation;
 }
 
 }  // namespace cfddem

@@ -74,7 +74,9 @@ DemSession::DemSession(const Case& c, Segment& segment, const std::filesystem::p
 void DemSession::set_up(const std::string& restart) {
   screen_filter_.verbose = true;
   // Rank 0 writes the files every rank's LIGGGHTS then reads.
-  const auto commands = setup_commands(case_.dem, workdir_, restart, ranks::root());
+  const auto& first = case_.stages.front();
+  const double placement_scale = first.grain_growth ? first.grain_growth->initial_scale : 1.0;
+  const auto commands = setup_commands(case_.dem, workdir_, restart, ranks::root(), placement_scale);
   if (ranks::root()) {
     std::ofstream script(workdir_ / (restart.empty() ? "setup.liggghts" : "restart.liggghts"));
     for (const auto& cmd : commands) script << cmd << "\n";
@@ -87,6 +89,9 @@ void DemSession::set_up(const std::string& restart) {
   integrating_ = true;
   wall_velocities_ = {};
   screen_open_ = false;
+  gravity_on_ = true;
+  growth_rates_.clear();
+  growth_ramps_ = full_size(case_.dem);
   friction_ = case_.dem.contact.friction;
   youngs_modulus_ = case_.dem.contact.youngs_modulus;
   density_scale_ = 1;
@@ -139,6 +144,8 @@ void DemSession::read_checkpoint(const std::string& path) {
     for (const auto& cmd : gravity_commands(case_.dem, density_scale_)) command(cmd);
     needs_setup_ = true;
   }
+  // The stage that goes on sets gravity and growth as its own (begin_stage).
+
   publish_state();
 }
 
@@ -183,6 +190,8 @@ void DemSession::begin_stage(int index, double confining_pressure) {
     needs_setup_ = true;
   }
   apply_dem_settings(stage_dem_at(stage.dem, case_.dem, confining_pressure));
+  set_gravity(stage.gravity);
+  begin_growth(stage);
   if (stage.integrate != integrating_) {
     if (stage.integrate) {
       command(fmt::format("fix {} all nve/sphere", kIntegrationFix));
@@ -205,6 +214,7 @@ void DemSession::apply_dem_settings(const StageDemSpec& dem) {
   if (dem.density_scale != density_scale_) {
     for (const auto& cmd : density_commands(case_.dem, dem.density_scale)) command(cmd);
     density_scale_ = dem.density_scale;
+    for (const auto& cmd : gravity_commands(case_.dem, gravity_on_ ? density_scale_ : INFINITY)) command(cmd);
     needs_setup_ = true;
   }
   if (dem.timestep != timestep_) {
@@ -215,13 +225,78 @@ void DemSession::apply_dem_settings(const StageDemSpec& dem) {
   }
 }
 
+// The weight of the true mass, or none. The gravity fix is redefined in its place, never
+// removed: removing a fix defined before the wall meshes made the servo move another wall.
+void DemSession::set_gravity(bool on) {
+  if (on == gravity_on_) return;
+  gravity_on_ = on;
+  for (const auto& cmd : gravity_commands(case_.dem, on ? density_scale_ : INFINITY)) command(cmd);
+  needs_setup_ = true;
+}
+
+// A stage's growth goes on from the diameters the grains have (a checkpoint inside the
+// stage included), at the rate that takes them from the initial scale to full size in
+// the growth's duration. A stage without growth needs them at full size.
+void DemSession::begin_growth(const StageSpec& stage) {
+  const auto now = group_diameters();
+  if (!stage.grain_growth) {
+    for (std::size_t g = 0; g < now.size(); ++g)
+      if (now[g] > 0 && now[g] < case_.dem.particles[g].diameter * (1 - 1e-9))
+        throw std::runtime_error(fmt::format(
+            "stage {}: the {} grains are at {:.3g} of their diameter; the stage that grew them ended before its "
+            "grain_growth.duration (give that stage no until rule, or a longer duration)",
+            stage.name, case_.dem.particles[g].name, now[g] / case_.dem.particles[g].diameter));
+    return;
+  }
+  growth_rates_.clear();
+  for (const auto& g : case_.dem.particles)
+    growth_rates_.push_back(g.diameter * (1 - stage.grain_growth->initial_scale) / stage.grain_growth->duration);
+  for (const auto& cmd : growth_commands(case_.dem)) command(cmd);
+  needs_setup_ = true;
+}
+
+// Every group's diameter now (0 for a group with no grain left), from any of its grains:
+// a group's grains share one diameter.
+std::vector<double> DemSession::group_diameters() const {
+  std::vector<double> d(case_.dem.particles.size(), 0.0);
+  const auto* atom = lmp_->atom;
+  for (int i = 0; i < atom->nlocal; ++i) d[atom->type[i] - 1] = 2 * atom->radius[i];
+  for (auto& x : d) x = ranks::max(x);
+  return d;
+}
+
+// The next run's ramp of every group's diameter; true when the run brings every grain
+// to its full size. LIGGGHTS sets its neighbour cut-off from the diameters at each set-up.
+bool DemSession::grow_over(std::int64_t steps) {
+  const auto now = group_diameters();
+  bool grown = true;
+  for (std::size_t g = 0; g < now.size(); ++g) {
+    const double full = case_.dem.particles[g].diameter;
+    const double from = now[g] > 0 ? now[g] : full;
+    double to = from + growth_rates_[g] * static_cast<double>(steps) * timestep_;
+    if (to >= full * (1 - 1e-12)) to = full;
+    grown = grown && to == full;
+    growth_ramps_[g] = {from, to};
+  }
+  define_motion();
+  needs_setup_ = true;
+  return grown;
+}
+
 double DemSession::time() const {
   return clock_.time + static_cast<double>(lmp_->update->ntimestep - clock_.step) * timestep_;
 }
 
 void DemSession::advance(std::int64_t steps) {
+  const bool completes_growth = !growth_rates_.empty() && grow_over(steps);
   command(fmt::format("run {} {}", steps, needs_setup_ ? "post no" : "pre no post no"));
   needs_setup_ = false;
+  if (completes_growth) {
+    for (const auto& cmd : growth_end_commands(case_.dem)) command(cmd);
+    growth_rates_.clear();
+    growth_ramps_ = full_size(case_.dem);
+    needs_setup_ = true;
+  }
   if (screen_open_) remove_passed_particles();
   publish_state();
 }
@@ -342,7 +417,11 @@ void DemSession::set_wall_motion(const nlohmann::json& walls) {
       throw std::runtime_error(fmt::format("wall {}: velocity is not finite", name));
     wall_velocities_[static_cast<int>(*face)] = vel;
   }
-  for (const auto& cmd : wall_velocity_commands(wall_velocities_)) command(cmd);
+  define_motion();
+}
+
+void DemSession::define_motion() {
+  for (const auto& cmd : motion_variable_commands(case_.dem, wall_velocities_, growth_ramps_)) command(cmd);
 }
 
 // The level of a wall's plane along its axis (any node of its mesh).

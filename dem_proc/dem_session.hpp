@@ -33,10 +33,15 @@ class DemSession {
   void set_up(const std::string& restart);
   void begin_stage(int index, double confining_pressure);
   void apply_dem_settings(const StageDemSpec& dem);
+  void set_gravity(bool on);
+  void begin_growth(const StageSpec& stage);
+  bool grow_over(std::int64_t steps);
+  std::vector<double> group_diameters() const;
   double time() const;  // simulated [s]
   void advance(std::int64_t steps);
   void publish_state();
   void set_wall_motion(const nlohmann::json& walls);
+  void define_motion();
   void set_screen(bool open);
   void remove_passed_particles();
   void remove_grains_in_transit();
@@ -55,6 +60,11 @@ class DemSession {
   bool needs_setup_ = true;  // after a fix changed, LIGGGHTS must set up before running
   WallVelocities wall_velocities_{};
   bool screen_open_ = false;
+  bool gravity_on_ = true;
+  // Each group's diameter growth rate [m/s] while grains grow, empty otherwise, and its
+  // diameter over the next run.
+  std::vector<double> growth_rates_;
+  GrowthRamps growth_ramps_;
   double friction_ = 0;  // between grains now
   double youngs_modulus_ = 0, density_scale_ = 1, timestep_ = 0;  // LIGGGHTS's now
   // The simulated time at a DEM step, from which it goes on at timestep_ per step.

@@ -52,6 +52,8 @@ void write_face_stl(const std::filesystem::path& path, const Box& b, Face face) 
   out << "endsolid " << face_name(face) << "\n";
 }
 
+std::string growth_variable(const ParticleGroup& g) { return "grow_" + g.name; }
+
 std::string repeated(std::size_t n, double value) {
   std::vector<std::string> v(n, fmt::format("{:.9g}", value));
   return fmt::format("{}", fmt::join(v, " "));
@@ -85,7 +87,7 @@ std::vector<std::string> stiffness_commands(const DemSpec& dem, double youngs_mo
 std::vector<std::string> gravity_commands(const DemSpec& dem, double density_scale) {
   const double g = norm(dem.gravity);
   if (g == 0) return {};
-  return {fmt::format("fix gravity all gravity {:.9g} vector {:.9g} {:.9g} {:.9g}", g / density_scale,
+  return {fmt::format("fix {} all gravity {:.9g} vector {:.9g} {:.9g} {:.9g}", kGravityFix, g / density_scale,
                       dem.gravity[0] / g, dem.gravity[1] / g, dem.gravity[2] / g)};
 }
 
@@ -93,7 +95,21 @@ std::vector<std::string> density_commands(const DemSpec& dem, double density_sca
   std::vector<std::string> cmds;
   for (std::size_t gi = 0; gi < dem.particles.size(); ++gi)
     cmds.push_back(fmt::format("set type {} density {:.9g}", gi + 1, density_scale * dem.particles[gi].density));
-  for (auto& c : gravity_commands(dem, density_scale)) cmds.push_back(c);
+  return cmds;
+}
+
+
+std::vector<std::string> growth_commands(const DemSpec& dem) {
+  std::vector<std::string> cmds;
+  // reset no: the grown diameters stay when the run ends.
+  for (const auto& g : dem.particles)
+    cmds.push_back(fmt::format("fix {0} {1} adapt 1 atom diameter v_{0} reset no", growth_variable(g), group_id(g.name)));
+  return cmds;
+}
+
+std::vector<std::string> growth_end_commands(const DemSpec& dem) {
+  std::vector<std::string> cmds;
+  for (const auto& g : dem.particles) cmds.push_back(fmt::format("unfix {}", growth_variable(g)));
   return cmds;
 }
 
@@ -154,7 +170,7 @@ std::vector<std::string> wall_commands(const DemSpec& dem, const std::filesystem
     names.push_back(face_name(f));
   }
   for (auto& c : wall_contact_commands(dem, std::nullopt)) cmds.push_back(c);
-  for (auto& c : wall_velocity_commands(WallVelocities{})) cmds.push_back(c);
+  for (auto& c : motion_variable_commands(dem, WallVelocities{}, full_size(dem))) cmds.push_back(c);
   for (const auto& name : names)
     cmds.push_back(fmt::format("fix move_{0} all move/mesh mesh {0} linear/variable v_{0}_vx v_{0}_vy v_{0}_vz", name));
   return cmds;
@@ -171,7 +187,7 @@ std::vector<std::string> group_commands(const DemSpec& dem) {
 }  // namespace
 
 std::vector<std::string> setup_commands(const DemSpec& dem, const std::filesystem::path& workdir,
-                                        const std::string& restart, bool write_files) {
+                                        const std::string& restart, bool write_files, double placement_scale) {
   // Bin size 0: LIGGGHTS's own, half the neighbour cutoff.
   std::vector<std::string> cmds{fmt::format("atom_modify map array sort {} 0", dem.sort_interval)};
   if (restart.empty()) {
@@ -179,7 +195,7 @@ std::vector<std::string> setup_commands(const DemSpec& dem, const std::filesyste
     const Box box = dem.simulation_box();
     const std::array<double, 6> bounds{box.min[0], box.max[0], box.min[1], box.max[1], box.min[2], box.max[2]};
     const auto data = workdir / "initial_packing.data";
-    if (write_files) write_data_file(data, initial_packing(dem), dem.particles.size(), bounds);
+    if (write_files) write_data_file(data, initial_packing(dem, placement_scale), dem.particles.size(), bounds);
     cmds.push_back(fmt::format("read_data {}", liggghts_path(data)));
   } else {
     cmds.push_back(fmt::format("read_restart {}", liggghts_path(restart)));
@@ -204,8 +220,18 @@ std::vector<std::string> setup_commands(const DemSpec& dem, const std::filesyste
   return cmds;
 }
 
-std::vector<std::string> wall_velocity_commands(const WallVelocities& velocities) {
+GrowthRamps full_size(const DemSpec& dem) {
+  GrowthRamps ramps;
+  for (const auto& g : dem.particles) ramps.push_back({g.diameter, g.diameter});
+  return ramps;
+}
+
+std::vector<std::string> motion_variable_commands(const DemSpec& dem, const WallVelocities& velocities,
+                                                  const GrowthRamps& growth) {
   std::vector<std::string> cmds;
+  for (std::size_t g = 0; g < dem.particles.size(); ++g)
+    cmds.push_back(fmt::format("variable {} equal ramp({:.12g},{:.12g})", growth_variable(dem.particles[g]),
+                               growth[g][0], growth[g][1]));
   for (Face f : kFaces)
     for (int a = 0; a < 3; ++a)
       cmds.push_back(fmt::format("variable {}_v{} equal {:.12g}", face_name(f), "xyz"[a],

@@ -16,6 +16,7 @@ inline constexpr const char* kIntegrationFix = "integration";
 inline constexpr const char* kFluidForceFix = "fluid_force";
 inline constexpr const char* kWallFix = "walls";
 inline constexpr const char* kScreenFix = "screen";
+inline constexpr const char* kGravityFix = "gravity";
 
 // The LIGGGHTS group of a case's particle group.
 std::string group_id(const std::string& particle_group);
@@ -28,18 +29,28 @@ std::vector<std::string> wall_contact_commands(const DemSpec& dem, std::optional
 // `workdir`, named after the face) and the particles of the case; or, given a restart
 // file, the box and particles of that file with the case's models around them.
 // `write_files`: false on all MPI ranks but the first, which writes the files they read.
+// `placement_scale`: new grains are placed at this fraction of their diameters (a first
+// stage's grain_growth grows them).
 std::vector<std::string> setup_commands(const DemSpec& dem, const std::filesystem::path& workdir,
-                                        const std::string& restart = "", bool write_files = true);
+                                        const std::string& restart = "", bool write_files = true,
+                                        double placement_scale = 1);
 
 // (Re)defines the sliding friction of every pair of grain types and of grains with the
 // walls; LIGGGHTS reads it at its next set-up.
 std::string friction_command(const DemSpec& dem, double friction);
 // The contacts' Young's modulus, for every grain and the walls.
 std::vector<std::string> stiffness_commands(const DemSpec& dem, double youngs_modulus);
-// Gravity on the grains' true mass when their inertia is scaled by `density_scale`.
+// Gravity on the grains' true mass when their inertia is scaled by `density_scale`
+// (none at an infinite scale).
 std::vector<std::string> gravity_commands(const DemSpec& dem, double density_scale);
-// Every group's density times `density_scale`, and gravity to match.
+// Every group's density times `density_scale` (gravity_commands give the weight to match).
 std::vector<std::string> density_commands(const DemSpec& dem, double density_scale);
+
+// Grains that grow (a stage's grain_growth): LIGGGHTS's fix adapt sets every grain's
+// diameter, and its mass at its density, each step from its group's ramp over the run
+// (motion_variable_commands).
+std::vector<std::string> growth_commands(const DemSpec& dem);
+std::vector<std::string> growth_end_commands(const DemSpec& dem);
 
 // A path as a LIGGGHTS command takes it: relative to dem_proc's working directory, its own
 // folder in the run folder (ChildOptions::enter_workdir), because LIGGGHTS splits a command
@@ -47,13 +58,18 @@ std::vector<std::string> density_commands(const DemSpec& dem, double density_sca
 std::string liggghts_path(const std::filesystem::path& path);
 
 using WallVelocities = std::array<Vec3, 6>;  // indexed by Face
+// Each particle group's diameter over the next run, from and to [m] (case order).
+using GrowthRamps = std::vector<std::array<double, 2>>;
+GrowthRamps full_size(const DemSpec& dem);
 
-// Commands that set the velocities of all six walls from now on. Every wall moves by
-// `fix move/mesh linear/variable` on three equal-style variables defined with the walls,
-// so a new velocity is a variable redefinition: no fix change, no LIGGGHTS set-up (4 ms
-// for 1000 particles here). LIGGGHTS moves a redefined variable to the end of its list
-// while the fixes keep the index they found at set-up; redefining all eighteen, in
-// the order of definition and after every other variable, restores every index.
-std::vector<std::string> wall_velocity_commands(const WallVelocities& velocities);
+// Commands that set the velocities of all six walls, and the grains' diameters, from now
+// on. Every wall moves by `fix move/mesh linear/variable` on three equal-style variables
+// defined with the walls, so a new velocity is a variable redefinition: no fix change, no
+// LIGGGHTS set-up (4 ms for 1000 particles here); a growing group's `fix adapt` reads its
+// own variable. LIGGGHTS moves a redefined variable to the end of its list while the
+// fixes keep the index they found at set-up; redefining all of them, always in the order
+// of definition and after every other variable, restores every index.
+std::vector<std::string> motion_variable_commands(const DemSpec& dem, const WallVelocities& velocities,
+                                                  const GrowthRamps& growth);
 
 }  // namespace cfddem::dem

@@ -55,32 +55,34 @@ class Bins {
 
 }  // namespace
 
-std::vector<Grain> initial_packing(const DemSpec& dem) {
+std::vector<Grain> initial_packing(const DemSpec& dem, double scale) {
   std::vector<Grain> grains;
   Bins bins(dem.largest_diameter(), dem.domain);
   for (std::size_t gi = 0; gi < dem.particles.size(); ++gi) {
     const auto& g = dem.particles[gi];
     const int type = static_cast<int>(gi) + 1;
+    const double diameter = scale * g.diameter;
     for (const auto& p : g.positions) {
       bins.add(p, grains.size());
-      grains.push_back({type, g.diameter, g.density, p});
+      grains.push_back({type, diameter, g.density, p});
     }
     std::mt19937_64 random(g.seed);
     std::array<std::uniform_real_distribution<double>, 3> along;
-    for (int a = 0; a < 3; ++a) along[a] = std::uniform_real_distribution<double>(g.region.min[a] + g.diameter / 2,
-                                                                                 g.region.max[a] - g.diameter / 2);
+    for (int a = 0; a < 3; ++a) along[a] = std::uniform_real_distribution<double>(g.region.min[a] + diameter / 2,
+                                                                                 g.region.max[a] - diameter / 2);
     for (int n = 0; n < g.count; ++n) {
       int attempt = 0;
       Vec3 p{};
       do {
         if (++attempt > kAttempts)
           throw std::runtime_error(fmt::format(
-              "dem.particles[{}] ({}): only {} of {} grains fit into its region without overlaps; give them a "
-              "larger (taller) region and let a later stage compress them", gi, g.name, n, g.count));
+              "dem.particles[{}] ({}): only {} of {} grains fit into its region without overlaps at {:g} of their "
+              "diameter; give them a larger region, or a smaller grain_growth.initial_scale in the first stage",
+              gi, g.name, n, g.count, scale));
         for (int a = 0; a < 3; ++a) p[a] = along[a](random);
-      } while (bins.overlaps(p, g.diameter, grains));
+      } while (bins.overlaps(p, diameter, grains));
       bins.add(p, grains.size());
-      grains.push_back({type, g.diameter, g.density, p});
+      grains.push_back({type, diameter, g.density, p});
     }
   }
   return grains;

@@ -18,8 +18,9 @@ struct Grain {
 
 // Every group in case order: its listed positions, then `count` grains placed one by
 // one at random inside its region (wholly inside it), none overlapping any grain placed
-// before. Throws, naming the group, when a grain finds no room.
-std::vector<Grain> initial_packing(const DemSpec& dem);
+// before. Grains are placed at `scale` of their diameters (a stage grows them to full
+// size). Throws, naming the group, when a grain finds no room.
+std::vector<Grain> initial_packing(const DemSpec& dem, double scale = 1);
 
 // The grains as a LIGGGHTS data file (atom style granular) with the given box.
 void write_data_file(const std::filesystem::path& path, const std::vector<Grain>& grains, std::size_t types,

@@ -25,7 +25,7 @@
 name: quick_specimen
 dem:
   timestep: 4.0e-6
-  domain: {min: [0, 0, 0], max: [0.036, 0.036, 0.14]}   # tall: room to place the grains loose
+  domain: {min: [0, 0, 0], max: [0.036, 0.036, 0.056]}   # the box the grains are grown in
   contact: {youngs_modulus: 2.0e8, poisson_ratio: 0.3, restitution: 0.3, friction: 0.5, rolling_friction: 0.05}
   particles:
     - name: coarse
@@ -34,13 +34,13 @@ dem:
       # The same coarse count whatever the fines content: the number that fills the
       # 36 x 36 x 48 mm specimen alone at a void ratio of 0.75.
       fills: {specimen_size: [0.036, 0.036, 0.048], void_ratio: 0.75}
-      region: {min: [0, 0, 0], max: [0.036, 0.036, 0.14]}
+      region: {min: [0, 0, 0], max: [0.036, 0.036, 0.056]}
       seed: 15485863
     - name: fine
       diameter: 0.002
       density: 2720
       fines_content: {of: coarse, mass_fraction: 0.1}
-      region: {min: [0, 0, 0], max: [0.036, 0.036, 0.14]}
+      region: {min: [0, 0, 0], max: [0.036, 0.036, 0.056]}
       seed: 32452843
   screen: {face: z_min, holds: [coarse], removal_distance: 0.006}
   measurement_inset: 0.006   # half a coarse diameter: the specimen is only 3 wide
@@ -55,11 +55,16 @@ coupling:
   interval: 100
 confining_pressures: [100000, 200000, 400000]   # the paper's
 stages:
-  - {name: generate, duration: 0.25, fluid: false, friction: 0}
+  - name: generate
+    duration: 0.1
+    fluid: false
+    friction: 0
+    gravity: false
+    grain_growth: {initial_scale: 0.75, duration: 0.06}
   - name: prepare
     duration: 0.4
     fluid: false
-    friction: 0
+    gravity: false
     servo: {controller: adaptive, walls: [z_max], target_stress: 10000, max_wall_speed: 0.4, gain: 0.5}
     until: {stress_tolerance: 0.01, kinetic_energy_ratio: 1.0e-4}
     dem: {youngs_modulus: 3.2e9, rayleigh_fraction: 0.2}

@@ -64,6 +64,11 @@ Box DemSpec::simulation_box() const {
   return box;
 }
 
+bool DemSpec::is_fine(std::size_t group) const {
+  const auto& g = particles.at(group);
+  return screen ? !screen->holds_group(g.name) : g.diameter < largest_diameter();
+}
+
 double DemSpec::largest_diameter() const {
   double d = 0;
   for (const auto& g : particles) d = std::max(d, g.diameter);
@@ -210,6 +215,9 @@ DemSpec read_dem(CaseReader r) {
   if (!(d.measurement_inset >= 0 && 2 * d.measurement_inset < *std::min_element(size.begin(), size.end())))
     r.fail("measurement_inset", "a non-negative length below half the DEM domain's smallest side",
            fmt::format("{}", d.measurement_inset));
+  d.measurement_layers = r.optional<int>("measurement_layers", 5, "a whole number of layers from 1 to 100");
+  if (d.measurement_layers < 1 || d.measurement_layers > 100)
+    r.fail("measurement_layers", "a whole number of layers from 1 to 100", fmt::format("{}", d.measurement_layers));
   r.done();
   return d;
 }
@@ -417,6 +425,19 @@ void read_stiffness_number(CaseReader& r, const DemSpec& dem, StageDemSpec& s, d
   s = stage_dem_at(s, dem, highest_pressure);
 }
 
+// The stage's duration bounds its growth: the grains must reach full size inside it.
+GrainGrowthSpec read_grain_growth(CaseReader r, double stage_duration) {
+  GrainGrowthSpec g{};
+  const char* scale = "a fraction in (0, 1] of the grains' diameters";
+  g.initial_scale = r.positive("initial_scale", scale);
+  if (!(g.initial_scale <= 1)) r.fail("initial_scale", scale, fmt::format("{}", g.initial_scale));
+  const std::string within = fmt::format("a positive time [s] no longer than the stage ({} s)", stage_duration);
+  g.duration = r.positive("duration", within.c_str());
+  if (!(g.duration <= stage_duration)) r.fail("duration", within, fmt::format("{} s", g.duration));
+  r.done();
+  return g;
+}
+
 // A stage's own DEM settings, the case's where it sets none. A scaled density makes
 // fines settle and follow the fluid slower (their drag relaxation time grows with it),
 // so with fluid it is taken only when the stage says so. `highest_pressure` [Pa]: the
@@ -479,6 +500,9 @@ StageSpec read_stage(CaseReader& r, const DemSpec& dem, const std::optional<Flui
     for (Face f : {s.seepage->inlet, s.seepage->outlet}) s.boundaries[static_cast<int>(f)] = {BoundaryKind::Pressure, 0};
   }
   s.screen = r.optional<bool>("screen", false, "true or false");
+  // Off while a specimen is packed, so that the fines cannot fall through the skeleton.
+  s.gravity = r.optional<bool>("gravity", true, "true or false");
+  if (r.has("grain_growth")) s.grain_growth = read_grain_growth(r.child("grain_growth"), s.duration);
   s.friction = r.optional<double>("friction", dem.contact.friction, "a non-negative friction coefficient");
   if (!(s.friction >= 0)) r.fail("friction", "a non-negative friction coefficient", fmt::format("{}", s.friction));
   if (s.screen && s.seepage && dem.screen && dem.screen->face != s.seepage->outlet)
@@ -686,6 +710,11 @@ Case load_case(const std::filesystem::path& path, const std::vector<std::string>
     if (!skip) c.stages.push_back(stage);
   }
   if (c.stages.empty()) top.fail("stages", "at least one stage without skip: true", "none");
+  for (std::size_t i = 1; i < c.stages.size(); ++i)
+    if (c.stages[i].grain_growth)
+      top.fail(fmt::format("stage '{}'", c.stages[i].name),
+               "grain_growth in the first stage only (the grains are placed at its initial_scale)",
+               fmt::format("stage {} of the run", i + 1));
   check_stage_order(c, top);
   top.done();
 

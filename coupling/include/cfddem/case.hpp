@@ -92,6 +92,12 @@ struct DemSpec {
   // Void ratio is also measured in the wall box shrunk by this on every side, away
   // from the looser packing against the walls.
   double measurement_inset;  // [m]
+  // The specimen is also measured in this many equal layers along z, the flow's axis,
+  // between its walls: each layer's fines fraction and void ratio.
+  int measurement_layers;
+  // The fines: the groups the screen lets through, or without a screen every group
+  // smaller than the largest.
+  bool is_fine(std::size_t group) const;
   // Edge of LIGGGHTS's neighbour bins [m]; 0: dem_proc's choice (cfddem/neighbour_bins.hpp).
   double bin_size;
   std::uint64_t capacity() const;  // shared-memory slots needed
@@ -167,6 +173,16 @@ struct StageDemSpec {
   double rayleigh_fraction;  // [-], 0 where the step was given in seconds
 };
 
+// Grains grown to their diameters in the stage that begins the run: placed without
+// overlaps at `initial_scale` of their diameters, then grown at a steady rate for
+// `duration` seconds and held at full size for the rest of the stage (stage key
+// `grain_growth`). Without gravity, the grains of every size are packed where they were
+// placed: the mixture stays as mixed as its random placement.
+struct GrainGrowthSpec {
+  double initial_scale;  // of every group's diameter, in (0, 1]
+  double duration;       // [s]
+};
+
 // The stage's DEM settings in the branch at confining pressure p [Pa] (or as they are,
 // where the stage sets no stiffness number).
 StageDemSpec stage_dem_at(const StageDemSpec& s, const DemSpec& dem, double confining_pressure);
@@ -183,6 +199,8 @@ struct StageSpec {
   std::optional<ServoSpec> servo;
   std::optional<SeepageSpec> seepage;
   bool screen;               // the DEM's screen face is open
+  bool gravity;              // the grains have weight (dem.gravity) in this stage
+  std::optional<GrainGrowthSpec> grain_growth;
   // Sliding friction between grains (and with the walls) in this stage, e.g. low while
   // a specimen is packed to a dense state; the contact's friction otherwise.
   double friction;
