@@ -10,6 +10,9 @@ and writes into RUN_FOLDER/pictures/:
                                 colour by class (coarse-coarse, coarse-fine, ...)
   fluid_during_seepage.png      porosity and pressure on the vertical cut through the
                                 fluid grid's middle, halfway through seepage
+  fines_profile.png             the fines' mass fraction and the void ratio layer by layer
+                                along z as seepage starts, halfway and as it ends: where
+                                the fines went (out, or down into a clogged layer)
 A run without a seepage stage gets the same pictures of its first and last snapshots
 (named ..._start, ..._end, fluid_<stage>.png). Uses matplotlib (Agg), which the
 project's packages already bring: no ParaView or X server is needed."""
@@ -139,6 +142,56 @@ def fluid_cut(snap, fluid, title, path):
     plt.close(fig)
 
 
+def layer_profile(h5, case, name):
+    """(heights, fines fractions, void ratios) of each row of a stage's series."""
+    series = h5[f"stages/{name}/series"]
+    n = case["dem"]["measurement_layers"]
+    if f"specimen.layer.{n - 1}.fines_fraction" not in series:
+        return None
+    inset = case["dem"]["measurement_inset"]
+    bottom = series["dem.wall_position.z_min"][:] + inset
+    height = (series["dem.wall_position.z_max"][:] - inset - bottom) / n
+    z = bottom[:, None] + (np.arange(n)[None, :] + 0.5) * height[:, None]
+    fines = np.stack([series[f"specimen.layer.{i}.fines_fraction"][:] for i in range(n)], axis=1)
+    # A layer that held no grain in a stage's first row has no void-ratio column.
+    missing = np.full(len(bottom), np.nan)
+    voids = np.stack([series[f"specimen.layer.{i}.void_ratio"][:] if f"specimen.layer.{i}.void_ratio" in series
+                      else missing for i in range(n)], axis=1)
+    return series["time"][:], z, fines, voids
+
+
+def fines_profile(h5, case, path):
+    """The layers as seepage starts, halfway and at its end (or the run's first and last
+    rows without a seepage stage)."""
+    stages = [s["name"] for s in case["stages"] if not s.get("skip") and s["name"] in h5["stages"]]
+    seepage = [s["name"] for s in case["stages"] if s.get("seepage") and s["name"] in stages]
+    if seepage:
+        profile = layer_profile(h5, case, seepage[0])
+        if profile is None:
+            return False
+        rows, title = [0, len(profile[0]) // 2, len(profile[0]) - 1], seepage[0]
+        moments = [profile] * 3
+    else:
+        first, last = layer_profile(h5, case, stages[0]), layer_profile(h5, case, stages[-1])
+        if first is None or last is None:
+            return False
+        rows, title, moments = [0, len(last[0]) - 1], f"{stages[0]} start, {stages[-1]} end", [first, last]
+    fig, (ax_f, ax_e) = plt.subplots(1, 2, figsize=(SIZE[0] * 1.5, SIZE[1]), sharey=True)
+    for (t, z, fines, voids), row in zip(moments, rows):
+        text = f"t = {t[row]:.3g} s"
+        ax_f.plot(fines[row], z[row] * 1e3, "o-", label=text)
+        ax_e.plot(voids[row], z[row] * 1e3, "o-", label=text)
+    ax_f.set_xlabel("fines mass fraction of the layer [-]")
+    ax_e.set_xlabel("void ratio of the layer [-]")
+    ax_f.set_ylabel("layer centre z [mm]")
+    ax_f.legend()
+    fig.suptitle(f"layers along the flow, {title}")
+    fig.tight_layout()
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    return True
+
+
 def label(entry):
     timeline, stage, snap = entry
     return f"{stage}, t = {float(snap.attrs['time']):.4g} s"
@@ -174,6 +227,8 @@ def render(folder):
             path = out / (f"fluid_during_{tag}.png" if tag else f"fluid_{entry[1]}.png")
             fluid_cut(entry[2], case["fluid"], label(entry), path)
             written.append(path)
+        if fines_profile(h5, case, out / "fines_profile.png"):
+            written.append(out / "fines_profile.png")
     for path in written:
         print(path)
 

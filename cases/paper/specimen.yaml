@@ -17,9 +17,16 @@
 #   and the peak goes with the number, not E or p alone (docs/convergence.md).
 # - coarse count: the grains that alone fill the 90 x 90 x 135 mm specimen at a void
 #   ratio of 0.75, the same for every fines content (the paper fixes the coarse count).
-# - generation and preparation without friction, to a dense state; preparation by the
-#   top wall at 10 kPa (the fluid does not see the DEM walls: side walls that moved in
-#   would let water bypass the specimen).
+# - generation and preparation without gravity, so that the fines cannot fall through the
+#   coarse skeleton (dropped under gravity they gathered in the bottom third): the grains
+#   are placed at random without overlaps at 0.75 of their diameters in the box and
+#   grown to full size in 0.06 s without friction (the radius-expansion method of DEM
+#   specimens), then the top wall takes
+#   them to 10 kPa with the grains' friction on; frictionless, loose fines rattle through
+#   the skeleton to the looser packing against the walls. Gravity acts from seepage on.
+#   The box (160 mm) is a little taller than the grown specimen at FC 10 %; the fluid does
+#   not see the DEM walls, so the side walls stay on the fluid domain's sides (side walls
+#   that moved in would let water bypass the specimen).
 # - seepage downwards, through the bottom wall opened into a screen that holds the
 #   coarse grains; fines 6 mm past it are removed and counted.
 # - seepage: the paper's 30 s at most; it ends once less than 0.1 % of the initial fines
@@ -30,20 +37,20 @@
 name: paper_specimen
 dem:
   timestep: 4.0e-6
-  domain: {min: [0, 0, 0], max: [0.09, 0.09, 0.4]}   # tall: room to place the grains loose
+  domain: {min: [0, 0, 0], max: [0.09, 0.09, 0.16]}   # the box the grains are grown in
   contact: {youngs_modulus: 2.0e8, poisson_ratio: 0.25, restitution: 0.3, friction: 0.5, rolling_friction: 0.1}
   particles:
     - name: coarse
       diameter: 0.012
       density: 2720
       fills: {specimen_size: [0.09, 0.09, 0.135], void_ratio: 0.75}
-      region: {min: [0, 0, 0], max: [0.09, 0.09, 0.4]}
+      region: {min: [0, 0, 0], max: [0.09, 0.09, 0.16]}
       seed: 15485863
     - name: fine
       diameter: 0.002
       density: 2720
       fines_content: {of: coarse, mass_fraction: 0.3}
-      region: {min: [0, 0, 0], max: [0.09, 0.09, 0.4]}
+      region: {min: [0, 0, 0], max: [0.09, 0.09, 0.16]}
       seed: 32452843
   screen: {face: z_min, holds: [coarse], removal_distance: 0.006}
   measurement_inset: 0.012   # one coarse diameter
@@ -57,11 +64,12 @@ coupling:
   interval: 100
 confining_pressures: [100000, 200000, 400000]
 stages:
-  - {name: generate, duration: 0.5, fluid: false, friction: 0}
+  - {name: generate, duration: 0.1, fluid: false, friction: 0, gravity: false,
+     grain_growth: {initial_scale: 0.75, duration: 0.06}}
   - name: prepare
     duration: 1.0
     fluid: false
-    friction: 0
+    gravity: false
     servo: {controller: adaptive, walls: [z_max], target_stress: 10000, max_wall_speed: 0.4, gain: 0.5}
     until: {stress_tolerance: 0.01, kinetic_energy_ratio: 1.0e-4}
     dem: {youngs_modulus: 3.2e9, rayleigh_fraction: 0.2}

@@ -7,7 +7,7 @@
 # - contacts: Poisson 0.3, restitution 0.3 (grains in water), friction 0.5, rolling
 #   resistance 0.05 (epsd2); Young's modulus per stage, each at 0.2 of the fine grains'
 #   Rayleigh step (docs/convergence.md measured what each stage needs on this specimen):
-#   generation 2e8 Pa (4e-6 s; grains falling apart), preparation and seepage 3.2e9 Pa
+#   generation 2e8 Pa (4e-6 s; grains growing apart), preparation and seepage 3.2e9 Pa
 #   (1e-6 s; one modulus for both, so that no stiffer contacts meet the prepared
 #   specimen between the fixed walls of seepage; the erosion ratio is 13 % lower at
 #   2e8 Pa and not shown converged), consolidation and shear 1.28e10 Pa (5e-7 s, as the
@@ -17,11 +17,17 @@
 #   cases/paper) would run the 100 and 200 kPa branches at 2 and 1.4 times the step.
 # - its strength is of a specimen three grains wide: 6 degrees above that of 5 x 5 x 7.5
 #   coarse diameters at the same settings (docs/convergence.md).
-# - generation and preparation without friction, for a dense specimen; the grains'
-#   friction from seepage on.
+# - generation and preparation without gravity, so that the fines cannot fall through the
+#   coarse skeleton (dropped under gravity, as this case did before, they gathered in the
+#   bottom third): the grains are placed at random without overlaps at 0.75 of their
+#   diameters in the 36 x 36 x 56 mm box and grown to full size in 0.06 s without
+#   friction (the radius-expansion method of DEM specimens of gap-graded soils), then the
+#   top wall takes them to 10 kPa with the grains' friction on (frictionless, loose fines
+#   rattle through the skeleton to where it leaves them room). The box is about the
+#   grown specimen's height at FC 10 and 20 %. Gravity acts from seepage on.
 # - seepage downwards (the paper does not say), with the bottom wall as the screen.
-# - preparation by the top wall alone: the fluid does not see the DEM walls, so the
-#   side walls stay on the fluid domain's sides, or water would bypass the specimen.
+# - the side walls stay on the fluid domain's sides: the fluid does not see the DEM
+#   walls, and water would bypass the specimen beside walls that moved in.
 name: quick_specimen
 dem:
   timestep: 4.0e-6
@@ -48,7 +54,7 @@ fluid:
   solver: native
   # Longer than the specimen along the flow, as in the paper (225 mm around 135 mm).
   domain: {min: [0, 0, -0.016], max: [0.036, 0.036, 0.064]}
-  cells: [6, 6, 13]
+  cells: [3, 3, 7]           # 12 x 12 x 11.4 mm: a cell holds 1.8 coarse grains' volume, as the paper case's 15 mm cells
   timestep: 4.0e-4
   walls: slip
 coupling:

@@ -42,9 +42,11 @@ double terminal_velocity(const DragLaw& law, double diameter, double particle_de
 
 namespace {
 
+// `size_scale`: the grains' size against their diameters (a growth starts below 1); the
+// Rayleigh step goes with the radius.
 Finding rayleigh_finding(const std::string& where, double timestep, double youngs_modulus, double density_scale,
-                         const DemSpec& dem, const char* keys) {
-  const double dt_r = smallest_rayleigh_step(dem, youngs_modulus, density_scale);
+                         const DemSpec& dem, const char* keys, double size_scale = 1) {
+  const double dt_r = size_scale * smallest_rayleigh_step(dem, youngs_modulus, density_scale);
   const double ratio = timestep / dt_r;
   return {where + "DEM step / Rayleigh step of the smallest particle", ratio, 0.3, ratio <= 0.3,
           fmt::format("dt_DEM = {:.3g} s, Rayleigh step = {:.3g} s (E = {:.3g} Pa{}){}", timestep, dt_r,
@@ -57,12 +59,15 @@ std::vector<Finding> rayleigh_findings(const Case& c) {
   const DemSpec& dem = c.dem;
   std::vector<Finding> out{rayleigh_finding("", dem.timestep, dem.contact.youngs_modulus, 1, dem,
                                             "lower dem.timestep or dem.contact.youngs_modulus")};
-  for (const auto& s : c.stages)
+  for (const auto& s : c.stages) {
+    const double size = s.grain_growth ? s.grain_growth->initial_scale : 1.0;
     if (s.dem.timestep != dem.timestep || s.dem.youngs_modulus != dem.contact.youngs_modulus ||
-        s.dem.density_scale != 1)
-      out.push_back(rayleigh_finding(fmt::format("stage {}: ", s.name), s.dem.timestep, s.dem.youngs_modulus,
-                                     s.dem.density_scale, dem,
-                                     "lower the stage's dem.timestep or dem.rayleigh_fraction"));
+        s.dem.density_scale != 1 || size != 1)
+      out.push_back(rayleigh_finding(fmt::format("stage {}{}: ", s.name,
+                                                 size != 1 ? fmt::format(" (grains at {:g} of their size)", size) : ""),
+                                     s.dem.timestep, s.dem.youngs_modulus, s.dem.density_scale, dem,
+                                     "lower the stage's dem.timestep or dem.rayleigh_fraction", size));
+  }
   return out;
 }
 

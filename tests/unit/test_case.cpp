@@ -217,3 +217,19 @@ TEST(Case, PerPressureStagesComeLastAndSkippedStagesAreLeftOut) {
                 .find("a shared stage before the per-pressure stages"),
             std::string::npos);
 }
+
+TEST(Case, GrainsGrowInTheFirstStageOnlyAndWithinItsDuration) {
+  const auto c = load_case(kQuick);
+  ASSERT_TRUE(c.stages[0].grain_growth.has_value());
+  EXPECT_DOUBLE_EQ(c.stages[0].grain_growth->initial_scale, 0.75);
+  EXPECT_FALSE(c.stages[0].gravity);
+  EXPECT_TRUE(c.stages[2].gravity);  // the default: seepage has weight
+  EXPECT_NE(error_of(kQuick, {"stages[1].grain_growth={initial_scale: 0.8, duration: 0.01}"})
+                .find("grain_growth in the first stage only"),
+            std::string::npos);
+  EXPECT_NE(error_of(kQuick, {"stages[0].grain_growth.duration=0.2"}).find("no longer than the stage (0.1 s)"),
+            std::string::npos);
+  EXPECT_NE(error_of(kQuick, {"stages[0].grain_growth.initial_scale=1.2"}).find("a fraction in (0, 1]"),
+            std::string::npos);
+  EXPECT_NE(error_of(kQuick, {"stages[0].gravity=sometimes"}).find("stages[0].gravity"), std::string::npos);
+}
