@@ -48,7 +48,8 @@ Finding rayleigh_finding(const std::string& where, double timestep, double young
                          const DemSpec& dem, const char* keys, double size_scale = 1) {
   const double dt_r = size_scale * smallest_rayleigh_step(dem, youngs_modulus, density_scale);
   const double ratio = timestep / dt_r;
-  return {where + "DEM step / Rayleigh step of the smallest particle", ratio, 0.3, ratio <= 0.3,
+  const std::string grown = size_scale != 1 ? fmt::format(" at {:g} of its size (grains that grow)", size_scale) : "";
+  return {where + "DEM step / Rayleigh step of the smallest particle" + grown, ratio, 0.3, ratio <= 0.3,
           fmt::format("dt_DEM = {:.3g} s, Rayleigh step = {:.3g} s (E = {:.3g} Pa{}){}", timestep, dt_r,
                       youngs_modulus, density_scale == 1 ? "" : fmt::format(", density x {:g}", density_scale),
                       advice(ratio <= kNearLimit * 0.3, fmt::format("keep the ratio at 0.1 to 0.2 ({})", keys)))};
@@ -63,9 +64,8 @@ std::vector<Finding> rayleigh_findings(const Case& c) {
     const double size = s.grain_growth ? s.grain_growth->initial_scale : 1.0;
     if (s.dem.timestep != dem.timestep || s.dem.youngs_modulus != dem.contact.youngs_modulus ||
         s.dem.density_scale != 1 || size != 1)
-      out.push_back(rayleigh_finding(fmt::format("stage {}{}: ", s.name,
-                                                 size != 1 ? fmt::format(" (grains at {:g} of their size)", size) : ""),
-                                     s.dem.timestep, s.dem.youngs_modulus, s.dem.density_scale, dem,
+      out.push_back(rayleigh_finding(fmt::format("stage {}: ", s.name), s.dem.timestep, s.dem.youngs_modulus,
+                                     s.dem.density_scale, dem,
                                      "lower the stage's dem.timestep or dem.rayleigh_fraction", size));
   }
   return out;
