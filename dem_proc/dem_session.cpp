@@ -144,8 +144,7 @@ void DemSession::read_checkpoint(const std::string& path) {
     for (const auto& cmd : gravity_commands(case_.dem, density_scale_)) command(cmd);
     needs_setup_ = true;
   }
-  // The stage that goes on sets gravity and growth as its own (begin_stage).
-
+  // Gravity and growth are the stage's that goes on (begin_stage).
   publish_state();
 }
 

@@ -6,24 +6,24 @@
 # rate and step studies test consolidation and shear: `--set stages[2].skip=false` erodes.
 # Shear to 8 % axial strain only: at a stiffness number (E/p)^(2/3) of 1,000 and more
 # the peak comes at 1-3 % (docs/convergence.md, section a).
-# Generated as the quick specimen, grown without gravity in a box of 106 mm.
+# Generated as the quick specimen, grown without gravity in a box of 104 mm.
 name: medium_specimen
 dem:
   timestep: 4.0e-6
-  domain: {min: [0, 0, 0], max: [0.06, 0.06, 0.106]}   # the box the grains are grown in
+  domain: {min: [0, 0, 0], max: [0.06, 0.06, 0.104]}   # the box the grains are grown in
   contact: {youngs_modulus: 2.0e8, poisson_ratio: 0.3, restitution: 0.3, friction: 0.5, rolling_friction: 0.05}
   particles:
     - name: coarse
       diameter: 0.012
       density: 2720
       fills: {specimen_size: [0.06, 0.06, 0.09], void_ratio: 0.75}
-      region: {min: [0, 0, 0], max: [0.06, 0.06, 0.106]}
+      region: {min: [0, 0, 0], max: [0.06, 0.06, 0.104]}
       seed: 15485863
     - name: fine
       diameter: 0.002
       density: 2720
       fines_content: {of: coarse, mass_fraction: 0.1}
-      region: {min: [0, 0, 0], max: [0.06, 0.06, 0.106]}
+      region: {min: [0, 0, 0], max: [0.06, 0.06, 0.104]}
       seed: 32452843
   screen: {face: z_min, holds: [coarse], removal_distance: 0.006}
   measurement_inset: 0.006   # half a coarse diameter, as the quick specimen

@@ -1,7 +1,8 @@
 # The quick programme: five specimens of cases/quick/specimen.yaml, each consolidated
 # and sheared at 100, 200 and 400 kPa. Two fines contents, two hydraulic gradients, and
 # for each fines content the specimen before erosion (seepage skipped). About 48 minutes on
-# 2 cores at the present settings, about 28 with a core per specimen (the longest one):
+# 2 cores at the settings of the segregated specimens (before the generation grew the
+# grains without gravity), about 28 with a core per specimen (the longest one):
 #   cfddem campaign cases/quick/programme.yaml --jobs 2
 case: specimen.yaml
 specimens:

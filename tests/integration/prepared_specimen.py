@@ -7,14 +7,12 @@ wall within 1 % of 10 kPa and the kinetic energy ratio below 1e-4; no grain is l
 the box while it is generated and prepared (the screen is closed until seepage); the
 grains grown in their box without gravity reach their full diameters and masses; the
 prepared specimen is a mixture: each of its five layers holds its share of the fines
-within 25 % (the counting noise of about 140 fines a layer is 8 %). The generation the
-project had before (grains dropped through a tall box under gravity) is made here on
-purpose: the same figure flags it, and its seepage begins with a warning."""
+within 25 % (the counting noise of about 140 fines a layer is 8 %); segregation.py
+checks that the same figure flags the generation the project had before."""
 import os
 import shutil
 
 import numpy as np
-import yaml
 
 import harness
 
@@ -51,31 +49,4 @@ layers = [final[f"specimen.layer.{i}.fines_fraction"] for i in range(5)]
 checks.true("the prepared specimen is a mixture: every layer's fines within 25 % of the mean layer's",
             0 <= deviation < 0.25, f"(deviation {deviation:.3f}; fines mass fraction per layer {np.round(layers, 3)})")
 
-# The old generation: dropped under gravity through a box three times the specimen's
-# height, then straight into a short seepage.
-with open(os.path.join(args.root, harness.QUICK_CASE)) as f:
-    case = yaml.safe_load(f)
-tall = [0.036, 0.036, 0.14]
-case["dem"]["domain"]["max"] = tall
-for group in case["dem"]["particles"]:
-    group["region"]["max"] = tall
-case["stages"][0] = {"name": "generate", "duration": 0.25, "fluid": False, "friction": 0}
-case["stages"][1]["skip"] = True
-case["stages"][2]["duration"] = 0.002
-case["stages"] = case["stages"][:3]
-del case["confining_pressures"]
-dropped_case = os.path.join(args.work, "dropped.yaml")
-with open(dropped_case, "w") as f:
-    yaml.safe_dump(case, f)
-dropped = os.path.join(args.work, "dropped")
-rc, err, _ = harness.run(args, dropped_case, dropped, timeout=300)
-checks.true("the dropped specimen ran", rc == 0, err[-1500:] if rc else "")
-if rc == 0:
-    dropped_stages = harness.summary(dropped)["stages"]
-    flagged = dropped_stages["generate"]["final"]["specimen.fines_deviation"]
-    checks.true("the dropped specimen is flagged segregated by the same figure (deviation above 0.25)",
-                flagged > 0.25, f"({flagged:.3f})")
-    warnings = dropped_stages["seepage"].get("warnings", [])
-    checks.true("its seepage begins with a warning that it is segregated",
-                any("segregated" in w for w in warnings) and "segregated" in err, f"({warnings})")
 checks.finish()
