@@ -85,7 +85,8 @@ void record_specimen(const WallBox& box, const Segment& segment, const DemSpec& 
 
 void record_layers(const WallBox& box, const Segment& segment, const DemSpec& dem, Observables& row) {
   const auto& s = segment.slots();
-  // Across the whole section, which puts as many fines as it can in each layer, and
+  // Across the whole section, so that a layer holds as many fines as it can (with a
+  // lateral inset too the quick specimen's layers held 64, 25 % counting noise), and
   // inset along z only, away from the looser packing against the end walls.
   Box inner = box.bounds;
   inner.min[2] += dem.measurement_inset;
