@@ -44,9 +44,10 @@ void record_particles(const Segment& segment, Observables& row);
 void record_specimen(const WallBox& box, const Segment& segment, const DemSpec& dem, Observables& row);
 
 // The specimen in dem.measurement_layers equal layers along z between its end walls less
-// dem.measurement_inset at each (away from the looser packing against them), bottom first: specimen.layer.<i>.fines_fraction (the fines' share of the layer's solid
-// mass) and .void_ratio; and specimen.fines_deviation, the largest relative deviation of
-// a layer's fines mass from the mean layer's, the figure of how mixed the specimen is
+// dem.measurement_inset at each (away from the looser packing against them), bottom
+// first: specimen.layer.<i>.fines_fraction (the fines' share of the layer's solid mass)
+// and .void_ratio; and specimen.fines_deviation, the largest relative deviation of a
+// layer's fines mass from the mean layer's, the figure of how mixed the specimen is
 // (0: every layer holds as many fines). The fines' mass, not their mass fraction, makes
 // the figure: in a specimen a few coarse grains wide one coarse grain more or less in a
 // layer moves its mass fraction by a tenth, and says nothing of where the fines went.

@@ -93,7 +93,7 @@ struct DemSpec {
   // from the looser packing against the walls.
   double measurement_inset;  // [m]
   // The specimen is also measured in this many equal layers along z, the flow's axis,
-  // between its walls: each layer's fines fraction and void ratio.
+  // between its end walls less measurement_inset: each layer's fines and void ratio.
   int measurement_layers;
   // The fines: the groups the screen lets through, or without a screen every group
   // smaller than the largest.
