@@ -26,6 +26,13 @@ Box shrunk(const Box& b, double inset) {
   return s;
 }
 
+// DemSpec::is_fine for every particle group, once per row rather than per grain.
+std::vector<bool> fines_groups(const DemSpec& dem) {
+  std::vector<bool> fine;
+  for (std::size_t g = 0; g < dem.particles.size(); ++g) fine.push_back(dem.is_fine(g));
+  return fine;
+}
+
 }  // namespace
 
 WallBox wall_box(const observables::DemState& dem) {
@@ -64,8 +71,7 @@ void record_particles(const Segment& segment, Observables& row) {
 void record_specimen(const WallBox& box, const Segment& segment, const DemSpec& dem, Observables& row) {
   const auto& s = segment.slots();
   const Box inner = shrunk(box.bounds, dem.measurement_inset);
-  std::vector<bool> passes_screen;  // per particle group
-  for (const auto& g : dem.particles) passes_screen.push_back(dem.screen && !dem.screen->holds_group(g.name));
+  const auto fine = fines_groups(dem);
   double solid = 0, solid_inner = 0, fines_mass = 0;
   for (std::uint64_t k = 0; k < segment.capacity(); ++k) {
     if (!s.alive[k]) continue;
@@ -75,7 +81,7 @@ void record_specimen(const WallBox& box, const Segment& segment, const DemSpec& 
     solid += volume * inside;
     solid_inner += volume * sphere_fraction_inside(c, r, inner);
     const auto group = static_cast<std::size_t>(s.type[k] - 1);
-    if (passes_screen.at(group)) fines_mass += dem.particles[group].density * volume * inside;
+    if (fine.at(group)) fines_mass += dem.particles[group].density * volume * inside;
   }
   if (solid > 0) row["specimen.void_ratio"] = box.volume() / solid - 1;
   if (solid_inner > 0) row["specimen.void_ratio_measured"] = inner.volume() / solid_inner - 1;
@@ -94,6 +100,7 @@ void record_layers(const WallBox& box, const Segment& segment, const DemSpec& de
   const int n = dem.measurement_layers;
   const double bottom = inner.min[2], height = (inner.max[2] - inner.min[2]) / n;
   if (!(height > 0)) return;
+  const auto fine = fines_groups(dem);
   std::vector<double> solid(n, 0), mass(n, 0), fines_mass(n, 0);
   for (std::uint64_t k = 0; k < segment.capacity(); ++k) {
     if (!s.alive[k]) continue;
@@ -110,7 +117,7 @@ void record_layers(const WallBox& box, const Segment& segment, const DemSpec& de
       const double v = volume * sphere_fraction_inside(c, r, layer);
       solid[i] += v;
       mass[i] += density * v;
-      if (dem.is_fine(group)) fines_mass[i] += density * v;
+      if (fine[group]) fines_mass[i] += density * v;
     }
   }
   const double layer_volume = inner.volume() / n;

@@ -41,6 +41,9 @@ for group in ("coarse", "fine"):
     checks.true(f"no {group} grain lost while generated and prepared",
                 prepared[f"dem.count.{group}"][-1] == generated[f"dem.count.{group}"][0],
                 f"({generated[f'dem.count.{group}'][0]:.0f} -> {prepared[f'dem.count.{group}'][-1]:.0f})")
+placed, grown = generated["dem.solid_volume"][0], generated["dem.solid_volume"][-1]
+checks.near("the grains were placed at 0.75 of their diameters: solid volume 0.75^3 of the grown [-]",
+            placed / grown, 0.75 ** 3, 1e-9)
 for group, diameter in (("coarse", 0.012), ("fine", 0.002)):
     full = generated[f"dem.count.{group}"][-1] * 2720 * np.pi / 6 * diameter ** 3
     checks.near(f"grown {group} grains have their full mass [kg]", generated[f"dem.mass.{group}"][-1], full, 1e-9)
