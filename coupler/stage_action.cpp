@@ -1,12 +1,30 @@
 #include "stage_action.hpp"
 
 #include <algorithm>
+#include <limits>
 
 namespace cfddem {
 
 StageActions& stage_actions() {
   static StageActions registry{"stage action"};
   return registry;
+}
+
+double kinetic_energy_ratio(const RowInputs& now) {
+  const WallBox& box = now.box;
+  const double stress = (box.axis_stress(0) + box.axis_stress(1) + box.axis_stress(2)) / 3;
+  return stress > 0 ? now.dem.kinetic_energy / (stress * now.dem.solid_volume) : std::numeric_limits<double>::infinity();
+}
+
+bool SettledSpell::update(bool calm) {
+  ++intervals_;
+  calm_intervals_ = calm ? calm_intervals_ + 1 : 0;
+  return calm_intervals_ >= std::max<long>(10, intervals_ / 10);
+}
+
+void SettledSpell::restore(const nlohmann::json& state) {
+  intervals_ = state.at("intervals");
+  calm_intervals_ = state.at("calm_intervals");
 }
 
 StageActionList::StageActionList(const ActionContext& context) : actions_(stage_actions().make_all(context)) {}

@@ -62,6 +62,22 @@ class StageAction {
   virtual void restore(const nlohmann::json& /*state*/, const Observables& /*last_row*/) {}
 };
 
+// Kinetic energy / (mean wall stress x solid volume): a stage's grains are at rest under
+// their load where this is small (about 1e-5); infinite while the walls carry nothing.
+double kinetic_energy_ratio(const RowInputs& now);
+
+// Whether a condition has held without a break over the last tenth of a stage so far (and
+// at least 10 intervals), so that a passing moment does not end the stage.
+class SettledSpell {
+ public:
+  bool update(bool calm);  // once per interval
+  nlohmann::json state() const { return {{"intervals", intervals_}, {"calm_intervals", calm_intervals_}}; }
+  void restore(const nlohmann::json& state);
+
+ private:
+  long intervals_ = 0, calm_intervals_ = 0;
+};
+
 // The factory of an action gives nullptr for a stage that does not use it.
 using StageActions = Registry<StageAction, const ActionContext&>;
 StageActions& stage_actions();

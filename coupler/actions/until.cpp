@@ -31,23 +31,16 @@ class UntilSettled final : public StageAction {
   UntilSettled(const UntilSpec& rule, const ServoSpec& servo) : rule_(rule), servo_(servo) {}
 
   bool ends_stage(const RowInputs& now, std::string& why) override {
-    const WallBox& box = now.box;
-    const double stress = (box.axis_stress(0) + box.axis_stress(1) + box.axis_stress(2)) / 3;
-    const bool calm = largest_error(box) <= rule_.stress_tolerance && stress > 0 &&
-                      now.dem.kinetic_energy / (stress * now.dem.solid_volume) <= rule_.kinetic_energy_ratio;
-    ++intervals_;
-    calm_intervals_ = calm ? calm_intervals_ + 1 : 0;
+    const bool calm = largest_error(now.box) <= rule_.stress_tolerance &&
+                      kinetic_energy_ratio(now) <= rule_.kinetic_energy_ratio;
     why = fmt::format("stress within {:.2g}, kinetic energy ratio below {:.2g}", rule_.stress_tolerance,
                       rule_.kinetic_energy_ratio);
-    return calm_intervals_ >= std::max<long>(10, intervals_ / 10);
+    return spell_.update(calm);
   }
 
-  nlohmann::json state() const override { return {{"intervals", intervals_}, {"calm_intervals", calm_intervals_}}; }
+  nlohmann::json state() const override { return spell_.state(); }
 
-  void restore(const nlohmann::json& state, const Observables&) override {
-    intervals_ = state.at("intervals");
-    calm_intervals_ = state.at("calm_intervals");
-  }
+  void restore(const nlohmann::json& state, const Observables&) override { spell_.restore(state); }
 
  private:
   // The largest relative stress error over the servo walls.
@@ -60,7 +53,7 @@ class UntilSettled final : public StageAction {
 
   UntilSpec rule_;
   ServoSpec servo_;
-  long intervals_ = 0, calm_intervals_ = 0;
+  SettledSpell spell_;
 };
 
 const StageSectionRegistration section{"until", {read_until, nullptr}};

@@ -69,6 +69,12 @@ bool DemSpec::is_fine(std::size_t group) const {
   return screen ? !screen->holds_group(g.name) : g.diameter < largest_diameter();
 }
 
+double DemSpec::solid_volume() const {
+  double v = 0;
+  for (const auto& g : particles) v += (g.count + static_cast<double>(g.positions.size())) * sphere_volume(g.diameter / 2);
+  return v;
+}
+
 double DemSpec::largest_diameter() const {
   double d = 0;
   for (const auto& g : particles) d = std::max(d, g.diameter);

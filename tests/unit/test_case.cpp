@@ -218,6 +218,17 @@ TEST(Case, PerPressureStagesComeLastAndSkippedStagesAreLeftOut) {
             std::string::npos);
 }
 
+TEST(Case, AVoidRatioTargetNeedsRoomToCloseAndWallsOfItsOwnOnOneAxis) {
+  EXPECT_NE(error_of(kQuick, {"stages[2].target_void_ratio={void_ratio: 0.9}"}).find("below the domain's 0.851"),
+            std::string::npos);
+  EXPECT_NE(error_of(kQuick, {"stages[2].target_void_ratio={void_ratio: 0.8, walls: [z_max, x_min]}"})
+                .find("walls on one axis"),
+            std::string::npos);
+  EXPECT_NE(error_of(kQuick, {"stages[1].target_void_ratio={void_ratio: 0.8}"})
+                .find("walls the stage's servo does not move"),
+            std::string::npos);
+}
+
 TEST(Case, GrainsGrowInTheFirstStageOnlyAndWithinItsDuration) {
   const auto c = load_case(kQuick);
   ASSERT_TRUE(c.stages[0].grain_growth.has_value());

@@ -103,6 +103,7 @@ struct DemSpec {
   std::uint64_t capacity() const;  // shared-memory slots needed
   double smallest_diameter() const;
   double largest_diameter() const;
+  double solid_volume() const;  // of every grain at full size [m3]
   // LIGGGHTS's simulation box: the domain with half its size again on every side, so that
   // moving walls stay inside, and beyond a screen room to remove the grains that pass it.
   Box simulation_box() const;
