@@ -74,10 +74,16 @@ def variant_name(values):
     return ",".join(f"{k}={v}" for k, v in values.items())
 
 
+def settings(values, extra):
+    """A variant's --set overrides: the sweep's own first, so that a varied key wins over a
+    --set of the section it is in."""
+    return extra + list(values.items())
+
+
 def run_variant(case, out, values, extra, start):
     """Runs one variant unless it completed before; returns its folder."""
     folder = out / variant_name(values).replace("/", "_").replace(" ", "")
-    runs.run_case(case, folder, list(values.items()) + extra, variant_name(values), resume=False, start=start)
+    runs.run_case(case, folder, settings(values, extra), variant_name(values), resume=False, start=start)
     return folder
 
 
@@ -214,7 +220,7 @@ def main():
     # Every variant is checked before any runs: a typo costs nothing. (A stability limit
     # crossed is no reason to stop: finding where methods fail is what sweeps are for.)
     for values in variants:
-        error = runs.input_error(args.case, list(values.items()) + extra)
+        error = runs.input_error(args.case, settings(values, extra))
         if error:
             fail(f"variant {variant_name(values)}: {error}")
     out = args.out or pathlib.Path("runs") / f"sweep-{args.case.stem}"

@@ -30,7 +30,7 @@ dem:
 fluid:
   solver: native
   domain: {min: [0, 0, -0.03], max: [0.06, 0.06, 0.12]}   # longer than the specimen along the flow
-  cells: [10, 10, 25]        # 6 mm cells, as the quick specimen
+  cells: [5, 5, 13]          # 12 x 12 x 11.5 mm: a cell holds 1.8 coarse grains, as the quick specimen's
   timestep: 4.0e-4
   walls: slip
 coupling:

@@ -59,7 +59,8 @@ TargetVoidRatioSpec read_target(CaseReader& r, const Case& c, const StageSpec& s
 
 class TargetVoidRatio final : public StageAction {
  public:
-  explicit TargetVoidRatio(const TargetVoidRatioSpec& spec) : spec_(spec), axis_(face_axis(spec.walls.front())) {}
+  TargetVoidRatio(const TargetVoidRatioSpec& spec, const std::string& stage)
+      : spec_(spec), stage_(stage), axis_(face_axis(spec.walls.front())) {}
 
   bool moves_walls() const override { return true; }
   double wall_speed() const override { return spec_.wall_speed; }
@@ -85,9 +86,9 @@ class TargetVoidRatio final : public StageAction {
     const double void_ratio = now.box.volume() / now.dem.solid_volume - 1;
     if (first_ && void_ratio < spec_.void_ratio - kReached)
       throw std::runtime_error(fmt::format(
-          "target_void_ratio: the specimen's void ratio is {:.4f} as the stage begins, below the target {:g}; the "
-          "walls only close (a looser target, or a looser packing before this stage)",
-          void_ratio, spec_.void_ratio));
+          "stage {}: the specimen's void ratio is {:.4f} as the stage begins, below its target_void_ratio {:g}; "
+          "the walls only close (a looser target, or a looser packing before this stage)",
+          stage_, void_ratio, spec_.void_ratio));
     first_ = false;
     const bool reached = std::abs(void_ratio - spec_.void_ratio) <= kReached;
     why = fmt::format("void ratio {:.4f} reached, kinetic energy ratio below {:.2g}", void_ratio,
@@ -121,6 +122,7 @@ class TargetVoidRatio final : public StageAction {
   static constexpr double kReached = 1e-4;
 
   TargetVoidRatioSpec spec_;
+  std::string stage_;
   int axis_;
   double target_volume_ = 0;  // [m3]
   bool first_ = true;
@@ -132,7 +134,7 @@ const StageSectionRegistration section{"target_void_ratio", {read_target, nullpt
 const StageActionRegistration registration{
     stage_actions(), "target_void_ratio", [](const ActionContext& c) -> std::unique_ptr<StageAction> {
       const auto* spec = c.stage.section<TargetVoidRatioSpec>("target_void_ratio");
-      return spec ? std::make_unique<TargetVoidRatio>(*spec) : nullptr;
+      return spec ? std::make_unique<TargetVoidRatio>(*spec, c.stage.name) : nullptr;
     }};
 
 }  // namespace

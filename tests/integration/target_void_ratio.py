@@ -5,7 +5,8 @@ grains at rest, at the same void ratio whatever the modulus; the walls carry wha
 packing holds there, more at the stiffer modulus (the same overlaps at 16 times the
 stiffness), and at the target, denser than the fixture's preparation to 10 kPa at the soft
 modulus, more than those 10 kPa; no grain is lost; a target the domain's box already
-holds is refused before anything runs, naming the key."""
+holds is refused before anything runs, naming the key; a stage that begins denser than its
+target stops the run with a message that says so, and leaves no process or segment."""
 import os
 import shutil
 
@@ -68,4 +69,13 @@ rc, err, _ = harness.run(args, path, os.path.join(args.work, "loose"), *only_pre
                          "stages[1].target_void_ratio.void_ratio=0.9", start=(fixture, "generate"))
 checks.true("a target the domain already holds is refused, naming the key",
             rc != 0 and "target_void_ratio.void_ratio" in err and "below the domain's" in err, err[-400:])
+
+# From the fixture's preparation (0.835), a later stage asked for 0.84: the walls only close.
+denser = os.path.join(args.work, "denser")
+rc, err, _ = harness.run(args, path, denser, *only_prepare, "stages[2]={name: seepage, duration: 0.1, fluid: false, "
+                         "gravity: false, target_void_ratio: {void_ratio: 0.84}}", start=(fixture, "prepare"))
+checks.true("a stage that begins denser than its target stops the run, saying so",
+            rc != 0 and "stage seepage" in err and "below its target_void_ratio 0.84" in err, err[-400:])
+checks.true("and leaves no process of the run", not harness.processes_of(denser), f"({harness.processes_of(denser)})")
+checks.true("its summary says it failed", harness.summary(denser)["status"] == "failed")
 checks.finish()
