@@ -30,7 +30,9 @@ dem:
 fluid:
   solver: native
   domain: {min: [0, 0, -0.03], max: [0.06, 0.06, 0.12]}   # longer than the specimen along the flow
-  cells: [5, 5, 13]          # 12 x 12 x 11.5 mm: a cell holds 1.8 coarse grains, as the quick specimen's
+  # 12 x 12 x 11.5 mm: a cell holds 1.8 coarse grains, as the quick specimen's (the segregated
+  # specimens' seepage in docs/convergence.md ran on 6 mm cells, 0.24 of a coarse grain).
+  cells: [5, 5, 13]
   timestep: 4.0e-4
   walls: slip
 coupling:

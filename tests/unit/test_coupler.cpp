@@ -180,6 +180,48 @@ TEST(UntilRule, ItsCountSurvivesACheckpoint) {
   EXPECT_TRUE(taken_up->ends_stage({start, still, nullptr}, why));
 }
 
+// A box of 0.1 x 0.1 x `height` m whose walls carry 1e5 Pa, holding 6e-4 m3 of grains.
+observables::DemState box_of_height(double height, double kinetic_energy = 0) {
+  observables::DemState s = cube(0.1, 1e5);
+  s.wall_position[static_cast<int>(Face::ZMax)] = height;
+  s.solid_volume = 6e-4;
+  s.kinetic_energy = kinetic_energy;
+  return s;
+}
+
+// To e = 0.6 the 6e-4 m3 of grains need a box 0.096 m high: the top wall closes at its
+// speed, closes the rest exactly in the last interval, then stands; the stage ends once
+// the box is there and the grains are at rest, not before; a box already denser refuses.
+TEST(TargetVoidRatio, ClosesToTheTargetsHeightAndEndsThereAtRest) {
+  const Case c = load_case(kQuick);
+  StageSpec stage{};
+  stage.name = "prepare";
+  add_section(stage, c, "target_void_ratio", "{void_ratio: 0.6, walls: [z_max], wall_speed: 0.5}");
+  const WallBox start = wall_box(box_of_height(0.1));
+  const auto rule = action("target_void_ratio", c, stage, start);
+  const auto speed_at = [&](double height) {
+    std::string why;
+    const observables::DemState now = box_of_height(height);
+    rule->ends_stage({wall_box(now), now, nullptr}, why);
+    nlohmann::json walls = nlohmann::json::object();
+    rule->move_walls(wall_box(now), 1e-3, walls);
+    return walls.at("z_max").get<std::vector<double>>()[2];
+  };
+  EXPECT_DOUBLE_EQ(speed_at(0.1), -0.5);       // 4 mm to go: at its speed
+  EXPECT_NEAR(speed_at(0.0962), -0.2, 1e-9);   // 0.2 mm to go in one interval of 1 ms
+  EXPECT_NEAR(speed_at(0.096), 0.0, 1e-9);     // there: it stands
+  std::string why;
+  const observables::DemState there = box_of_height(0.096), restless = box_of_height(0.096, 1e-4 * 1e5 * 6e-4);
+  EXPECT_FALSE(rule->ends_stage({wall_box(restless), restless, nullptr}, why));
+  for (int i = 0; i < 9; ++i) EXPECT_FALSE(rule->ends_stage({wall_box(there), there, nullptr}, why));
+  EXPECT_TRUE(rule->ends_stage({wall_box(there), there, nullptr}, why));
+  EXPECT_NE(why.find("void ratio 0.6000 reached"), std::string::npos) << why;
+
+  const auto late = action("target_void_ratio", c, stage, start);
+  const observables::DemState denser = box_of_height(0.09);
+  EXPECT_THROW(late->ends_stage({wall_box(denser), denser, nullptr}, why), std::runtime_error);
+}
+
 // Fines that have not reached the screen yet do not end the stage; pouring through it
 // they do not either; once the last window's erosion is below the rate it ends, and a
 // checkpoint in between keeps what the rule has seen.
