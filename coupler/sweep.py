@@ -75,8 +75,8 @@ def variant_name(values):
 
 
 def settings(values, extra):
-    """A variant's --set overrides: the sweep's own first, so that a varied key wins over a
-    --set of the section it is in."""
+    """A variant's overrides: every --set first, then its varied values, so that a varied key
+    wins over a --set of the section it is in."""
     return extra + list(values.items())
 
 
