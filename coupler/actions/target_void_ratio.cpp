@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "cfddem/geometry.hpp"
 #include "cfddem/stage_sections.hpp"
 #include "results.hpp"
 #include "stage_action.hpp"
