@@ -6,6 +6,7 @@
 #include <liggghts/atom.h>
 #include <liggghts/fix_external.h>
 #include <liggghts/fix_mesh.h>
+#include <liggghts/fix.h>
 #include <liggghts/lammps.h>
 #include <liggghts/library.h>
 #include <liggghts/modify.h>
@@ -469,7 +470,22 @@ observables::DemState DemSession::observables() {
       std::free(value);
     }
   }
+  // Open, the screen face's mesh touches nothing: its plane carries the grains it holds.
+  if (screen_open_) out.wall_force[static_cast<int>(case_.dem.screen->face)] = screen_force();
   return out;
+}
+
+// The grains' force on the open screen: minus what its plane exerted on each grain at the
+// last step, which LIGGGHTS keeps per grain (the fix's store_force).
+Vec3 DemSession::screen_force() const {
+  const int id = lmp_->modify->find_fix(fmt::format("force_{}", kScreenFix).c_str());
+  double** on_grain = id < 0 ? nullptr : lmp_->modify->fix[id]->array_atom;
+  if (!on_grain && lmp_->atom->nlocal > 0) throw std::runtime_error("the open screen keeps no force per grain");
+  std::vector<double> force(3, 0.0);
+  for (int i = 0; i < lmp_->atom->nlocal; ++i)
+    for (int a = 0; a < 3; ++a) force[a] -= on_grain[i][a];
+  ranks::sum(force);
+  return {force[0], force[1], force[2]};
 }
 
 // One table of what dem_proc does for each command; every command ends with the

@@ -40,6 +40,7 @@ class DemSession {
   double time() const;  // simulated [s]
   void advance(std::int64_t steps);
   void publish_state();
+  Vec3 screen_force() const;
   void set_wall_motion(const nlohmann::json& walls);
   void define_motion();
   void set_screen(bool open);

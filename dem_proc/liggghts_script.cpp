@@ -154,8 +154,9 @@ std::vector<std::string> wall_contact_commands(const DemSpec& dem, std::optional
     group = "held_by_screen";
     cmds.push_back(fmt::format("group {} union {}", group, fmt::join(held, " ")));
   }
-  cmds.push_back(fmt::format("fix {} {} wall/gran {} primitive type 1 {}plane {:.12g}", kScreenFix, group,
-                             contact_model(dem), "xyz"[face_axis(dem.screen->face)], *screen_level));
+  // store_force: what it carries is read back from the grains (DemSession::screen_force).
+  cmds.push_back(fmt::format("fix {} {} wall/gran {} primitive type 1 {}plane {:.12g} store_force yes", kScreenFix,
+                             group, contact_model(dem), "xyz"[face_axis(dem.screen->face)], *screen_level));
   return cmds;
 }
 

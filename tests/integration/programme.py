@@ -6,7 +6,8 @@ end of preparation (`cfddem run --from`), three runs two at a time:
   intact_b: the specimen before erosion (seepage skipped), as the fixture's own run
             (intact_a) that generated and prepared it
 Known answers: the screen holds every coarse grain; the fines that left the specimen
-are the fines counted as eroded; more gradient erodes more; the two branches start
+are the fines counted as eroded; more gradient erodes more; the flow follows Ergun's law (viscous and inertial terms)
+for the specimen's void ratio and grains at both gradients alike; the two branches start
 from one state; the servo holds its stresses; the dense specimen's q peaks and
 softens before the end of shear; a run from the prepared specimen's checkpoint gives
 the same friction angle as the run that prepared it; --from refuses a stage its run did
@@ -43,7 +44,7 @@ if checks.failed:
     checks.finish()
 
 grain_mass = 2720 * np.pi / 6 * 0.002 ** 3
-erosion = {}
+erosion, over_ergun = {}, {}
 for name in ("gentle", "strong"):
     prepared = harness.series(folders[name], "prepare")
     s = harness.series(folders[name], "seepage")
@@ -64,6 +65,17 @@ for name in ("gentle", "strong"):
     checks.true(f"{name}: permeability positive and rising with erosion", k[-1] > 0 and k[-1] > k[len(k) // 10],
                 f"({k[len(k) // 10]:.3g} -> {k[-1]:.3g} cm/s)")
     erosion[name] = s["erosion.ratio"][-1]
+    over_ergun[name] = s["seepage.permeability_over_ergun"][-1]
+# At i = 0.8 and 3.2 alike the measured k is 1.39 and 1.40 times Ergun's (Re 900 and
+# 1,900; Ergun's inertial term is 95 and 98 % of its gradient): the drag has Ergun's form.
+# It is above 1 by Di Felice's law (1.06-1.14 in the packed bed) and the loose packing
+# against the walls of a specimen three grains wide. A drag without the inertial term
+# would part the two by about the factor of 2 their k differ by.
+checks.true("measured k / Ergun's k: the same at i = 0.8 and 3.2 within 5 %",
+            abs(over_ergun["strong"] / over_ergun["gentle"] - 1) < 0.05,
+            f"({over_ergun['gentle']:.3f} and {over_ergun['strong']:.3f})")
+checks.true("measured k / Ergun's k between 1 and 2 (Di Felice's law, walls)", 1 < over_ergun["strong"] < 2,
+            f"({over_ergun['strong']:.3f})")
 checks.true("erosion ratio rises with the hydraulic gradient (0.8 -> 3.2) by more than 2 %",
             erosion["strong"] > 1.02 * erosion["gentle"], f"({erosion['gentle']:.3f} -> {erosion['strong']:.3f})")
 
@@ -137,5 +149,6 @@ checks.reference("programme", {
     "peak_friction_angle_intact_100kPa": phi[0],
     "peak_friction_angle_strong_200kPa": strong["shear_200kPa"]["triaxial"]["peak_friction_angle"],
     "void_ratio_after_seepage_strong": strong["seepage"]["final"]["specimen.void_ratio_measured"],
+    "permeability_over_ergun_strong": over_ergun["strong"],
 }, 0.05)
 checks.finish()

@@ -222,6 +222,40 @@ TEST(TargetVoidRatio, ClosesToTheTargetsHeightAndEndsThereAtRest) {
   EXPECT_THROW(late->ends_stage({wall_box(denser), denser, nullptr}, why), std::runtime_error);
 }
 
+// Beside the measured permeability, Ergun's for the wall box's void ratio and the grains'
+// Sauter diameter: in the viscous limit rho g n^3 d^2 / (150 mu (1 - n)^2), half of it
+// where the inertial term (1.75 Re / (150 (1 - n)) of the viscous one) equals the
+// viscous term; equal volumes of two sizes have the harmonic mean of their diameters.
+TEST(Seepage, ReportsErgunsPermeabilityAndWhetherTheFlowIsDarcy) {
+  const Case c = load_case(kQuick);
+  const StageSpec& seepage = c.stages[2];
+  const observables::DemState walls = cube(0.05, 1e4);
+  const WallBox box = wall_box(walls);
+  const auto row_at = [&](double velocity, double coarse, double fines) {
+    observables::DemState dem = walls;
+    dem.groups["coarse"] = {coarse, 0, 0, 0};
+    dem.groups["fine"] = {fines, 0, 0, 0};
+    observables::FluidState fluid;
+    fluid.inflow[static_cast<int>(Face::ZMax)] = velocity * 0.05 * 0.05;  // flow down: z_max is the inlet
+    Observables row{{"specimen.void_ratio", 0.4 / 0.6}};
+    action("seepage", c, seepage, box)->record({box, dem, &fluid}, row);
+    return row;
+  };
+  const double n = 0.4, d = 0.012, viscous_limit = 1000 * 9.81 * n * n * n * d * d / (150 * 1e-3 * (1 - n) * (1 - n));
+  const Observables slow = row_at(1e-6, 1, 0);
+  EXPECT_NEAR(slow.at("seepage.sauter_diameter"), d, 1e-12);
+  EXPECT_NEAR(slow.at("seepage.ergun_permeability_cm_per_s") / (100 * viscous_limit), 1, 1e-3);
+  EXPECT_LT(slow.at("seepage.ergun_inertial_share"), 1e-3);
+  EXPECT_NEAR(slow.at("seepage.permeability_over_ergun"), 1e-6 / 3.2 / viscous_limit, 1e-9);
+  const double even = 150 * (1 - n) / 1.75 * 1e-3 / (1000 * d);  // [m/s]: inertial = viscous
+  const Observables fast = row_at(even, 1, 0);
+  EXPECT_NEAR(fast.at("seepage.reynolds_number"), 150 * (1 - n) / 1.75, 1e-9);
+  EXPECT_NEAR(fast.at("seepage.ergun_inertial_share"), 0.5, 1e-9);
+  EXPECT_NEAR(fast.at("seepage.ergun_permeability_cm_per_s") / (100 * viscous_limit), 0.5, 1e-3);
+  // One 12 mm grain and 216 of 2 mm: the same volume each.
+  EXPECT_NEAR(row_at(1e-6, 1, 216).at("seepage.sauter_diameter"), 2 / (1 / 0.012 + 1 / 0.002), 1e-12);
+}
+
 // Fines that have not reached the screen yet do not end the stage; pouring through it
 // they do not either; once the last window's erosion is below the rate it ends, and a
 // checkpoint in between keeps what the rule has seen.
