@@ -512,7 +512,9 @@ StageSpec read_stage(CaseReader& r, const DemSpec& dem, const std::optional<Flui
   s.friction = r.optional<double>("friction", dem.contact.friction, "a non-negative friction coefficient");
   if (!(s.friction >= 0)) r.fail("friction", "a non-negative friction coefficient", fmt::format("{}", s.friction));
   if (s.screen && s.seepage && dem.screen && dem.screen->face != s.seepage->outlet)
-    r.fail("screen", fmt::format("a screen on the seepage outlet {}", face_name(s.seepage->outlet)),
+    r.fail("screen",
+           fmt::format("a screen on the seepage outlet {0} (dem.screen.face: {0}), where the fines leave",
+                       face_name(s.seepage->outlet)),
            fmt::format("dem.screen.face {}", face_name(dem.screen->face)));
   if (s.screen && !dem.screen) r.fail("screen", "false (dem.screen is not defined)", "true");
   if (s.screen && s.servo &&

@@ -1,4 +1,5 @@
 #include <chrono>
+#include <cstdio>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -12,15 +13,28 @@ using namespace std::chrono_literals;
 namespace protocol = cfddem::protocol;
 
 namespace {
-std::string endpoint(const char* what) {
-  return "ipc:///tmp/cfddem-test-" + std::string(what) + "-" + std::to_string(::getpid()) + ".ipc";
-}
+// An ipc endpoint of this test process whose socket file goes when the test ends (the
+// binding client leaves it behind). Declared before the client, it outlives it.
+class TestEndpoint {
+ public:
+  explicit TestEndpoint(const char* what)
+      : path_("/tmp/cfddem-test-" + std::string(what) + "-" + std::to_string(::getpid()) + ".ipc") {}
+  ~TestEndpoint() { std::remove(path_.c_str()); }
+  TestEndpoint(const TestEndpoint&) = delete;
+  TestEndpoint& operator=(const TestEndpoint&) = delete;
+  std::string uri() const { return "ipc://" + path_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
 void nothing() {}
 }  // namespace
 
 TEST(Channel, RequestAndReplyCarryCommandsAndValues) {
   zmq::context_t ctx;
-  const auto ep = endpoint("roundtrip");
+  const TestEndpoint endpoint("roundtrip");
+  const auto ep = endpoint.uri();
   cfddem::Client client(ctx, "peer", ep);
   std::thread server_thread([&] {
     cfddem::Server server(ctx, ep);
@@ -40,7 +54,8 @@ TEST(Channel, RequestAndReplyCarryCommandsAndValues) {
 
 TEST(Channel, PeerErrorsArriveWithThePeersMessage) {
   zmq::context_t ctx;
-  const auto ep = endpoint("error");
+  const TestEndpoint endpoint("error");
+  const auto ep = endpoint.uri();
   cfddem::Client client(ctx, "dem_proc", ep);
   std::thread server_thread([&] {
     cfddem::Server server(ctx, ep);
@@ -62,14 +77,15 @@ TEST(Channel, PeerErrorsArriveWithThePeersMessage) {
 
 TEST(Channel, SilentPeerTimesOutAndSupervisionInterrupts) {
   zmq::context_t ctx;
-  cfddem::Client silent(ctx, "cfd_native", endpoint("silent"));
+  const TestEndpoint silent_endpoint("silent"), watched_endpoint("watched");
+  cfddem::Client silent(ctx, "cfd_native", silent_endpoint.uri());
   try {
     silent.call(protocol::Request::read_state(), 200ms, nothing);
     FAIL() << "no timeout";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("cfd_native did not connect to receive 'read_state'"), std::string::npos) << e.what();
   }
-  cfddem::Client watched(ctx, "dem_proc", endpoint("watched"));
+  cfddem::Client watched(ctx, "dem_proc", watched_endpoint.uri());
   int polls = 0;
   EXPECT_THROW(watched.call(protocol::Request::read_state(), 10s,
                             [&] { if (++polls == 3) throw std::runtime_error("dem_proc died"); }),
@@ -79,9 +95,9 @@ TEST(Channel, SilentPeerTimesOutAndSupervisionInterrupts) {
 
 TEST(Channel, OnlyTheOwnerMayConnectToAnIpcEndpoint) {
   zmq::context_t ctx;
-  const auto ep = endpoint("permissions");
-  cfddem::Client client(ctx, "peer", ep);
+  const TestEndpoint endpoint("permissions");
+  cfddem::Client client(ctx, "peer", endpoint.uri());
   struct stat st {};
-  ASSERT_EQ(::stat(ep.c_str() + std::string("ipc://").size(), &st), 0);
+  ASSERT_EQ(::stat(endpoint.path().c_str(), &st), 0);
   EXPECT_EQ(st.st_mode & 0777, 0600u);
 }

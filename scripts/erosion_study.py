@@ -1,0 +1,225 @@
+#!/usr/bin/python3
+"""The erosion study's set-ups (docs/erosion.md), each run from one prepared specimen's
+checkpoint so that only the seepage differs, and their table and figure.
+
+    python3 scripts/erosion_study.py run SPECIMEN_RUN --out DIR [--jobs 2] [--only NAME ...] [--duration 0.6]
+    python3 scripts/erosion_study.py table DIR [DIR ...] [--figure FILE.png]
+
+`run` takes a run folder that completed generate and prepare (e.g. a campaign's specimen)
+and runs, from its checkpoint at the end of prepare, the seepage in each set-up for 0.6 s (--duration),
+downward flow until erosion stops (`until_erosion_stops`, rate 0.01 /s over 0.02 s):
+  down_i0.8, down_i3.2   flow down, the screen at the bottom, the walls fixed;
+  up_i0.8, up_i3.2       flow up, the screen on top (the outlet), the walls fixed;
+  down_loaded_i0.8/3.2, up_loaded_i3.2
+                         the other end wall held at 100 kPa by its servo, first in a stage
+                         without fluid or gravity that loads it (an oedometer's top
+                         platen), then through the seepage;
+  gravity                the fines' fall alone (i = 0.001: the water, no flow);
+  e<E>_down_i3.2, e<E>_frictional_down_i3.2
+                         from the same run's generated packing, prepared instead to the
+                         wall box's void ratio E (target_void_ratio) without and with the
+                         grains' friction, E 0.025 and 0.045 below what the run's own
+                         preparation left (rounded to 0.01; FC 10 % quick: 0.846, so 0.82
+                         and 0.80), then flow down at i = 3.2.
+`table` prints one row per run folder (a Markdown table) and writes erosion_study.csv
+beside the first DIR; --figure plots the erosion ratio against time, a panel per
+specimen."""
+import argparse
+import copy
+import csv
+import json
+import pathlib
+import subprocess
+from concurrent.futures import ThreadPoolExecutor
+
+import h5py
+import matplotlib
+import yaml
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+CFDDEM = pathlib.Path(__file__).resolve().parent.parent / "build" / "bin" / "cfddem"
+LOAD = 1.0e5  # [Pa], the paper's validation test's confining pressure
+DEM = {"youngs_modulus": 3.2e9, "rayleigh_fraction": 0.2}  # the seepage's (cases/quick)
+
+
+def seepage(gradient, direction, servo=None, duration=0.6):
+    stage = {"name": "seepage", "duration": duration, "screen": True, "dem": dict(DEM),
+             "seepage": {"hydraulic_gradient": gradient, "flow_direction": direction}}
+    # Upward, the fines near the screen leave at once and the others only later, against
+    # gravity: the end rule took the pause between for the end (0.1 % eroded in 0.04 s).
+    if direction == "down":
+        stage["until_erosion_stops"] = {"rate": 0.01, "window": 0.02}
+    if servo:
+        stage["servo"] = servo
+    return stage
+
+
+def held(wall):
+    return {"controller": "adaptive", "walls": [wall], "target_stress": LOAD, "max_wall_speed": 0.1}
+
+
+def loading(wall):
+    # Without gravity, as the preparation: a dry stage under gravity lets the fines fall.
+    return {"name": "load", "duration": 0.3, "fluid": False, "gravity": False, "dem": dict(DEM), "servo": held(wall),
+            "until": {"stress_tolerance": 0.01, "kinetic_energy_ratio": 1e-5}}
+
+
+def to_void_ratio(prepare, void_ratio, frictional):
+    # Frictionless, the grains rearrange into the denser packing (and fines may rattle
+    # into layers); with friction the walls squeeze the generated one (0.7-2.3 MPa on
+    # the quick specimens).
+    stage = {k: v for k, v in prepare.items() if k not in ("servo", "until")}
+    stage["target_void_ratio"] = {"void_ratio": void_ratio}
+    if not frictional:
+        stage["friction"] = 0
+    return stage
+
+
+def set_ups(case, duration, prepared_void_ratio):
+    """{name: (resolved case of the variant, the stage its run starts after)};
+    `prepared_void_ratio`: the wall box's at the end of the specimen's preparation."""
+    generate, prepare = case["stages"][:2]
+
+    def flow(gradient, direction, servo=None):
+        return seepage(gradient, direction, servo, duration)
+
+    plans = {
+        "down_i0.8": ("z_min", [flow(0.8, "down")]), "down_i3.2": ("z_min", [flow(3.2, "down")]),
+        "up_i0.8": ("z_max", [flow(0.8, "up")]), "up_i3.2": ("z_max", [flow(3.2, "up")]),
+        "down_loaded_i0.8": ("z_min", [loading("z_max"), flow(0.8, "down", held("z_max"))]),
+        "down_loaded_i3.2": ("z_min", [loading("z_max"), flow(3.2, "down", held("z_max"))]),
+        "up_loaded_i3.2": ("z_max", [loading("z_min"), flow(3.2, "up", held("z_min"))]),
+        "gravity": ("z_min", [flow(0.001, "down")]),
+    }
+    variants = {}
+    for name, (screen, stages) in plans.items():
+        v = copy.deepcopy(case)
+        v["dem"]["screen"]["face"] = screen
+        v["stages"], v["confining_pressures"] = [generate, prepare] + stages, []
+        variants[name] = (v, "prepare")
+    for e in (round(prepared_void_ratio - drop, 2) for drop in (0.025, 0.045)):
+        for frictional in (False, True):
+            v = copy.deepcopy(case)
+            v["dem"]["screen"]["face"] = "z_min"
+            stages = [generate, to_void_ratio(prepare, e, frictional), flow(3.2, "down")]
+            v["stages"], v["confining_pressures"] = stages, []
+            variants[f"e{e:.2f}{'_frictional' if frictional else ''}_down_i3.2"] = (v, "generate")
+    return variants
+
+
+def run(args):
+    specimen = pathlib.Path(args.specimen).resolve()
+    case = yaml.safe_load((specimen / "case.yaml").read_text())
+    out = pathlib.Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    prepared = json.loads((specimen / "summary.json").read_text())["stages"]["prepare"]["final"]["specimen.void_ratio"]
+    variants = {n: v for n, v in set_ups(case, args.duration, prepared).items() if not args.only or n in args.only}
+
+    def one(name):
+        folder = out / name
+        summary = folder / "summary.json"
+        if summary.is_file() and json.loads(summary.read_text()).get("status") == "completed":
+            return name, 0
+        variant, start = variants[name]
+        path = out / f"{name}.yaml"
+        path.write_text(yaml.safe_dump(variant))
+        with open(out / f"{name}.log", "w") as log:
+            rc = subprocess.call([str(CFDDEM), "run", str(path), "--out", str(folder), "--from", str(specimen),
+                                  "--stage", start], stdout=log, stderr=subprocess.STDOUT)
+        return name, rc
+
+    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        for name, rc in pool.map(one, variants):
+            print(f"{name}: {'completed' if rc == 0 else f'failed ({rc})'}", flush=True)
+
+
+def seepage_series(folder):
+    with h5py.File(folder / "results.h5", "r") as f:
+        g = f["stages/seepage/series"]
+        return {k: g[k][:] for k in g}
+
+
+def row(folder):
+    s = seepage_series(folder)
+    case = yaml.safe_load((folder / "case.yaml").read_text())
+    stages = {st["name"]: st for st in case["stages"]}
+    spec = stages["seepage"]
+    fines = next(p for p in case["dem"]["particles"] if "fines_content" in p)["fines_content"]["mass_fraction"]
+    t, ratio = s["time"] - s["time"][0], s["erosion.ratio"]
+    final = ratio[-1]
+    # The time scale: when 90 % of the final erosion had happened.
+    t90 = next((tt for tt, r in zip(t, ratio) if r >= 0.9 * final), t[-1]) if final > 0 else float("nan")
+    flow = spec["seepage"]
+    return {
+        "run": folder.name, "fines_content": fines, "direction": flow["flow_direction"],
+        "load_kPa": spec["servo"]["target_stress"] / 1e3 if "servo" in spec else 0,
+        "hydraulic_gradient": flow["hydraulic_gradient"],
+        "void_ratio_before": s["specimen.void_ratio_measured"][0],
+        "erosion_ratio": final, "t90_s": t90, "seepage_s": t[-1],
+        "void_ratio_change": s["specimen.void_ratio_measured"][-1] - s["specimen.void_ratio_measured"][0],
+        "permeability_cm_per_s": s["seepage.permeability_cm_per_s"][-1],
+        "over_ergun": s["seepage.permeability_over_ergun"][-1],
+        "reynolds_number": s["seepage.reynolds_number"][-1],
+        "ergun_inertial_share": s["seepage.ergun_inertial_share"][-1],
+    }
+
+
+def table(args):
+    folders = sorted(pathlib.Path(p) / n.name for p in args.dirs for n in pathlib.Path(p).iterdir()
+                     if (n / "summary.json").is_file()
+                     and json.loads((n / "summary.json").read_text()).get("status") == "completed")
+    rows = [row(f) for f in folders]
+    if not rows:
+        raise SystemExit("no completed run folder in " + ", ".join(args.dirs))
+    with open(pathlib.Path(args.dirs[0]) / "erosion_study.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    print("| FC | run | e before | erosion ratio | t90 [s] | seepage [s] | void ratio change | k [cm/s] "
+          "| k / Ergun's | Re | Ergun inertial share |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['fines_content']:.0%} | {r['run']} | {r['void_ratio_before']:.3f} | {r['erosion_ratio']:.3f} "
+              f"| {r['t90_s']:.3f} | {r['seepage_s']:.3f} | {r['void_ratio_change']:+.3f} "
+              f"| {r['permeability_cm_per_s']:.2f} | {r['over_ergun']:.2f} | {r['reynolds_number']:.0f} "
+              f"| {r['ergun_inertial_share']:.2f} |")
+    if args.figure:
+        figure(folders, rows, args.figure)
+
+
+def figure(folders, rows, path):
+    panels = sorted({r["fines_content"] for r in rows})
+    fig, axes = plt.subplots(1, len(panels), figsize=(6 * len(panels), 4.5), squeeze=False)
+    for folder, r in zip(folders, rows):
+        ax = axes[0][panels.index(r["fines_content"])]
+        s = seepage_series(folder)
+        ax.plot(s["time"] - s["time"][0], s["erosion.ratio"], label=r["run"],
+                linestyle="--" if r["direction"] == "up" else "-")
+    for ax, fc in zip(axes[0], panels):
+        ax.set(title=f"FC {fc:.0%}", xlabel="seepage time [s]", ylabel="erosion ratio [-]")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = p.add_subparsers(dest="command", required=True)
+    r = sub.add_parser("run")
+    r.add_argument("specimen")
+    r.add_argument("--out", required=True)
+    r.add_argument("--jobs", type=int, default=2)
+    r.add_argument("--only", nargs="*")
+    r.add_argument("--duration", type=float, default=0.6, help="the longest seepage [s]")
+    t = sub.add_parser("table")
+    t.add_argument("dirs", nargs="+")
+    t.add_argument("--figure")
+    args = p.parse_args()
+    run(args) if args.command == "run" else table(args)
+
+
+if __name__ == "__main__":
+    main()
