@@ -93,19 +93,19 @@ def set_ups(case, duration, prepared_void_ratio):
         "up_loaded_i3.2": ("z_max", [loading("z_min"), flow(3.2, "up", held("z_min"))]),
         "gravity": ("z_min", [flow(0.001, "down")]),
     }
-    variants = {}
-    for name, (screen, stages) in plans.items():
+    def variant(screen, stages):
         v = copy.deepcopy(case)
         v["dem"]["screen"]["face"] = screen
-        v["stages"], v["confining_pressures"] = [generate, prepare] + stages, []
-        variants[name] = (v, "prepare")
+        v["stages"], v["confining_pressures"] = stages, []
+        return v
+
+    variants = {name: (variant(screen, [generate, prepare] + stages), "prepare")
+                for name, (screen, stages) in plans.items()}
     for e in (round(prepared_void_ratio - drop, 2) for drop in (0.025, 0.045)):
         for frictional in (False, True):
-            v = copy.deepcopy(case)
-            v["dem"]["screen"]["face"] = "z_min"
             stages = [generate, to_void_ratio(prepare, e, frictional), flow(3.2, "down")]
-            v["stages"], v["confining_pressures"] = stages, []
-            variants[f"e{e:.2f}{'_frictional' if frictional else ''}_down_i3.2"] = (v, "generate")
+            name = f"e{e:.2f}{'_frictional' if frictional else ''}_down_i3.2"
+            variants[name] = (variant("z_min", stages), "generate")
     return variants
 
 
