@@ -74,9 +74,9 @@ WALLS = ("x_min", "x_max", "y_min", "y_max", "z_min", "z_max")
 rows = {name: harness.series(folder, "seepage") for name, folder in folders.items()}
 
 
-def weight(s, j):
-    """The grains' weight [N] at row j (all of them, those in transit too)."""
-    return 9.81 * sum(s[k][j] for k in s if k.startswith("dem.mass."))
+def weight(s):
+    """The grains' weight [N] in every row (all of them, those in transit too)."""
+    return 9.81 * sum(s[k] for k in s if k.startswith("dem.mass."))
 
 
 def tail(s):
@@ -86,7 +86,7 @@ def tail(s):
 for name, s in rows.items():
     # Walls' force from the grains = fluid force - weight, for grains at rest (z up).
     on_walls = sum(s[f"dem.wall_force.{w}.z"] for w in WALLS)
-    w = np.array([weight(s, j) for j in range(len(s["time"]))])
+    w = weight(s)
     # Falling fines make single rows scatter by a tenth of the weight: the last tenth's mean.
     imbalance = abs((on_walls - (s["particles.fluid_force.z"] - w))[tail(s)].mean())
     checks.true(f"{name}: the walls (screen included) carry the weight less the fluid force, within 3 % of the weight",
@@ -96,7 +96,7 @@ for name, gradient in GRADIENT_UP.items():
     s = rows[name]
     porosity = s["specimen.void_ratio"][0] / (1 + s["specimen.void_ratio"][0])
     critical = (SPECIFIC_GRAVITY - 1) * (1 - porosity)
-    buoyant = weight(s, 0) * (1 - 1 / SPECIFIC_GRAVITY)
+    buoyant = weight(s)[0] * (1 - 1 / SPECIFIC_GRAVITY)
     bottom = -s["dem.wall_force.z_min.z"]
     rise = s["particles.mean_z"][-1] - s["particles.mean_z"][0]
     at = f"i = {gradient} ({gradient / critical:.2f} i_c, i_c {critical:.3f})"
