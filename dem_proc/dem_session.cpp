@@ -58,13 +58,12 @@ DemSession::DemSession(const Case& c, Segment& segment, const std::filesystem::p
   lammps_open(5, const_cast<char**>(args), MPI_COMM_WORLD, &handle);
   lmp_ = static_cast<LAMMPS_NS::LAMMPS*>(handle);
   // LIGGGHTS calls MPI_Abort on an error: unbuffered streams get its own message out
-  // before the process ends.
-  if (lmp_->screen) {  // rank 0's; the other ranks have none
-    std::fclose(lmp_->screen);
-    cookie_io_functions_t io{nullptr, filter_screen<ScreenFilter>, nullptr, nullptr};
-    lmp_->screen = fopencookie(&screen_filter_, "w", io);
-    std::setvbuf(lmp_->screen, nullptr, _IONBF, 0);
-  }
+  // before the process ends. Only rank 0 was given a screen; the others get one too, or
+  // an error that one rank alone meets ("ERROR on proc K") would end the run unsaid.
+  if (lmp_->screen) std::fclose(lmp_->screen);
+  cookie_io_functions_t io{nullptr, filter_screen<ScreenFilter>, nullptr, nullptr};
+  lmp_->screen = fopencookie(&screen_filter_, "w", io);
+  std::setvbuf(lmp_->screen, nullptr, _IONBF, 0);
   std::setvbuf(stdout, nullptr, _IONBF, 0);
 
   set_up("");
@@ -287,7 +286,13 @@ double DemSession::time() const {
   return clock_.time + static_cast<double>(lmp_->update->ntimestep - clock_.step) * timestep_;
 }
 
+// Grains past the screen's removal plane leave before the run rather than after it: the
+// run's set-up then rebuilds the neighbour lists, so what is read after it (the contacts
+// above all) is of whole lists. Read after delete_atoms, which leaves no ghost grains,
+// the contact compute counted pairs without them and then found them, and on two ranks
+// aborted ("Attempt to add_pair, but number of pairs (nmax) is too small").
 void DemSession::advance(std::int64_t steps) {
+  if (screen_open_) remove_passed_particles();
   const bool completes_growth = !growth_rates_.empty() && grow_over(steps);
   command(fmt::format("run {} {}", steps, needs_setup_ ? "post no" : "pre no post no"));
   needs_setup_ = false;
@@ -297,7 +302,6 @@ void DemSession::advance(std::int64_t steps) {
     growth_ramps_ = full_size(case_.dem);
     needs_setup_ = true;
   }
-  if (screen_open_) remove_passed_particles();
   publish_state();
 }
 
@@ -315,9 +319,9 @@ void DemSession::set_screen(bool open) {
     if (!level)
       throw std::runtime_error(fmt::format("the {} wall has no mesh on this process", face_name(screen.face)));
     const int axis = face_axis(screen.face);
-    const double beyond = *level + (face_is_max(screen.face) ? 1 : -1) * screen.removal_distance;
+    removal_level_ = *level + (face_is_max(screen.face) ? 1 : -1) * screen.removal_distance;
     std::array<std::string, 6> bounds{"INF", "INF", "INF", "INF", "INF", "INF"};
-    bounds[2 * axis + (face_is_max(screen.face) ? 0 : 1)] = fmt::format("{:.12g}", beyond);
+    bounds[2 * axis + (face_is_max(screen.face) ? 0 : 1)] = fmt::format("{:.12g}", removal_level_);
     command(fmt::format("region removal block {} units box", fmt::join(bounds, " ")));
   }
   for (const auto& cmd : wall_contact_commands(case_.dem, level)) command(cmd);
@@ -327,7 +331,16 @@ void DemSession::set_screen(bool open) {
 
 // Particles that went through the screen and beyond the removal distance leave the
 // simulation (their slots become holes); they are counted and weighed per group.
+// delete_atoms drops every rank's ghost grains even when it deletes none, so it runs only
+// when a grain is past the plane.
 void DemSession::remove_passed_particles() {
+  const ScreenSpec& screen = *case_.dem.screen;
+  const int axis = face_axis(screen.face);
+  const double outward = face_is_max(screen.face) ? 1.0 : -1.0;
+  const auto* atom = lmp_->atom;
+  double past = 0;
+  for (int i = 0; i < atom->nlocal; ++i) past += outward * (atom->x[i][axis] - removal_level_) >= 0;
+  if (ranks::sum(past) == 0) return;
   remove_and_count("delete_atoms region removal compress no");  // compress would renumber the tags, i.e. the slots
 }
 
@@ -370,6 +383,7 @@ void DemSession::remove_and_count(const std::string& delete_command) {
   };
   tally(1);
   command(delete_command);
+  needs_setup_ = true;  // LAMMPS's delete_atoms leaves no ghost grains until a set-up
   tally(-1);
   ranks::sum(count);
   ranks::sum(mass);
@@ -377,7 +391,6 @@ void DemSession::remove_and_count(const std::string& delete_command) {
     removed_count_[g] += count[g];
     removed_mass_[g] += mass[g];
   }
-  if (std::any_of(count.begin(), count.end(), [](double c) { return c > 0; })) needs_setup_ = true;
 }
 
 void DemSession::publish_state() {

@@ -61,6 +61,7 @@ class DemSession {
   bool needs_setup_ = true;  // after a fix changed, LIGGGHTS must set up before running
   WallVelocities wall_velocities_{};
   bool screen_open_ = false;
+  double removal_level_ = 0;  // [m] past it along the screen's axis, grains leave
   bool gravity_on_ = true;
   // Each group's diameter growth rate [m/s] while grains grow, empty otherwise, and its
   // diameter over the next run.

@@ -1,16 +1,18 @@
 """The seepage set-ups the paper leaves open, on the prepared_specimen fixture's specimen
-(at its soft modulus, 0.1 s of seepage each, four runs two at a time):
+(at its soft modulus, 0.1 s of seepage each, five runs two at a time):
   up_gentle, up_strong: upward flow (`seepage.flow_direction: up`, the screen on the top,
       the outlet) at 0.5 and 2 times Terzaghi's critical gradient, after a stage that
       unloads the walls to 50 Pa so that no wall holds the specimen down;
   down_fixed, down_loaded: downward flow at i = 3.2 between fixed walls, and with the top
-      wall held at 10 kPa by its servo during seepage (the load the specimen carries).
+      wall held at 10 kPa by its servo during seepage (the load the specimen carries);
+  down_two_ranks: down_fixed with dem_proc on two MPI ranks.
 Known answers: below the critical gradient i_c = (G_s - 1)(1 - n) the bottom wall still
 carries the specimen, about (1 - i / i_c) of its weight in water; above it the specimen
 lifts off the bottom and rises to the screen, and the walls hold it there with the
 seepage force less that weight (i / i_c - 1 of it); in every set-up the walls, the screen
 among them, carry what the grains weigh less what the fluid pushes (the grains are at
-rest); the servo holds the top wall at its stress while fines leave."""
+rest); the servo holds the top wall at its stress while fines leave; on two ranks the
+rows list as many contacts as on one while grains leave through the screen."""
 from concurrent.futures import ThreadPoolExecutor
 import copy
 import os
@@ -59,11 +61,19 @@ hold_top = {"controller": "adaptive", "walls": ["z_max"], "target_stress": 1e4, 
 cases = {name: write_case(name, [unload, seepage(i, "up")], "z_max") for name, i in GRADIENT_UP.items()}
 cases["down_fixed"] = write_case("down_fixed", [seepage(3.2, "down")])
 cases["down_loaded"] = write_case("down_loaded", [seepage(3.2, "down", servo=hold_top)])
+cases["down_two_ranks"] = cases["down_fixed"]
 
 fixture = (harness.prepared_specimen(args), "prepare")
+
+
+def ranks(name):
+    return ["processes.dem.ranks=2"] if name.endswith("two_ranks") else []
+
+
 folders = {name: os.path.join(args.work, name) for name in cases}
 with ThreadPoolExecutor(max_workers=2) as pool:
-    results = dict(zip(cases, pool.map(lambda n: harness.run(args, cases[n], folders[n], start=fixture), cases)))
+    results = dict(zip(cases, pool.map(lambda n: harness.run(args, cases[n], folders[n], *ranks(n), start=fixture),
+                                       cases)))
 checks = harness.Checks()
 for name, (rc, err, _) in results.items():
     checks.true(f"{name}: run completed", rc == 0, err[-1500:] if rc else "")
@@ -131,6 +141,11 @@ checks.near("down_loaded: the servo holds the top wall at 10 kPa while fines lea
             top.mean(), 1e4, 0.01)
 checks.true("down_loaded: within 3 % at every row of the second half", np.abs(top / 1e4 - 1).max() < 0.03,
             f"({np.abs(top / 1e4 - 1).max():.2%})")
+# Removing grains drops LAMMPS's ghost grains; the contacts read after it, across the
+# ranks' boundary too, are those one rank finds.
+contacts = {name: rows[name]["dem.contacts.count"][half].mean() for name in ("down_fixed", "down_two_ranks")}
+checks.near("down_two_ranks: the contacts in the second half's rows as on one rank", contacts["down_two_ranks"],
+            contacts["down_fixed"], 0.03)
 for name, s in rows.items():
     print(f"{name}: erosion ratio {s['erosion.ratio'][-1]:.3f}, void ratio {s['specimen.void_ratio'][0]:.4f} -> "
           f"{s['specimen.void_ratio'][-1]:.4f}, k {s['seepage.permeability_cm_per_s'][-1]:.2f} cm/s "
