@@ -197,13 +197,15 @@ def figure(run, intact, paper, path):
     a.set(xlabel="seepage time [s]", ylabel="permeability [cm/s]", title="(b) permeability", ylim=(0, top))
     a.legend(fontsize=8)
     a = axes[0][2]
+    stages = [n for n in run.series if not n.startswith(("generate", "shear"))]
     for r, label in ((run, "eroded"), (intact, "intact")):
         if r is None:
             continue
-        names = [n for n in r.series if not n.startswith(("generate", "shear"))]
-        a.plot(range(len(names)), [r.last(n, "specimen.void_ratio_measured") for n in names], "o-", label=f"{label}, inner")
-        a.plot(range(len(names)), [r.last(n, "specimen.void_ratio") for n in names], "s--", label=f"{label}, wall box")
-        a.set_xticks(range(len(names)), names, fontsize=7)
+        names = [n for n in stages if n in r.series]
+        x = [stages.index(n) for n in names]
+        a.plot(x, [r.last(n, "specimen.void_ratio_measured") for n in names], "o-", label=f"{label}, inner")
+        a.plot(x, [r.last(n, "specimen.void_ratio") for n in names], "s--", label=f"{label}, wall box")
+    a.set_xticks(range(len(stages)), stages, fontsize=7)
     if "void_ratio_rise" in paper:
         e0 = run.last("prepare", "specimen.void_ratio_measured")
         a.errorbar([1], [e0 + paper["void_ratio_rise"]], fmt="k*", markersize=10, label="prepared + the paper's rise")
