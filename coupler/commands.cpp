@@ -68,6 +68,59 @@ void print_findings(const std::vector<Finding>& findings, spdlog::logger& log) {
   }
 }
 
+std::string duration_text(double seconds) {
+  if (seconds < 120) return fmt::format("{:.3g} s", seconds);
+  if (seconds < 7200) return fmt::format("{:.3g} min", seconds / 60);
+  if (seconds < 2 * 86400) return fmt::format("{:.3g} h", seconds / 3600);
+  return fmt::format("{:.3g} days", seconds / 86400);
+}
+
+// Per stage and in total: DEM steps, particle-steps, wall time and core-hours, at most
+// and as expected from the stage lengths of earlier runs.
+void print_cost(const std::vector<StageCost>& costs, const DemRates& rates, spdlog::logger& log) {
+  log.info("cost at {:.3g} particle-steps/s per DEM core dry, {:.3g} with fluid, measured on {}:", rates.dry,
+           rates.with_fluid, rates.measured_on);
+  double particle_steps = 0, wall = 0, core_hours = 0, expected_wall = 0, expected_core_hours = 0;
+  for (const auto& s : costs) {
+    log.info("  stage {}: {:.4g} DEM steps x {:.0f} particles = {:.4g} particle-steps, {}, {:.3g} core-h at most; "
+             "expected {:.4g} s: {}, {:.3g} core-h; {}",
+             s.stage, s.steps, s.particles, s.particle_steps, duration_text(s.wall_seconds), s.core_hours,
+             s.expected_seconds, duration_text(s.expected_wall_seconds),
+             s.expected_core_hours, s.length_basis);
+    particle_steps += s.particle_steps, wall += s.wall_seconds, core_hours += s.core_hours;
+    expected_wall += s.expected_wall_seconds, expected_core_hours += s.expected_core_hours;
+  }
+  log.info("  total: {:.4g} particle-steps, {}, {:.3g} core-h at most (eroded grains leave); expected {}, {:.3g} core-h",
+           particle_steps, duration_text(wall), core_hours, duration_text(expected_wall), expected_core_hours);
+}
+
+// The cost expected before a run starts, in its log; none (and a warning) where the rate
+// file cannot be read, which does not stop the run.
+std::vector<StageCost> cost_before_run(const Case& c, spdlog::logger& log) {
+  try {
+    const DemRates rates = load_rates();
+    auto costs = estimate_cost(c, rates);
+    print_cost(costs, rates, log);
+    return costs;
+  } catch (const std::exception& e) {
+    log.warn("no cost estimate: {}", e.what());
+    return {};
+  }
+}
+
+// Each finished stage's measured cost beside what was expected of it before the run.
+json with_estimates(json stages, const std::vector<StageCost>& costs) {
+  for (const auto& s : costs)
+    if (stages.contains(s.stage) && stages[s.stage].contains("cost")) {
+      auto& cost = stages[s.stage]["cost"];
+      cost["expected_core_hours"] = s.expected_core_hours;
+      cost["expected_length"] = s.expected_seconds;
+      cost["expected_from"] = s.length_basis;
+      cost["upper_bound_core_hours"] = s.core_hours;
+    }
+  return stages;
+}
+
 // Runs (or resumes) the case in its folder; summary.json is rewritten after every
 // stage, so a run that dies keeps what it finished.
 // `started_from`: {run, stage} of a run started from another's checkpoint (else null).
@@ -78,6 +131,7 @@ int execute_run(const Case& c, RunFolder& folder, const json& done, bool resumin
   log->info("{} {} in {}", resuming ? "resume" : "run", c.name, folder.root.string());
   const auto findings = stability_report(c);
   print_findings(findings, *log);
+  const std::vector<StageCost> costs = cost_before_run(c, *log);
 
   adopt_orphans();
   // The stages done before (resumed, or taken from another run) stay in the summary even
@@ -89,7 +143,7 @@ int execute_run(const Case& c, RunFolder& folder, const json& done, bool resumin
   }
   const auto started = std::chrono::steady_clock::now();
   auto write_summary = [&](const json& stages) {
-    summary["stages"] = stages;
+    summary["stages"] = with_estimates(stages, costs);
     summary["wall_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     write_json_atomically(folder.summary(), summary);
   };
@@ -142,28 +196,6 @@ int exec_script(const std::string& name, const std::vector<std::string>& argumen
   return 2;
 }
 
-std::string duration_text(double seconds) {
-  if (seconds < 120) return fmt::format("{:.3g} s", seconds);
-  if (seconds < 7200) return fmt::format("{:.3g} min", seconds / 60);
-  if (seconds < 2 * 86400) return fmt::format("{:.3g} h", seconds / 3600);
-  return fmt::format("{:.3g} days", seconds / 86400);
-}
-
-// Per stage and in total: DEM steps, particle-steps, wall time and core-hours.
-void print_cost(const Case& c, const DemRates& rates, spdlog::logger& log) {
-  log.info("cost at {:.3g} particle-steps/s per DEM core dry, {:.3g} with fluid, measured on {}:", rates.dry,
-           rates.with_fluid, rates.measured_on);
-  double particle_steps = 0, wall = 0, core_hours = 0;
-  for (const auto& s : estimate_cost(c, rates)) {
-    log.info("  stage {}: {:.4g} DEM steps x {:.0f} particles = {:.4g} particle-steps, {}, {:.3g} core-h", s.stage,
-             s.steps, s.particles, s.particle_steps, duration_text(s.wall_seconds), s.core_hours);
-    particle_steps += s.particle_steps, wall += s.wall_seconds, core_hours += s.core_hours;
-  }
-  log.info("  total: {:.4g} particle-steps, {}, {:.3g} core-h (at most: an end rule may end a stage sooner, "
-           "eroded grains leave)",
-           particle_steps, duration_text(wall), core_hours);
-}
-
 int check_case(const fs::path& case_path, const std::vector<std::string>& overrides, const fs::path& rates) {
   try {
     const Case c = load_case(case_path, overrides);
@@ -172,8 +204,23 @@ int check_case(const fs::path& case_path, const std::vector<std::string>& overri
     log->set_pattern("%^%l%$ %v");
     const auto findings = stability_report(c);
     print_findings(findings, *log);
-    print_cost(c, load_rates(rates), *log);
+    const DemRates measured = load_rates(rates);
+    print_cost(estimate_cost(c, measured), measured, *log);
     return std::all_of(findings.begin(), findings.end(), [](const Finding& f) { return f.ok || !f.stability; }) ? 0 : 1;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  }
+}
+
+int print_stage_settings(const fs::path& case_path, const std::vector<std::string>& overrides) {
+  try {
+    const Case c = load_case(case_path, overrides);
+    json out = json::object();
+    for (const auto& planned : plan(c))
+      out[planned.label] = {{"settings", stage_settings(c, planned)}, {"particles", c.dem.capacity()}};
+    fmt::print("{}\n", out.dump(2));
+    return 0;
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;

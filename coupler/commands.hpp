@@ -27,4 +27,8 @@ int exec_script(const std::string& name, const std::vector<std::string>& argumen
 int check_case(const std::filesystem::path& case_path, const std::vector<std::string>& overrides,
                const std::filesystem::path& rates = {});
 
+// `cfddem check --stage-settings`: {stage label: {settings: stage_settings, particles:
+// the case's}} of the case's plan, as JSON.
+int print_stage_settings(const std::filesystem::path& case_path, const std::vector<std::string>& overrides);
+
 }  // namespace cfddem

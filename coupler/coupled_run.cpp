@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstring>
 
+#include "cost_estimate.hpp"
 #include "stage_plan.hpp"
 #include "stop_signals.hpp"
 
@@ -19,6 +20,13 @@ using json = CoupledRun::json;
 
 Clock::duration seconds(double s) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+}
+// What the stage cost (the expected cost is put beside it, commands.cpp).
+json measured_cost(const Case& c, const StageSpec& spec, const json& summary) {
+  const int cores = stage_cores(c, spec);
+  return {{"core_hours", summary.at("wall_time").get<double>() * cores / 3600},
+          {"cores", cores},
+          {"length", summary.at("steps").get<double>() * spec.dem.timestep}};
 }
 }  // namespace
 
@@ -84,7 +92,9 @@ json CoupledRun::execute(json done) {
     else if (const auto from = starts_from(case_, stages, i, first))
       peers_.call(peers_.dem, protocol::Request::read_restart(folder_.checkpoint(*from).string()));
     disk_.require_room();
-    summaries[stages[i].label] = run_stage(planned_spec(case_, stages[i]), stages[i].index, stages[i].label, taken_up);
+    const StageSpec spec = planned_spec(case_, stages[i]);
+    summaries[stages[i].label] = run_stage(spec, stages[i].index, stages[i].label, taken_up);
+    summaries[stages[i].label]["cost"] = measured_cost(case_, spec, summaries[stages[i].label]);
     // Each stage ends with a checkpoint of the DEM: branches start from one, and a run
     // can be taken up again from it; it supersedes any checkpoint inside the stage.
     disk_.require_room();

@@ -74,6 +74,11 @@ int main(int argc, char** argv) {
   check->add_option("--rates", rates,
                     "DEM rate file for the cost estimate (default $CFDDEM_RATES or ~/.local/share/cfddem/rates.json, "
                     "written by scripts/measure_rates.py)");
+  bool stage_settings = false;
+  check->add_flag("--stage-settings", stage_settings,
+                  "print instead, as JSON, each planned stage's settings that decide how long it runs, and the "
+                  "particles "
+                  "(what the rate file's stage lengths are matched by; scripts/measure_rates.py)");
 
   auto* render = app.add_subcommand("render", "pictures of a run from its snapshots, into RUN_FOLDER/pictures");
   render->add_option("run_folder", run_folder, "the run's folder")->required();
@@ -89,6 +94,7 @@ int main(int argc, char** argv) {
     if (*render) return cfddem::exec_script("render", {run_folder});
     for (auto* sub : script_commands)
       if (*sub) return cfddem::exec_script(sub->get_name(), sub->remaining());
+    if (stage_settings) return cfddem::print_stage_settings(case_path, options.overrides);
     return cfddem::check_case(case_path, options.overrides, rates);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -1,17 +1,25 @@
 #!/usr/bin/python3
-"""Measures the DEM rates `cfddem check` estimates costs with, from finished runs: per
-stage, DEM steps x mean particles / the stage's wall time, summed separately over the
-stages without and with fluid (the dense ones: a generation's falling grains are far
-cheaper per particle and are left out). Writes the rate file check reads.
+"""Measures what `cfddem check` estimates costs with, from finished runs, and writes the
+rate file it reads:
 
-    python3 scripts/measure_rates.py RUN [RUN ...] [--out FILE]
+- the DEM rates: per stage, DEM steps x mean particles / the stage's wall time / its DEM
+  ranks, summed separately over the stages without and with fluid (the dense ones: a
+  generation's falling grains are far cheaper per particle and are left out); the runs
+  on one DEM rank give `dry` and `with_fluid`, those on more ranks `per_rank`;
+- the stage lengths: how long each stage ran, whether its end rule ended it, its rate per
+  DEM core, and the settings and size `cfddem check --stage-settings` gives it, so that
+  check expects a stage of the same settings to run as long and as fast (at the nearest
+  size measured).
 
-FILE defaults to $CFDDEM_RATES, else ~/.local/share/cfddem/rates.json. One DEM rank per
-run is assumed (the rates are per DEM core)."""
+    python3 scripts/measure_rates.py RUN [RUN ...] [--out FILE] [--cfddem PATH]
+
+FILE defaults to $CFDDEM_RATES, else ~/.local/share/cfddem/rates.json."""
 import argparse
 import json
 import os
 import pathlib
+import shutil
+import subprocess
 import sys
 
 import h5py
@@ -34,20 +42,41 @@ def stage_spec(case, label):
     raise KeyError(label)
 
 
-def dense_stages(run):
-    """(particle-steps, wall seconds, with fluid) of each dense stage of a run."""
+def read_run(run, cfddem):
+    """(DEM ranks, [(particle-steps, wall seconds, with fluid)] of its dense stages, [stage lengths])."""
     case = yaml.safe_load((run / "case.yaml").read_text())
-    if case.get("processes", {}).get("dem", {}).get("ranks", 1) != 1:
-        sys.exit(f"error: {run}: the DEM ran on several ranks; rates are measured on one")
+    ranks = case.get("processes", {}).get("dem", {}).get("ranks", 1)
     summary = json.loads((run / "summary.json").read_text())
-    out = []
+    planned = json.loads(subprocess.run([cfddem, "check", str(run / "case.yaml"), "--stage-settings"],
+                                        check=True, capture_output=True, text=True).stdout)
+    # A run started from another's checkpoint holds that run's stages up to it, not run here.
+    copied = summary.get("started_from", {}).get("stage")
+    dense, lengths = [], []
     with h5py.File(run / "results.h5", "r") as results:
         for label, stage in summary["stages"].items():
+            if copied:
+                copied = None if label == copied else copied
+                continue
             spec = stage_spec(case, label)
-            if spec["name"] == case["stages"][0]["name"] or not stage.get("steps"):
+            if not stage.get("steps") or label not in planned:
+                continue
+            # Per DEM core, on the case's particles as check counts them.
+            rate = stage["steps"] * planned[label]["particles"] / (stage["wall_time"] * ranks)
+            lengths.append({**planned[label], "length": stage["steps"] * stage["timestep"],
+                            "ended_by": stage["ended_by"], "run": f"{run}:{label}", "ranks": ranks, "rate": rate})
+            if spec["name"] == case["stages"][0]["name"]:
                 continue  # the generation: grains falling apart from each other
             particles = float(np.mean(results[f"stages/{label}/series/dem.particles"][()]))
-            out.append((stage["steps"] * particles, stage["wall_time"], bool(spec.get("fluid"))))
+            dense.append((stage["steps"] * particles, stage["wall_time"] * ranks, bool(spec.get("fluid"))))
+    return ranks, dense, lengths
+
+
+def rates_of(stages):
+    """Particle-steps per DEM core-second, dry and with fluid; None where no stage is of that kind."""
+    out = {}
+    for kind, fluid in (("dry", False), ("with_fluid", True)):
+        chosen = [s for s in stages if s[2] == fluid]
+        out[kind] = sum(s[0] for s in chosen) / sum(s[1] for s in chosen) if chosen else None
     return out
 
 
@@ -55,18 +84,31 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("runs", nargs="+", type=pathlib.Path)
     parser.add_argument("--out", type=pathlib.Path, default=default_path())
+    parser.add_argument("--cfddem", default=shutil.which("cfddem") or str(pathlib.Path(__file__).parents[1] / "build/bin/cfddem"))
     args = parser.parse_args()
-    stages = [s for run in args.runs for s in dense_stages(run)]
-    rates = {}
-    for kind, fluid in (("dry", False), ("with_fluid", True)):
-        chosen = [s for s in stages if s[2] == fluid]
-        if not chosen:
-            sys.exit(f"error: no stage {kind.replace('_', ' ')} in {', '.join(map(str, args.runs))}")
-        rates[kind] = sum(s[0] for s in chosen) / sum(s[1] for s in chosen)
+    by_ranks, lengths = {}, []
+    for run in args.runs:
+        ranks, dense, measured = read_run(run, args.cfddem)
+        by_ranks.setdefault(ranks, []).extend(dense)
+        lengths += measured
+    if 1 not in by_ranks:
+        sys.exit("error: no run on one DEM rank: the rates dry and with fluid are measured on one")
+    rates = rates_of(by_ranks.pop(1))
+    for kind in [k for k, rate in rates.items() if rate is None]:
+        print(f"note: no stage {kind.replace('_', ' ')} on one DEM rank: check takes that rate from the dense "
+              "paper specimen", file=sys.stderr)
+        del rates[kind]
+    if not rates:
+        sys.exit("error: no dense stage on one DEM rank")
+    per_rank = {str(n): rates_of(stages) for n, stages in sorted(by_ranks.items())}
+    rates["per_rank"] = {n: r for n, r in per_rank.items() if None not in r.values()}
     rates["measured_on"] = ", ".join(str(r) for r in args.runs)
+    rates["stage_lengths"] = lengths
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(rates, indent=2) + "\n")
-    print(f"{args.out}: {rates['dry']:.3g} particle-steps/s dry, {rates['with_fluid']:.3g} with fluid")
+    extra = "".join(f"; on {n} ranks {r['dry']:.3g} and {r['with_fluid']:.3g} per core" for n, r in rates["per_rank"].items())
+    measured = ", ".join(f"{rates[k]:.3g} {k.replace('_', ' ')}" for k in ("dry", "with_fluid") if k in rates)
+    print(f"{args.out}: particle-steps/s per DEM core {measured}{extra}; {len(lengths)} stage lengths")
 
 
 if __name__ == "__main__":

@@ -8,9 +8,17 @@ the box while it is generated and prepared (the screen is closed until seepage);
 grains grown in their box without gravity reach their full diameters and masses; the
 prepared specimen is a mixture: each of its five layers holds its share of the fines
 within 25 % (the counting noise of about 140 fines a layer is 8 %); segregation.py
-checks that the same figure flags the generation the project had before."""
+checks that the same figure flags the generation the project had before.
+And the cost that predicts: every stage's summary holds its measured core-hours beside
+the expected ones; scripts/measure_rates.py makes a rate file of the run, and `cfddem
+check` with it expects the same case's preparation (which ends by its rule, checked
+above) and consolidation (whose rule may not fire here) to run as long as they did, at
+what they cost, and the shear (which has no rule) its whole duration, while a smaller specimen's preparation is "extrapolated"."""
+import json
 import os
+import re
 import shutil
+import subprocess
 
 import numpy as np
 
@@ -51,5 +59,40 @@ deviation = final["specimen.fines_deviation"]
 layers = [final[f"specimen.layer.{i}.fines_fraction"] for i in range(5)]
 checks.true("the prepared specimen is a mixture: every layer's fines within 25 % of the mean layer's",
             0 <= deviation < 0.25, f"(deviation {deviation:.3f}; fines mass fraction per layer {np.round(layers, 3)})")
+
+for label, stage in stages.items():
+    cost = stage["cost"]
+    checks.near(f"{label}: measured core-hours = wall time x cores [h]", cost["core_hours"],
+                stage["wall_time"] * cost["cores"] / 3600, 1e-9)
+    checks.true(f"{label}: the expected core-hours are beside them, at most the upper bound",
+                0 < cost["expected_core_hours"] <= cost["upper_bound_core_hours"] * (1 + 1e-9), f"({cost})")
+
+rates = os.path.join(args.work, "rates.json")
+subprocess.run(["/usr/bin/python3", os.path.join(args.root, "scripts/measure_rates.py"), out, "--out", rates,
+                "--cfddem", args.cfddem], check=True, capture_output=True)
+sets = [w for o in harness.QUICK_INTACT for w in ("--set", o)]
+
+
+def expected(*more):
+    """{stage: (expected seconds, expected core-hours, basis)} from `cfddem check`'s cost lines."""
+    err = subprocess.run([args.cfddem, "check", os.path.join(args.root, harness.QUICK_CASE), *sets, *more,
+                          "--rates", rates], capture_output=True, text=True).stderr
+    lines = re.findall(r"stage (\S+): .* core-h at most; expected ([\d.e+-]+) s: .*, ([\d.e+-]+) core-h; (.*)", err)
+    return {label: (float(seconds), float(core_hours), basis) for label, seconds, core_hours, basis in lines}
+
+
+same = expected()
+for label in ("prepare", "consolidate_100kPa"):
+    ran = stages[label]["steps"] * stages[label]["timestep"]
+    checks.near(f"check expects {label} ({stages[label]['ended_by']}) to run as long as it ran [s]", same[label][0],
+                ran, 0.001)
+    checks.near(f"check expects {label} to cost what it cost [core-h]", same[label][1],
+                stages[label]["cost"]["core_hours"], 0.01)
+    checks.true(f"{label}: measured at this size", same[label][2].startswith("measured at this size"), same[label][2])
+checks.near("check expects the shear, which has no rule, to run its whole duration [s]", same["shear_100kPa"][0],
+            0.3, 1e-9)
+smaller = expected("--set", "dem.particles[0].fills.specimen_size=[0.03, 0.03, 0.04]")
+checks.true("a smaller specimen's preparation is extrapolated from this one",
+            smaller["prepare"][2].startswith("extrapolated: measured at"), smaller["prepare"][2])
 
 checks.finish()

@@ -423,10 +423,58 @@ TEST(CostEstimate, ParticleStepsOverTheRate) {
   const fs::path file = fs::temp_directory_path() / fmt::format("cfddem-rates-{}.json", ::getpid());
   std::ofstream(file) << R"({"dry": 3e6, "with_fluid": 1e6, "measured_on": "here"})";
   EXPECT_DOUBLE_EQ(load_rates(file).with_fluid, 1e6);
-  std::ofstream(file) << R"({"dry": 3e6})";
+  std::ofstream(file) << R"({"dry": 3e6})";  // runs without fluid: that kind from the dense specimen
+  EXPECT_DOUBLE_EQ(load_rates(file).with_fluid, 1.5e6);
+  std::ofstream(file) << R"({"measured_on": "nothing"})";
   EXPECT_THROW(load_rates(file), std::runtime_error);
   fs::remove(file);
   EXPECT_THROW(load_rates(file), std::runtime_error);  // named, but not there
+}
+
+// The expected cost takes a stage's length from earlier runs of the same stage settings
+// (a different step or duration is the same stage; another gradient is not), at the
+// nearest size, a run whose rule never fired counting as the whole duration; and the
+// rate measured at the case's rank count.
+TEST(CostEstimate, ExpectsAStageToRunAsLongAsItRanBefore) {
+  const Case c = load_case(kQuick);
+  const auto planned = plan(c);
+  const std::string seepage = stage_settings(c, planned[2]);
+  EXPECT_EQ(stage_settings(load_case(kQuick, {"stages[2].duration=1", "stages[2].dem.rayleigh_fraction=0.4"}),
+                           planned[2]),
+            seepage);
+  EXPECT_NE(stage_settings(load_case(kQuick, {"stages[2].seepage.hydraulic_gradient=0.8"}), planned[2]), seepage);
+  EXPECT_NE(stage_settings(c, planned[3]), stage_settings(c, planned[6]));  // two branches' consolidations
+
+  const double n = static_cast<double>(c.dem.capacity());
+  DemRates rates{4e6, 2e6, "test", {{2, {3e6, 1.5e6}}},
+                 {{seepage, n, 0.1, true, "a", 1, 1e6}, {seepage, n, 0.2, true, "b", 1, 1e6}}};
+  const auto cost = estimate_cost(c, rates);
+  EXPECT_NEAR(cost[2].expected_seconds, 0.15, 1e-12);
+  EXPECT_NEAR(cost[2].expected_wall_seconds, cost[2].particle_steps * 0.15 / 0.3 / 1e6, 1e-9);  // its own rate
+  EXPECT_NEAR(cost[2].expected_core_hours, 2 * cost[2].expected_wall_seconds / 3600, 1e-12);
+  EXPECT_NE(cost[2].length_basis.find("measured at this size (2 runs)"), std::string::npos) << cost[2].length_basis;
+  EXPECT_DOUBLE_EQ(cost[4].expected_seconds, c.stages[4].duration);  // a shear: no earlier run
+  EXPECT_NE(cost[4].length_basis.find("whole duration"), std::string::npos);
+
+  rates.lengths = {{seepage, 2 * n, 0.1, true, "c"}, {seepage, 8 * n, 0.05, true, "d"}, {seepage, 2 * n, 9, false, "e"}};
+  const auto far = estimate_cost(c, rates)[2];
+  EXPECT_NEAR(far.expected_seconds, (0.1 + 0.3) / 2, 1e-12);  // "e" never ended: the whole 0.3 s
+  EXPECT_NE(far.length_basis.find("extrapolated: measured at " + fmt::format("{:.0f}", 2 * n)), std::string::npos)
+      << far.length_basis;
+
+  const Case two = load_case(kQuick, {"processes.dem.ranks=2"});
+  const auto shared = estimate_cost(two, rates)[4];
+  EXPECT_NEAR(shared.wall_seconds, shared.particle_steps / 3e6 / 2, 1e-9 * shared.wall_seconds);
+  EXPECT_NE(shared.length_basis.find("measured on 2 ranks"), std::string::npos) << shared.length_basis;
+
+  const fs::path file = fs::temp_directory_path() / fmt::format("cfddem-lengths-{}.json", ::getpid());
+  std::ofstream(file) << R"({"dry": 3e6, "with_fluid": 1e6, "per_rank": {"2": {"dry": 2e6, "with_fluid": 8e5}},
+      "stage_lengths": [{"settings": "s", "particles": 10, "length": 0.5, "ended_by": "until", "run": "r"}]})";
+  const DemRates read = load_rates(file);
+  fs::remove(file);
+  EXPECT_DOUBLE_EQ(read.per_rank.at(2).second, 8e5);
+  ASSERT_EQ(read.lengths.size(), 1u);
+  EXPECT_TRUE(read.lengths[0].ended_by_rule);
 }
 
 // A stiffness number (E / p)^(2/3) gives each branch its own modulus and, from its
