@@ -143,17 +143,16 @@ std::vector<StageCost> estimate_cost(const Case& c, const DemRates& rates) {
     const StageSpec s = planned_spec(c, planned);
     StageCost cost{planned.label, std::round(s.duration / s.dem.timestep), particles};
     cost.particle_steps = cost.steps * particles;
-    std::string rate_basis;
-    const double rate = rate_per_core(c, rates, s.fluid, rate_basis);
-    cost.wall_seconds = cost.particle_steps / rate / c.dem_process.ranks;
-    cost.core_hours = cost.wall_seconds * stage_cores(c, s) / 3600;
     const auto expected = expected_from_earlier_runs(rates.lengths, stage_settings(c, planned), s.name, particles,
                                                      s.duration, c.dem_process.ranks);
+    std::string rate_basis;
+    const double rate = expected.rate > 0 ? expected.rate : rate_per_core(c, rates, s.fluid, rate_basis);
+    cost.wall_seconds = cost.particle_steps / rate / c.dem_process.ranks;
+    cost.core_hours = cost.wall_seconds * stage_cores(c, s) / 3600;
     cost.expected_seconds = expected.seconds;
-    cost.expected_wall_seconds =
-        cost.wall_seconds * expected.seconds / s.duration * (expected.rate > 0 ? rate / expected.rate : 1);
-    cost.expected_core_hours = cost.expected_wall_seconds * stage_cores(c, s) / 3600;
-    cost.length_basis = expected.basis + (expected.rate > 0 ? "" : rate_basis);
+    cost.expected_wall_seconds = cost.wall_seconds * expected.seconds / s.duration;
+    cost.expected_core_hours = cost.core_hours * expected.seconds / s.duration;
+    cost.length_basis = expected.basis + rate_basis;
     out.push_back(cost);
   }
   return out;

@@ -59,7 +59,7 @@ struct StageCost {
   double steps;               // DEM steps over its whole duration
   double particles;           // at most: every slot the case fills (eroded grains leave)
   double particle_steps;
-  double wall_seconds;        // its DEM ranks sharing the work
+  double wall_seconds;        // its DEM ranks sharing the work, at the stage's own rate where measured
   double core_hours;          // the DEM's ranks and, with fluid, the fluid's for the wall time
   double expected_seconds;    // simulated time it is expected to run [s]
   double expected_wall_seconds;

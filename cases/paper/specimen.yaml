@@ -29,8 +29,14 @@
 #   that moved in would let water bypass the specimen).
 # - seepage downwards, through the bottom wall opened into a screen that holds the
 #   coarse grains; fines 6 mm past it are removed and counted.
-# - seepage: the paper's 30 s at most; it ends once less than 0.1 % of the initial fines
-#   leave per second over 0.5 s (`until_erosion_stops`).
+# - seepage: the paper's 30 s at most; it ends once less than 1 % of the initial fines
+#   leave per second over 0.05 s (`until_erosion_stops`): on this specimen at FC 10 % that
+#   ended the erosion after 0.53 s (docs/paper.md), and on the quick one the same rule
+#   stopped 0.5 % of the erosion short of a run in full (docs/convergence.md).
+# - DEM steps (docs/convergence.md, "The DEM step"): seepage and consolidation at 0.4 of
+#   the Rayleigh step (the erosion ratio within 3 % of 0.2's on two sizes; a specimen
+#   consolidated at 0.4 shears as one consolidated at 0.2); shear at 0.2, since at 0.3-0.4
+#   the friction angle rose by 2 deg; nothing past 0.5, where a shear blew up.
 # - shear: 0.4 /s for 0.5 s, i.e. 20 % axial strain (inertial number 7.9e-4 at 100 kPa,
 #   below the quasi-static 1e-3; the paper sheared at 0.01 /s for 20 s; on the quick
 #   specimen 1.6 /s moved the peak by 0.2 degree from 0.4 /s, docs/convergence.md).
@@ -75,18 +81,18 @@ stages:
     dem: {youngs_modulus: 3.2e9, rayleigh_fraction: 0.2}
   - name: seepage
     duration: 30
-    output_interval: 0.05
+    output_interval: 0.01     # the end rule's window holds five rows
     snapshot_interval: 2.5    # ParaView snapshots (results.xmf)
     screen: true
     seepage: {hydraulic_gradient: 3.2, flow_direction: down}
-    until_erosion_stops: {rate: 0.001, window: 0.5}
-    dem: {youngs_modulus: 3.2e9, rayleigh_fraction: 0.2}
+    until_erosion_stops: {rate: 0.01, window: 0.05}
+    dem: {youngs_modulus: 3.2e9, rayleigh_fraction: 0.4}
   - name: consolidate
     duration: 2.0
     fluid: false
     servo: {controller: adaptive, target_stress: confining, max_wall_speed: 0.05, gain: 0.5}
     until: {stress_tolerance: 0.005, kinetic_energy_ratio: 1.0e-6}
-    dem: {stiffness_number: 1000, rayleigh_fraction: 0.2}
+    dem: {stiffness_number: 1000, rayleigh_fraction: 0.4}
   - name: shear
     duration: 0.5
     output_interval: 0.0025

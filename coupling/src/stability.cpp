@@ -42,6 +42,15 @@ double terminal_velocity(const DragLaw& law, double diameter, double particle_de
 
 namespace {
 
+// Where the explicit integration of Hertz contacts fails (docs/convergence.md, "The DEM
+// step"): a shear blew up at 0.59 of the Rayleigh step on the 5 x 5 x 7.5 specimen, and
+// at 0.75-0.8 within its first interval on the quick one; consolidations held to 0.8.
+constexpr double kRayleighStability = 0.5;
+constexpr double kRayleighAdvised = 0.4;  // converged in seepage and consolidation
+// A loading's friction angle is converged at 0.2 of the Rayleigh step: at 0.3 and 0.4
+// its plateau is 2 deg above 0.2's; consolidation and seepage are converged to 0.6.
+constexpr double kRayleighLoading = 0.25;
+
 // `size_scale`: the grains' size against their diameters (a growth starts below 1); the
 // Rayleigh step goes with the radius.
 Finding rayleigh_finding(const std::string& where, double timestep, double youngs_modulus, double density_scale,
@@ -49,10 +58,26 @@ Finding rayleigh_finding(const std::string& where, double timestep, double young
   const double dt_r = size_scale * smallest_rayleigh_step(dem, youngs_modulus, density_scale);
   const double ratio = timestep / dt_r;
   const std::string grown = size_scale != 1 ? fmt::format(" at {:g} of its size (grains that grow)", size_scale) : "";
-  return {where + "DEM step / Rayleigh step of the smallest particle" + grown, ratio, 0.3, ratio <= 0.3,
+  return {where + "DEM step / Rayleigh step of the smallest particle" + grown, ratio, kRayleighStability,
+          ratio <= kRayleighStability,
           fmt::format("dt_DEM = {:.3g} s, Rayleigh step = {:.3g} s (E = {:.3g} Pa{}){}", timestep, dt_r,
                       youngs_modulus, density_scale == 1 ? "" : fmt::format(", density x {:g}", density_scale),
-                      advice(ratio <= kNearLimit * 0.3, fmt::format("keep the ratio at 0.1 to 0.2 ({})", keys)))};
+                      advice(ratio <= 1.01 * kRayleighAdvised,
+                             fmt::format("a shear blew up at 0.59 (docs/convergence.md); keep the ratio at 0.4 "
+                                         "or less ({})",
+                                         keys)))};
+}
+
+// A loading's step, as an accuracy bound.
+Finding loading_step_finding(const StageSpec& s, const DemSpec& dem) {
+  const double ratio = s.dem.timestep / smallest_rayleigh_step(dem, s.dem.youngs_modulus, s.dem.density_scale);
+  return {fmt::format("stage {}: DEM step / Rayleigh step in a loading", s.name), ratio, kRayleighLoading,
+          ratio <= kRayleighLoading,
+          fmt::format("dt_DEM = {:.3g} s{}", s.dem.timestep,
+                      advice(ratio <= kRayleighLoading,
+                             "the friction angle is converged at 0.2; at 0.3 and 0.4 the 5 x 5 x 7.5 specimen's "
+                             "was 2 deg higher (docs/convergence.md): lower the stage's dem.rayleigh_fraction to 0.2")),
+          false};
 }
 
 // The case's own settings, and each stage that sets its own.
@@ -67,6 +92,7 @@ std::vector<Finding> rayleigh_findings(const Case& c) {
       out.push_back(rayleigh_finding(fmt::format("stage {}: ", s.name), s.dem.timestep, s.dem.youngs_modulus,
                                      s.dem.density_scale, dem,
                                      "lower the stage's dem.timestep or dem.rayleigh_fraction", size));
+    if (s.has("loading")) out.push_back(loading_step_finding(s, dem));
   }
   return out;
 }

@@ -431,6 +431,31 @@ TEST(CostEstimate, ParticleStepsOverTheRate) {
   EXPECT_THROW(load_rates(file), std::runtime_error);  // named, but not there
 }
 
+// The step each stage kind can take (docs/convergence.md, "The DEM step"): past 0.5 of
+// the Rayleigh step the run is refused as unstable; a loading past 0.25 only warns, for
+// its friction angle.
+TEST(StabilityReport, TheStepEachStageCanTake) {
+  auto by_name = [](const std::vector<std::string>& sets) {
+    std::map<std::string, Finding> out;
+    for (const auto& f : stability_report(load_case(kQuick, sets))) out[f.name] = f;
+    return out;
+  };
+  const auto at_04 = by_name({"stages[3].dem.rayleigh_fraction=0.4", "stages[4].dem.rayleigh_fraction=0.4"});
+  EXPECT_TRUE(at_04.at("stage consolidate: DEM step / Rayleigh step of the smallest particle").ok);
+  EXPECT_TRUE(at_04.at("stage shear: DEM step / Rayleigh step of the smallest particle").ok);
+  const Finding& loading = at_04.at("stage shear: DEM step / Rayleigh step in a loading");
+  EXPECT_FALSE(loading.ok);
+  EXPECT_FALSE(loading.stability);
+  EXPECT_NE(loading.explanation.find("rayleigh_fraction to 0.2"), std::string::npos) << loading.explanation;
+  EXPECT_EQ(at_04.count("stage consolidate: DEM step / Rayleigh step in a loading"), 0u);
+  EXPECT_TRUE(by_name({}).at("stage shear: DEM step / Rayleigh step in a loading").ok);
+  const Finding& past = by_name({"stages[3].dem.rayleigh_fraction=0.6"})
+                            .at("stage consolidate: DEM step / Rayleigh step of the smallest particle");
+  EXPECT_FALSE(past.ok);
+  EXPECT_TRUE(past.stability);
+  EXPECT_NE(past.explanation.find("blew up at 0.59"), std::string::npos) << past.explanation;
+}
+
 // The expected cost takes a stage's length from earlier runs of the same stage settings
 // (a different step or duration is the same stage; another gradient is not), at the
 // nearest size, a run whose rule never fired counting as the whole duration; and the
