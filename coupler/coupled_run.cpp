@@ -21,6 +21,7 @@ using json = CoupledRun::json;
 Clock::duration seconds(double s) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
 }
+
 // What the stage cost (the expected cost is put beside it, commands.cpp).
 json measured_cost(const Case& c, const StageSpec& spec, const json& summary) {
   const int cores = stage_cores(c, spec);

@@ -77,8 +77,7 @@ int main(int argc, char** argv) {
   bool stage_settings = false;
   check->add_flag("--stage-settings", stage_settings,
                   "print instead, as JSON, each planned stage's settings that decide how long it runs, and the "
-                  "particles "
-                  "(what the rate file's stage lengths are matched by; scripts/measure_rates.py)");
+                  "particles (what the rate file's stage lengths are matched by; scripts/measure_rates.py)");
 
   auto* render = app.add_subcommand("render", "pictures of a run from its snapshots, into RUN_FOLDER/pictures");
   render->add_option("run_folder", run_folder, "the run's folder")->required();
