@@ -161,23 +161,33 @@ class Checks:
 
     def reference(self, scene, measured, rel):
         """Compares measured numbers with tests/reference/<scene>.json; a change in
-        results beyond `rel` shows up here even while the physics checks still pass.
-        CFDDEM_UPDATE_REFERENCE=1 rewrites the file instead."""
+        results beyond `rel` shows up here even while the physics checks still pass, and
+        so does a reference value that is no longer measured. CFDDEM_UPDATE_REFERENCE=1
+        rewrites the file instead, printing every value that moves."""
         path = os.path.join(os.path.dirname(__file__), "..", "reference", f"{scene}.json")
+        ref = {}
+        if os.path.exists(path):
+            with open(path) as f:
+                ref = json.load(f)
         if os.environ.get("CFDDEM_UPDATE_REFERENCE"):
-            # After a change that is meant to shift results: record the new numbers.
+            # After a change that is meant to shift results: record the new numbers, and say what moved.
+            for key in sorted(set(ref) | set(measured)):
+                old, new = ref.get(key), measured.get(key)
+                if old != new:
+                    change = f" ({(new - old) / abs(old):+.2%})" if old and new is not None else ""
+                    print(f"reference {scene}.{key}: {old} -> {new}{change}")
             with open(path, "w") as f:
                 json.dump(measured, f, indent=2, sort_keys=True)
                 f.write("\n")
             print(f"updated {path}")
             return
-        with open(path) as f:
-            ref = json.load(f)
         for key, value in measured.items():
             if key not in ref:
                 self._report(False, f"reference {scene}: no value for {key} (measured {value:.6g})")
             else:
                 self.near(f"reference {scene}.{key}", value, ref[key], rel)
+        for key in sorted(set(ref) - set(measured)):
+            self._report(False, f"reference {scene}: {key} ({ref[key]:.6g}) is no longer measured")
 
     def finish(self):
         if self.failed:
