@@ -62,6 +62,7 @@ Finding rayleigh_finding(const std::string& where, double timestep, double young
           ratio <= kRayleighStability,
           fmt::format("dt_DEM = {:.3g} s, Rayleigh step = {:.3g} s (E = {:.3g} Pa{}){}", timestep, dt_r,
                       youngs_modulus, density_scale == 1 ? "" : fmt::format(", density x {:g}", density_scale),
+                      // 1 %: a rayleigh_fraction of 0.4 lands a hair above 0.4 once the branch's modulus is rounded in.
                       advice(ratio <= 1.01 * kRayleighAdvised,
                              fmt::format("a shear blew up at 0.59 (docs/convergence.md); keep the ratio at 0.4 "
                                          "or less ({})",
