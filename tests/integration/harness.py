@@ -105,6 +105,16 @@ def check_quick_campaign(checks, out):
     return rows
 
 
+def dem_start_step(folder):
+    """The step LIGGGHTS's clock showed on its first thermo line after reading the run's
+    first restart: where the DEM of a resumed run, or of one started from another's
+    checkpoint, took up."""
+    with open(os.path.join(folder, "logs", "dem_proc.log")) as f:
+        lines = f.read().split("Reading restart file", 1)[-1].splitlines()
+    header = next(i for i, line in enumerate(lines) if line.split()[:1] == ["Step"])
+    return int(lines[header + 1].split()[0])
+
+
 def reference_name(args, scene):
     """Each fluid solver keeps its own reference summary of a scene."""
     return f"{scene}_{args.solver}" if args.solver else scene
@@ -198,10 +208,26 @@ class Checks:
 
 def di_felice_total_force(d, n, slip, rho, mu):
     """The reference paper's eq. (5), written out independently of the C++ code."""
-    re = max(n * rho * d * slip / mu, 1e-12)
+    re = np.maximum(n * rho * d * slip / mu, 1e-12)
     cd = (0.63 + 4.8 / np.sqrt(re)) ** 2
     chi = 3.7 - 0.65 * np.exp(-((1.5 - np.log10(re)) ** 2) / 2)
     return 0.125 * cd * rho * np.pi * d * d * slip * slip * n ** (1 - chi)
+
+
+def fixed_bed_gradient(profile, z, d, superficial_velocity, rho, mu):
+    """A bed's pressure gradient over its core (two grains in from its floor and its
+    surface, where the layers are whole), measured as the slope of the pressure profile
+    and predicted by Di Felice's law for a fixed bed from the core's porosity profile:
+    each grain carries the total force at the interstitial slip U / n. Returns (measured,
+    predicted, mean core porosity)."""
+    porosity = profile["z.porosity"]
+    bed = np.where(porosity < 0.6)[0]
+    core = (z > z[bed[0]] + 2 * d) & (z < z[bed[-1]] - 2 * d)
+    measured = -np.polyfit(z[core], profile["z.pressure"][core], 1)[0]
+    n = porosity[core]
+    grains_per_volume = (1 - n) / (np.pi * d ** 3 / 6)
+    predicted = np.mean(grains_per_volume * di_felice_total_force(d, n, superficial_velocity / n, rho, mu))
+    return measured, predicted, n.mean()
 
 
 def bisect(f, lo, hi, iterations=200):

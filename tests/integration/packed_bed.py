@@ -1,6 +1,9 @@
 """Packed bed: steady momentum balance (dp A = fluid force on the particles less their
-buoyancy) within 1 %, and the bed's pressure gradient within 20 % of Ergun at every
-velocity, over particle Reynolds numbers 2 to 200."""
+buoyancy) within 1 %, and the bed's pressure gradient within 3 % of the fixed-bed
+gradient of the case's drag law (Di Felice), computed here from the bed's porosity
+profile, at every velocity over particle Reynolds numbers 2 to 200. The gradient sits
+0.7-1.0 % below that law (the lateral porosity variation a layer mean does not see) and
+5-12 % below Ergun, which Di Felice undershoots at these porosities."""
 import numpy as np
 import harness
 
@@ -23,15 +26,12 @@ for stage in stages:
     checks.near(f"{stage}: fluid force on bed / (dp A)", drag / (dp * area), 1.0, 0.01)
     drops.append(dp)
     speeds.append(u)
-    # Gradient and porosity over the bed's core, away from its floor and its surface.
-    eps_profile = p["z.porosity"]
-    bed = np.where(eps_profile < 0.6)[0]
-    core = (z > z[bed[0]] + 2 * d) & (z < z[bed[-1]] - 2 * d)
-    gradient = -np.polyfit(z[core], p["z.pressure"][core], 1)[0]
-    eps = eps_profile[core].mean()
+    gradient, di_felice, eps = harness.fixed_bed_gradient(p, z, d, u, rho, mu)
+    checks.near(f"{stage}: bed pressure gradient against Di Felice's fixed bed (Re {reynolds[-1]:.0f}, n {eps:.3f})",
+                gradient, di_felice, 0.03)
     ergun = 150 * mu * (1 - eps) ** 2 * u / (eps ** 3 * d * d) + 1.75 * rho * (1 - eps) * u * u / (eps ** 3 * d)
-    checks.near(f"{stage}: bed pressure gradient against Ergun (Re {reynolds[-1]:.0f}, n {eps:.3f})",
-                gradient, ergun, 0.20)
+    checks.true(f"{stage}: gradient 0 to 15 % below Ergun's", 0.85 < gradient / ergun < 1.0,
+                f"({gradient / ergun:.3f} of {ergun:.5g} Pa/m)")
     measured[f"{stage}.pressure_gradient"] = gradient
     if stage == stages[0]:
         checks.true("bed porosity in 0.35 to 0.45", 0.35 <= eps <= 0.45, f"({eps:.3f})")

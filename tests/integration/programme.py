@@ -6,11 +6,14 @@ end of preparation (`cfddem run --from`), three runs two at a time:
   intact_b: the specimen before erosion (seepage skipped), as the fixture's own run
             (intact_a) that generated and prepared it
 Known answers: the screen holds every coarse grain; the fines that left the specimen
-are the fines counted as eroded; more gradient erodes more; the flow follows Ergun's law (viscous and inertial terms)
+are the fines counted as eroded; the specimen sees the case's hydraulic gradient within
+1 % (the drop across it, between the clear fluid beyond its ends); more gradient erodes
+more, and faster; the flow follows Ergun's law (viscous and inertial terms)
 for the specimen's void ratio and grains at both gradients alike; the two branches start
 from one state; the servo holds its stresses; the dense specimen's q peaks and
 softens before the end of shear; a run from the prepared specimen's checkpoint gives
-the same friction angle as the run that prepared it; --from refuses a stage its run did
+the same friction angle as the run that prepared it, its first row is the state the
+preparation ended in and its DEM takes up at the checkpoint's step; --from refuses a stage its run did
 not complete and another specimen, touching nothing."""
 from concurrent.futures import ThreadPoolExecutor
 import os
@@ -44,7 +47,16 @@ if checks.failed:
     checks.finish()
 
 grain_mass = 2720 * np.pi / 6 * 0.002 ** 3
-erosion, over_ergun = {}, {}
+gradients = {"gentle": 0.8, "strong": 3.2}
+erosion, over_ergun, eroded_early = {}, {}, {}
+
+
+def fluid_cell_centres():
+    """The fluid cells' centres along z in the quick case (7 cells from -0.016 to 0.064 m)."""
+    faces = np.linspace(-0.016, 0.064, 8)
+    return 0.5 * (faces[1:] + faces[:-1])
+
+
 for name in ("gentle", "strong"):
     prepared = harness.series(folders[name], "prepare")
     s = harness.series(folders[name], "seepage")
@@ -65,6 +77,14 @@ for name in ("gentle", "strong"):
     checks.true(f"{name}: permeability positive and rising with erosion", k[-1] > 0 and k[-1] > k[len(k) // 10],
                 f"({k[len(k) // 10]:.3g} -> {k[-1]:.3g} cm/s)")
     erosion[name] = s["erosion.ratio"][-1]
+    eroded_early[name] = np.interp(s["time"][0] + 0.05, s["time"], s["erosion.eroded_count"])
+    # The specimen sees the case's gradient: the drop between the clear fluid beyond its
+    # two ends (the cells whose centres lie outside its walls) over its length.
+    p = harness.profiles(folders[name], "seepage")["z.pressure"]
+    bottom, top, z_cells = s["dem.wall_position.z_min"][-1], s["dem.wall_position.z_max"][-1], fluid_cell_centres()
+    below, above = np.where(z_cells < bottom)[0][-1], np.where(z_cells > top)[0][0]
+    realised = (p[above] - p[below]) / (1000 * 9.81 * (top - bottom))
+    checks.near(f"{name}: the hydraulic gradient across the specimen is the case's", realised, gradients[name], 0.01)
     over_ergun[name] = s["seepage.permeability_over_ergun"][-1]
 # At i = 0.8 and 3.2 alike the measured k is 1.39 and 1.40 times Ergun's (Re 900 and
 # 1,900; Ergun's inertial term is 95 and 98 % of its gradient): the drag has Ergun's form.
@@ -76,8 +96,13 @@ checks.true("measured k / Ergun's k: the same at i = 0.8 and 3.2 within 5 %",
             f"({over_ergun['gentle']:.3f} and {over_ergun['strong']:.3f})")
 checks.true("measured k / Ergun's k between 1 and 2 (Di Felice's law, walls)", 1 < over_ergun["strong"] < 2,
             f"({over_ergun['strong']:.3f})")
-checks.true("erosion ratio rises with the hydraulic gradient (0.8 -> 3.2) by more than 2 %",
-            erosion["strong"] > 1.02 * erosion["gentle"], f"({erosion['gentle']:.3f} -> {erosion['strong']:.3f})")
+# Four times the gradient erodes about twice as fast at first (the fines that pass the
+# coarse grains' constrictions go within about 0.3 s at either), and 14-16 % more by 0.15 s.
+checks.true("erosion ratio rises with the hydraulic gradient (0.8 -> 3.2) by more than 8 % by 0.15 s",
+            erosion["strong"] > 1.08 * erosion["gentle"], f"({erosion['gentle']:.3f} -> {erosion['strong']:.3f})")
+checks.true("in the first 0.05 s the stronger gradient erodes at least 1.5 times as many fines",
+            eroded_early["strong"] > 1.5 * eroded_early["gentle"] > 0,
+            f"({eroded_early['gentle']:.0f} -> {eroded_early['strong']:.0f} grains)")
 
 # Both branches of the strong specimen start from its seepage checkpoint.
 c100, c200 = (harness.series(folders["strong"], f"consolidate_{p}kPa") for p in (100, 200))
@@ -121,10 +146,16 @@ for name in ("gentle", "intact_a"):
 phi = [harness.summary(folders[n])["stages"]["shear_100kPa"]["triaxial"]["peak_friction_angle"] for n in ("intact_a", "intact_b")]
 checks.near("from the prepared specimen's checkpoint, the peak friction angle of the run that prepared it",
             phi[1], phi[0], 1e-9)
-checks.true("a run from the prepared specimen holds its preparation as it was",
-            harness.series(folders["gentle"], "prepare")["specimen.void_ratio_measured"][-1]
-            == harness.series(fixture[0], "prepare")["specimen.void_ratio_measured"][-1]
-            and "started_from" in harness.summary(folders["gentle"]))
+# The first new row of a run from the prepared specimen's checkpoint is the state its
+# preparation ended in (the rows before it are copies), and its DEM took up at that step.
+prepared, first = harness.series(fixture[0], "prepare"), harness.series(folders["gentle"], "seepage")
+continued = [k for k in ("time", "specimen.void_ratio_measured", "dem.kinetic_energy", "dem.count.fine",
+                         "dem.wall_position.z_max") if first[k][0] != prepared[k][-1]]
+checks.true("a run from the prepared specimen's checkpoint: its first row is the state the preparation ended in",
+            not continued and "started_from" in harness.summary(folders["gentle"]), f"(differ: {continued})")
+done = harness.summary(fixture[0])["stages"]
+checks.true("... and its DEM took up at the checkpoint's step", harness.dem_start_step(folders["gentle"]) ==
+            done["generate"]["steps"] + done["prepare"]["steps"], f"(step {harness.dem_start_step(folders['gentle'])})")
 
 # --from refuses, before the run folder is touched, a stage its run did not complete and
 # another specimen.

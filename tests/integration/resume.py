@@ -7,7 +7,11 @@ segment behind, and its shear matches the whole run's: the restart carries posit
 velocities, contact history and wall positions, the checkpoint inside the stage also the
 servo's learnt stiffness and integral and the rows so far. What differs is the first
 step after a restart: LIGGGHTS evaluates the velocity-dependent contact damping at the
-full-step velocity instead of the half step (tolerance 1e-3 of the peak, measured 1e-5)."""
+full-step velocity instead of the half step (tolerance 1e-3 of the peak, measured 1e-5).
+That a resume started from its checkpoint, and not over from the start (which, the runs
+being deterministic, would end the same), is shown twice: the resumed LIGGGHTS's clock
+starts at the checkpoint's step, and a run whose consolidation checkpoint is replaced by
+that of another seed's run, before the resume, shears as that other run did."""
 import json
 import os
 import shutil
@@ -24,6 +28,9 @@ case = "cases/validation/triaxial.yaml"
 whole = os.path.join(args.work, "whole")
 rc, err, _ = harness.run(args, case, whole)
 checks.true("uninterrupted run completed", rc == 0, err[-1000:] if rc else "")
+other_seed = os.path.join(args.work, "other_seed")
+rc, err, _ = harness.run(args, case, other_seed, "dem.particles[0].seed=32452843")
+checks.true("uninterrupted run of another seed completed", rc == 0, err[-1000:] if rc else "")
 
 
 def stages_done(folder):
@@ -58,8 +65,10 @@ def in_stage_checkpoint(folder):
         return {}
 
 
-def kill_and_resume(label, inside):
-    """Kills the coupler during shear (after a checkpoint inside it when `inside`) and resumes."""
+def kill_and_resume(label, inside, checkpoint_of=None):
+    """Kills the coupler during shear (after a checkpoint inside it when `inside`) and resumes;
+    with `checkpoint_of`, from that run's consolidation checkpoint put in place of its own.
+    The resumed shear must be the one of the run whose checkpoint it started from."""
     folder = os.path.join(args.work, label)
     shutil.rmtree(folder, ignore_errors=True)
     extra = ["--set", "supervision.checkpoint_interval=1"] if inside else []
@@ -95,12 +104,20 @@ def kill_and_resume(label, inside):
         checks.true(f"{label}: the file has shear rows beyond those the checkpoint saw", shear_rows > seen.get("rows", 0),
                     f"({shear_rows} rows, checkpoint {seen.get('rows')})")
 
+    if checkpoint_of:
+        for name in ("consolidate.restart", "consolidate.restart.json"):
+            shutil.copyfile(os.path.join(checkpoint_of, "checkpoints", name), os.path.join(folder, "checkpoints", name))
     stale_before = stale_segments()  # other runs' on this machine are not this test's business
     p = subprocess.run([args.cfddem, "resume", folder], capture_output=True, text=True, timeout=300)
     checks.true(f"{label}: resume completed", p.returncode == 0, p.stderr[-1500:] if p.returncode else "")
     expected = f"resuming inside stage shear at t = {seen['time']:.6g} s" if inside else "resuming after stage consolidate"
     checks.true(f"{label}: resume started from the newest checkpoint", expected in p.stderr,
                 f"(wanted '{expected}')")
+    stages = harness.summary(checkpoint_of or whole)["stages"]
+    into_shear = seen["time"] - stages["consolidate"]["final"]["time"] if inside else 0.0
+    expected_step = stages["pour"]["steps"] + stages["consolidate"]["steps"] + round(into_shear / stages["shear"]["timestep"])
+    checks.true(f"{label}: the resumed DEM's clock starts at the checkpoint's step", harness.dem_start_step(folder) == expected_step,
+                f"(step {harness.dem_start_step(folder)}, the checkpoint's {expected_step})")
     summary = harness.summary(folder)
     checks.true(f"{label}: resumed run: every stage, completed", summary["status"] == "completed"
                 and list(summary["stages"]) == ["pour", "consolidate", "shear"],
@@ -110,13 +127,19 @@ def kill_and_resume(label, inside):
                 not segments_of(coupler.pid) and not left, f"({sorted(left)})")
     checks.true(f"{label}: no checkpoint inside a stage left once it completed",
                 not os.path.exists(os.path.join(folder, "checkpoints", "in_stage")))
-    a, b = (harness.summary(f)["stages"]["shear"]["triaxial"] for f in (whole, folder))
+    source = checkpoint_of or whole
+    a, b = (harness.summary(f)["stages"]["shear"]["triaxial"] for f in (source, folder))
     for key in ("peak_friction_angle", "peak_deviatoric_stress"):
-        checks.near(f"{label}: resumed shear = uninterrupted shear: {key}", b[key], a[key], 1e-3)
+        checks.near(f"{label}: resumed shear = uninterrupted shear of {os.path.basename(source)}: {key}", b[key], a[key],
+                    1e-3)
+    if checkpoint_of:
+        own = harness.summary(whole)["stages"]["shear"]["triaxial"]["peak_deviatoric_stress"]
+        checks.true(f"{label}: ... and not its own seed's (more than 1 % apart)",
+                    abs(b["peak_deviatoric_stress"] - own) > 0.01 * own, f"({b['peak_deviatoric_stress']:.6g} vs {own:.6g} Pa)")
     checks.true(f"{label}: resumed shear = uninterrupted shear: final volumetric strain within 1e-5",
                 abs(b["final_volumetric_strain"] - a["final_volumetric_strain"]) < 1e-5,
                 f"({b['final_volumetric_strain']} vs {a['final_volumetric_strain']})")
-    s_whole, s_cut = harness.series(whole, "shear"), harness.series(folder, "shear")
+    s_whole, s_cut = harness.series(source, "shear"), harness.series(folder, "shear")
     checks.true(f"{label}: same shear rows at the same times", len(s_whole["time"]) == len(s_cut["time"])
                 and max(abs(x - y) for x, y in zip(s_whole["time"], s_cut["time"])) < 1e-9)
     q = s_whole["triaxial.deviatoric_stress"]
@@ -127,6 +150,7 @@ def kill_and_resume(label, inside):
 
 cut = kill_and_resume("cut", inside=False)
 kill_and_resume("cut_inside", inside=True)
+kill_and_resume("swapped_checkpoint", inside=False, checkpoint_of=other_seed)
 
 again = subprocess.run([args.cfddem, "resume", cut], capture_output=True, text=True, timeout=60)
 checks.true("resuming a completed run: exit 2, says so", again.returncode == 2 and "nothing to resume" in again.stderr,
