@@ -78,8 +78,7 @@ integration_test(transport transport.py)
 integration_test(parallel parallel.py)
 integration_test(parallel_fluid parallel_fluid.py)
 set_tests_properties(parallel parallel_fluid PROPERTIES PROCESSORS 2)
-# Without the rights to make network namespaces its two-host part reports itself skipped.
-set_tests_properties(transport PROPERTIES SKIP_RETURN_CODE 77)
+# Without the rights to make network namespaces it says its two-host part was skipped and passes on the rest.
 set_tests_properties(sweep seepage_setups PROPERTIES PROCESSORS 2)
 set_tests_properties(campaign PROPERTIES TIMEOUT 900 PROCESSORS 2)
 # The quick specimen generated and prepared once; the programme and the campaign start from it.

@@ -83,6 +83,8 @@ rows = harness.check_quick_campaign(checks, out)
 checks.true("table: the specimen before erosion has no erosion ratio", rows["intact"]["final_erosion_ratio"] == "")
 phis = [float(rows[n]["peak_friction_angle_100kPa"]) for n in rows]
 checks.true("table: peak friction angles of a dense sand", all(25 < p < 70 for p in phis), f"({phis})")
+checks.reference("campaign", {**{f"{n}.final_erosion_ratio": float(rows[n]["final_erosion_ratio"]) for n in ("strong", "gentle")},
+                              **{f"{n}.peak_friction_angle_100kPa": float(rows[n]["peak_friction_angle_100kPa"]) for n in rows}})
 for figure in ("fig05_erosion.png", "fig06_final_erosion.png", "fig13_friction_void.png", "table3.md"):
     checks.true(f"campaign wrote {figure}", os.path.getsize(os.path.join(out, figure)) > 0)
 
@@ -112,13 +114,18 @@ bad = {"no_specimens.yaml": {"case": "x.yaml"}, "twice.yaml": {
                      "specimens": [{"name": "a", "set": {"stages[2].seepage.hydraulic_gradien": 1}}]},
     "bad_from.yaml": {"case": os.path.join(args.root, "cases/quick/specimen.yaml"), "specimens": [{"name": "a"}],
                       "from": {"run": os.path.join(args.work, "no_such_run"), "stage": "prepare"}}}
+# What each message must name: the file, and where in it what is wrong.
+says = {"no_specimens.yaml": ["no_specimens.yaml: expected 'case' (a case file) and a non-empty list 'specimens'"],
+        "twice.yaml": ["twice.yaml: specimens[1]: the name a is used twice"],
+        "bad_key.yaml": ["specimen a: ", "unknown key 'stages[2].seepage.hydraulic_gradien'"],
+        "bad_from.yaml": [f"bad_from.yaml: from.run: {os.path.join(args.work, 'no_such_run')} is not a run folder"]}
 for name, content in bad.items():
     path = os.path.join(args.work, name)
     with open(path, "w") as f:
         yaml.safe_dump(content, f)
     p = subprocess.run([args.cfddem, "campaign", path, "--out", os.path.join(args.work, "bad")], capture_output=True,
                        text=True, timeout=60)
-    checks.true(f"bad programme {name}: exit 2 with a message", p.returncode == 2 and "error:" in p.stderr,
-                f"({p.returncode}: {p.stderr.strip()[-300:]})")
+    checks.true(f"bad programme {name}: exit 2, naming what is wrong and where", p.returncode == 2
+                and all(part in p.stderr for part in says[name]), f"({p.returncode}: {p.stderr.strip()[-300:]})")
 checks.true("bad programmes ran nothing", not os.path.exists(os.path.join(args.work, "bad")))
 checks.finish()

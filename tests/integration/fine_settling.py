@@ -25,5 +25,5 @@ checks.true("slower than Stokes' law, within 20 % of it", 0.8 * u_stokes < measu
 # The drag relaxation time is about 1.3 ms: at 1 ms the grain is on its way, not there.
 early = v[np.searchsorted(t, 1e-3)]
 checks.true("accelerates over about a millisecond", 0.3 * u_t < early < 0.9 * u_t, f"(v(1 ms) = {early:.5f} m/s)")
-checks.reference(harness.reference_name(args, "fine_settling"), {"terminal_velocity": measured}, 0.005)
+checks.reference(harness.reference_name(args, "fine_settling"), {"terminal_velocity": measured})
 checks.finish()

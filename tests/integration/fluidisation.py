@@ -67,5 +67,5 @@ for stage in fluidised_stages:
 rising = [heights[s] for s in ["flow_30mm_s", *fluidised_stages]]
 checks.true("the fluidised bed expands with every velocity step", all(np.diff(rising) > 0.02 * rising[0]),
             f"(mean height {', '.join(f'{h * 1e3:.2f}' for h in rising)} mm)")
-checks.reference(harness.reference_name(args, "fluidisation"), measured, 0.03)
+checks.reference(harness.reference_name(args, "fluidisation"), measured)
 checks.finish()

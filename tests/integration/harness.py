@@ -28,12 +28,46 @@ def run(args, case, out, *overrides, timeout=280, start=None):
     """Runs `cfddem run` (with `start` = (run folder, stage): from that run's checkpoint at
     the end of that stage); returns (exit code, stderr text, run folder)."""
     cmd = [args.cfddem, "run", os.path.join(args.root, case), "--out", out]
-    for o in overrides:
+    for o in overrides + tuple(perturbation(os.path.join(args.root, case), overrides)):
         cmd += ["--set", o]
     if start:
         cmd += ["--from", start[0], "--stage", start[1]]
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
     return p.returncode, p.stderr, out
+
+
+# A reference value's spread is measured (scripts/reference_spread.py) over runs of its
+# test with CFDDEM_PERTURB=k: every run's contact modulus and fluid viscosity changed by
+# k 1e-8, as small a change as another machine's floating-point order could make in a
+# chaotic scene (LIGGGHTS is given the modulus to 9 digits).
+PERTURBATION = 1e-8
+PERTURBED = {"dem.contact.youngs_modulus": ("dem", "contact", "youngs_modulus"), "fluid.viscosity": ("fluid", "viscosity")}
+
+
+def perturbation(case, overrides):
+    """The overrides CFDDEM_PERTURB asks for: each perturbed key's value in this run (the
+    run's own override, else the case's) changed by k PERTURBATION."""
+    k = int(os.environ.get("CFDDEM_PERTURB", "0"))
+    if not k:
+        return []
+    import yaml
+    with open(case) as f:
+        spec = yaml.safe_load(f)
+    if "case" in spec:  # a campaign programme names its case
+        with open(spec["case"]) as f:
+            spec = yaml.safe_load(f)
+    given = dict(o.split("=", 1) for o in overrides if o.split("=", 1)[0] in PERTURBED)
+    sets = []
+    for key, path in PERTURBED.items():
+        if path[0] == "fluid" and not spec.get("fluid"):
+            continue
+        node = spec
+        for name in path[:-1]:
+            node = node[name]
+        # float(): YAML 1.1 reads 1.0e7 (no sign in the exponent) as a string.
+        value = float(given.get(key, node.get(path[-1], 1.0e-3)))
+        sets.append(f"{key}={value * (1 + k * PERTURBATION)!r}")
+    return sets
 
 
 def run_scene(args, case, *overrides):
@@ -156,6 +190,12 @@ class Checks:
 
     def __init__(self):
         self.failed = []
+        self.skipped = []
+
+    def skip(self, part, why):
+        """An optional part this machine cannot run: said, and the test passes or fails on the rest."""
+        print(f"SKIP  {part}: {why}")
+        self.skipped.append(part)
 
     def near(self, name, value, expected, rel):
         ok = abs(value - expected) <= rel * abs(expected)
@@ -169,41 +209,70 @@ class Checks:
         if not ok:
             self.failed.append(text)
 
-    def reference(self, scene, measured, rel):
-        """Compares measured numbers with tests/reference/<scene>.json; a change in
-        results beyond `rel` shows up here even while the physics checks still pass, and
-        so does a reference value that is no longer measured. CFDDEM_UPDATE_REFERENCE=1
-        rewrites the file instead, printing every value that moves."""
-        path = os.path.join(os.path.dirname(__file__), "..", "reference", f"{scene}.json")
-        ref = {}
-        if os.path.exists(path):
-            with open(path) as f:
-                ref = json.load(f)
+    def reference(self, scene, measured):
+        """Compares measured numbers with tests/reference/<scene>.json, each within the
+        tolerance kept beside it (three times its spread over perturbed runs, at least
+        1e-5): a change in results shows up here even while the physics checks still
+        pass, and so does a reference value that is no longer measured.
+        CFDDEM_UPDATE_REFERENCE=1 rewrites the values instead, printing every one that
+        moves; CFDDEM_RECORD_MEASURED=DIR writes what was measured to DIR/<scene>.json."""
+        path = reference_path(scene)
+        ref = read_reference(scene)
+        if os.environ.get("CFDDEM_RECORD_MEASURED"):
+            record = os.path.join(os.environ["CFDDEM_RECORD_MEASURED"], f"{scene}.json")
+            os.makedirs(os.path.dirname(record), exist_ok=True)
+            with open(record, "w") as f:
+                json.dump(measured, f, indent=2, sort_keys=True)
+            print(f"recorded {record}")
+            return
         if os.environ.get("CFDDEM_UPDATE_REFERENCE"):
             # After a change that is meant to shift results: record the new numbers, and say what moved.
-            for key in sorted(set(ref) | set(measured)):
-                old, new = ref.get(key), measured.get(key)
+            for key in sorted(set(ref["values"]) | set(measured)):
+                old, new = ref["values"].get(key), measured.get(key)
                 if old != new:
-                    change = f" ({(new - old) / abs(old):+.2%})" if old and new is not None else ""
+                    change = f" ({(new - old) / abs(old):+.2%}, tolerance {ref['tolerance'].get(key, 0):.2g})" \
+                        if old and new is not None else ""
                     print(f"reference {scene}.{key}: {old} -> {new}{change}")
-            with open(path, "w") as f:
-                json.dump(measured, f, indent=2, sort_keys=True)
-                f.write("\n")
-            print(f"updated {path}")
+            ref["values"] = measured
+            write_reference(scene, ref)
+            print(f"updated {path}; a new value needs its spread: python3 scripts/reference_spread.py {scene}")
             return
         for key, value in measured.items():
-            if key not in ref:
+            if key not in ref["values"]:
                 self._report(False, f"reference {scene}: no value for {key} (measured {value:.6g})")
+            elif key not in ref["tolerance"]:
+                self._report(False, f"reference {scene}: no tolerance for {key}: scripts/reference_spread.py measures it")
             else:
-                self.near(f"reference {scene}.{key}", value, ref[key], rel)
-        for key in sorted(set(ref) - set(measured)):
-            self._report(False, f"reference {scene}: {key} ({ref[key]:.6g}) is no longer measured")
+                self.near(f"reference {scene}.{key} (spread {ref['spread'][key]:.1e})", value, ref["values"][key],
+                          ref["tolerance"][key])
+        for key in sorted(set(ref["values"]) - set(measured)):
+            self._report(False, f"reference {scene}: {key} ({ref['values'][key]:.6g}) is no longer measured")
 
     def finish(self):
         if self.failed:
             print(f"{len(self.failed)} check(s) failed")
             sys.exit(1)
-        print("all checks passed")
+        print("all checks passed" + (f"; skipped here: {', '.join(self.skipped)}" if self.skipped else ""))
+
+
+def reference_path(scene):
+    return os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "reference", f"{scene}.json")
+
+
+def read_reference(scene):
+    """A scene's reference: its values, each value's relative spread over perturbed runs
+    and its tolerance, and how the spread was measured."""
+    ref = {"values": {}, "spread": {}, "tolerance": {}, "spread_of": ""}
+    if os.path.exists(reference_path(scene)):
+        with open(reference_path(scene)) as f:
+            ref.update(json.load(f))
+    return ref
+
+
+def write_reference(scene, ref):
+    with open(reference_path(scene), "w") as f:
+        json.dump(ref, f, indent=2, sort_keys=True)
+        f.write("\n")
 
 
 def di_felice_total_force(d, n, slip, rho, mu):

@@ -144,9 +144,15 @@ def interrupt_run(sig, reference=None):
     checks.true(f"{name}: no shared-memory segment left", not glob.glob(f"/dev/shm/cfddem-*-{coupler.pid}"))
     if not reference:
         return
+    with open(os.path.join(out, "checkpoints", "in_stage", "coupler.json")) as f:
+        checkpoint_time = json.load(f)["time"]
     p = subprocess.run([args.cfddem, "resume", out], capture_output=True, text=True, timeout=120)
     checks.true(f"{name}: resume completes", p.returncode == 0 and "resuming inside stage settle" in p.stderr,
                 p.stderr[-800:])
+    # Deterministic runs end alike however they start: the DEM's own clock shows it took up at the checkpoint.
+    step = round(checkpoint_time / harness.summary(out)["stages"]["settle"]["timestep"])
+    checks.true(f"{name}: the resumed DEM's clock starts at the checkpoint's step", harness.dem_start_step(out) == step,
+                f"(step {harness.dem_start_step(out)}, checkpoint at step {step})")
     a, b = harness.series(reference, "settle"), harness.series(out, "settle")
     checks.true(f"{name}: resumed run has the reference's rows", len(a["time"]) == len(b["time"]))
     # Not bit for bit: after a restart LIGGGHTS takes the first step's drag at the full

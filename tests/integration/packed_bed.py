@@ -53,5 +53,5 @@ inflow, outflow = s["fluid.inflow.z_min"][-1] / area, -s["fluid.inflow.z_max"][-
 checks.near("pressure-driven flow against the velocity-driven curve", inflow, expected, 0.02)
 checks.near("pressure-driven: what enters leaves", outflow, inflow, 1e-6)
 measured["pressure_driven.superficial_velocity"] = inflow
-checks.reference(harness.reference_name(args, "packed_bed"), measured, 0.01)
+checks.reference(harness.reference_name(args, "packed_bed"), measured)
 checks.finish()

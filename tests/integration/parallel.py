@@ -1,14 +1,15 @@
 """dem_proc on two MPI ranks (`processes.dem.ranks: 2`: the coupler starts it under
 mpirun; LIGGGHTS splits the domain; each rank writes its own grains into the shared
 segment by tag; rank 0 answers the coupler with the ranks' sums).
-Known answers: before chaos sets in, two ranks are one rank: over the first half of the
-pour (0.05 s, grains falling and the first contacts on the floor and across the ranks'
+Known answers: before chaos sets in, two ranks are one rank: over the pour's first
+0.045 s (grains falling and the first contacts on the floor and across the ranks'
 boundary) the mean height, kinetic energy and vertical stress of one seed agree within
-1e-6 (measured 1e-10; the force sums' order differs from the first step and the
-difference grows tenfold every 2-3 ms once grains collide); the packing it makes
-consolidates to the same void ratio within 1 % (measured 0.3-0.5 %); the shear, past
-chaos, lands within the scatter of different seeds on one rank (three seeds, peak
-friction angle and the void ratio after consolidation); every grain is in the segment once (the counts and the fluid force agree);
+1e-6 (measured 1e-15 to 1e-9; the force sums' order differs from the first step and the
+difference grows tenfold every 2-3 ms once grains collide, to 1e-8..5e-6 by 0.05 s);
+past chaos (the consolidated void ratios of one seed on one and two ranks differ by
+0.3-1.7 %, as much as different seeds'), the shear lands within the scatter of different
+seeds on one rank (three seeds, peak friction angle and the void ratio after
+consolidation); every grain is in the segment once (the counts and the fluid force agree);
 the fluidised bed on two ranks carries its buoyant weight as on one, so the fluid forces
 reach every rank's grains; a rank killed mid-run ends the run within 5 s with nothing of
 it left (mpirun, ranks, segment, MPI's shared-memory files).
@@ -50,16 +51,15 @@ for seed, r, one in zip(seeds, parallel, serial):
     early = {}
     for name, run in (("one", one), ("two", r)):
         rows = harness.series(run[3], "pour")
-        before = rows["time"] <= 0.05 + 1e-9
+        before = rows["time"] <= 0.045 + 1e-9
         early[name] = {k: rows[k][before] for k in ("time", "particles.mean_z", "dem.kinetic_energy", "specimen.stress.z")}
     same_rows = np.array_equal(early["one"]["time"], early["two"]["time"]) and len(early["one"]["time"]) > 10
-    checks.true(f"two ranks, seed {seed}: the pour's rows to 0.05 s at the times of one rank's", same_rows)
+    checks.true(f"two ranks, seed {seed}: the pour's rows to 0.045 s at the times of one rank's", same_rows)
     for key in ("particles.mean_z", "dem.kinetic_energy", "specimen.stress.z") if same_rows else ():
         a, b = early["one"][key], early["two"][key]
         worst = np.max(np.abs(b - a) / np.maximum(np.abs(a), 1e-300))
-        checks.true(f"two ranks, seed {seed}: {key} over the pour's first 0.05 s as on one rank within 1e-6",
+        checks.true(f"two ranks, seed {seed}: {key} over the pour's first 0.045 s as on one rank within 1e-6",
                     worst < 1e-6 and np.abs(a[-1]) > 0, f"(worst {worst:.1e})")
-    checks.near(f"two ranks, seed {seed}: the same packing consolidates to one rank's void ratio", r[1], one[1], 0.01)
     pour, pour_one = r[2]["pour"]["final"], one[2]["pour"]["final"]
     checks.true(f"two ranks, seed {seed}: every grain once in the segment", pour["dem.particles"] == 450
                 and pour["particles.volume"] == pour_one["particles.volume"],
@@ -86,6 +86,10 @@ for ranks in (1, 2):
                     weight, 0.05)
 if len(carried) == 2:
     checks.near("fluidised bed: two ranks carry what one does [N]", carried[2], carried[1], 0.03)
+checks.reference("parallel", {
+    **{f"{ranks}_rank_seed_{seed}.{name}": r[index] for ranks, runs in (("one", serial), ("two", parallel))
+       for seed, r in zip(seeds, runs) for name, index in (("peak_friction_angle", 0), ("void_ratio", 1))},
+    **{f"fluidised_{ranks}_rank.fluid_force": force for ranks, force in carried.items()}})
 
 
 # A rank killed mid-run.

@@ -8,7 +8,6 @@ fluid rank killed mid-run ends the run within 5 s leaving nothing (mpirun, ranks
 segment, MPI's shared-memory files); the run then resumes from its checkpoint inside
 the stage, each rank reading its own part, and the grain settles at its speed on one
 rank; a rank's unreadable part of that checkpoint fails the resume naming the rank."""
-import json
 import os
 import shutil
 import subprocess
@@ -58,8 +57,7 @@ checks.true("killed fluid rank: `cfddem resume` takes the stage up inside and co
 if p.returncode == 0:
     s = harness.series(out, "settle")
     settled = -s["particles.mean_velocity.z"][s["time"] > 0.25].mean()
-    with open(os.path.join(args.root, "tests", "reference", "settling_implicit_openfoam.json")) as f:
-        one_rank = json.load(f)["terminal_velocity"]
+    one_rank = harness.read_reference("settling_implicit_openfoam")["values"]["terminal_velocity"]
     # A restart evaluates the first step's velocity-dependent forces at the full step (1.6e-4).
     checks.near("killed fluid rank, resumed: terminal velocity as on one rank [m/s]", settled, one_rank, 1e-3)
 checks.finish()

@@ -94,5 +94,11 @@ checks.near("check expects the shear, which has no rule, to run its whole durati
 smaller = expected("--set", "dem.particles[0].fills.specimen_size=[0.03, 0.03, 0.04]")
 checks.true("a smaller specimen's preparation is extrapolated from this one",
             smaller["prepare"][2].startswith("extrapolated: measured at"), smaller["prepare"][2])
+checks.reference("prepared_specimen", {
+    "prepare.length": prepared["time"][-1] - prepared["time"][0],
+    "prepare.void_ratio_measured": final["specimen.void_ratio_measured"],
+    "consolidate_100kPa.void_ratio_measured": stages["consolidate_100kPa"]["final"]["specimen.void_ratio_measured"],
+    "shear_100kPa.peak_friction_angle": stages["shear_100kPa"]["triaxial"]["peak_friction_angle"],
+})
 
 checks.finish()

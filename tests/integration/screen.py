@@ -28,7 +28,7 @@ checks.true("closed again: the fines in transit counted once, then nothing more 
             f"({in_transit:.0f} in transit of {fine0:.0f})")
 checks.true("the shared memory holds only the particles left",
             closed["particles.volume"][-1] < pour["particles.volume"][-1] - 0.5 * fine0 * np.pi / 6 * 0.002 ** 3)
-checks.reference("screen", {"removed_fines": float(removed[-1])}, 0.1)
+checks.reference("screen", {"removed_fines": float(removed[-1])})
 
 # The sieve again, up to 1 s, ended by the end of its erosion: not while the fines are
 # still on their way to the screen, nor while they pour through it; within a row of the

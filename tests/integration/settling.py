@@ -27,5 +27,5 @@ early = v[np.searchsorted(t, 0.05)]
 checks.true("accelerates over tens of ms", 0.5 * u_t < early < 0.95 * u_t, f"(v(0.05 s) = {early:.4f} m/s)")
 checks.true("water stays nearly still", s["fluid.max_fluid_speed"].max() < 0.05 * u_t,
             f"(max {s['fluid.max_fluid_speed'].max():.2e} m/s)")
-checks.reference(harness.reference_name(args, f"settling_{args.treatment}"), {"terminal_velocity": measured}, 0.005)
+checks.reference(harness.reference_name(args, f"settling_{args.treatment}"), {"terminal_velocity": measured})
 checks.finish()

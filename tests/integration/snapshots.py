@@ -122,5 +122,5 @@ if shutil.which("pvpython"):
     checks.true("ParaView's XDMF reader sees every snapshot", p.returncode == 0 and said and said[-1] == str(len(steps)),
                 f"({said[-1:] if said else p.stderr[-300:]})")
 else:
-    print("(pvpython not installed: ParaView's own reader not tried)")
+    checks.skip("ParaView's own reader", "pvpython is not installed (Debian's paraview package, not among the project's)")
 checks.finish()

@@ -38,14 +38,17 @@ checks.true("the varied values are columns",
             == sorted((i, t) for i in ("1", "10", "100") for t in ("explicit", "implicit")))
 d, rho_p, rho, mu, g = 0.002, 2720.0, 1000.0, 1.0e-3, 9.81
 weight = (rho_p - rho) * g * np.pi * d ** 3 / 6
+velocities = {}
 u_t = harness.bisect(lambda u: harness.di_felice_total_force(d, 1.0, u, rho, mu) - weight, 1e-6, 10.0)
 for r in rows:
     checks.near(f"{r['variant']}: terminal velocity [m/s]", -float(r["mean_vertical_velocity"]), u_t, 0.02)
+    velocities[f"{r['variant']}.terminal_velocity"] = -float(r["mean_vertical_velocity"])
     difference = float(r["mean_vertical_velocity.relative_difference"])
     if r["variant"] == reference:
         checks.true(f"{r['variant']}: is the reference, difference 0", r["reference"] == "True" and difference == 0)
     else:
         checks.true(f"{r['variant']}: within 1 % of the reference", difference < 0.01, f"({difference:.2e})")
+checks.reference("sweep", velocities)
 image = matplotlib.image.imread(os.path.join(args.work, "sweep.png"))[..., :3]
 checks.true("chart drawn and not blank", image.shape[0] > 300 and image.std() > 0.02)
 

@@ -8,11 +8,11 @@ holds, so every time series and every snapshot (particles, contacts, fluid cells
 the same, bit for bit; each child really runs in its own namespace; children that cannot
 reach the coupler's loopback endpoint from another namespace end the run with a message
 naming the endpoint's peer, no process left. Needs root and `ip netns`; where namespaces
-cannot be made the namespace part is reported as skipped (exit 77)."""
+cannot be made the test passes or fails on the loopback part and says the two-host part
+was skipped."""
 import os
 import shutil
 import subprocess
-import sys
 import time
 
 import h5py
@@ -111,8 +111,8 @@ try:
     make_hosts()
 except (subprocess.CalledProcessError, FileNotFoundError) as e:
     remove_hosts()
-    print(f"skipped: network namespaces cannot be made here ({getattr(e, 'stderr', '') or e})")
-    checks.finish() if checks.failed else sys.exit(77)
+    checks.skip("the two-host part", f"network namespaces cannot be made here ({getattr(e, 'stderr', '') or e})")
+    checks.finish()
 
 try:
     hosts = folder("tcp_hosts")

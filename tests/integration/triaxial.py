@@ -69,5 +69,5 @@ checks.true("quasi-static: inertial number below 1e-3", inertial < 1e-3, f"({ine
 summary = harness.summary(out)["stages"]["shear"]["triaxial"]
 checks.near("summary's peak deviatoric stress is the series' largest", summary["peak_deviatoric_stress"], q[peak], 1e-9)
 checks.reference("triaxial", {"void_ratio": void_ratio, "friction_angle_at_largest_q": phi[peak],
-                              "volumetric_strain_end": shear["triaxial.volumetric_strain"][-1]}, 0.02)
+                              "volumetric_strain_end": shear["triaxial.volumetric_strain"][-1], "coordination_number": z})
 checks.finish()

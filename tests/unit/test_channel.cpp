@@ -8,6 +8,7 @@
 #include <zmq.hpp>
 
 #include "cfddem/channel.hpp"
+#include "expect_error.hpp"
 
 using namespace std::chrono_literals;
 namespace protocol = cfddem::protocol;
@@ -87,9 +88,11 @@ TEST(Channel, SilentPeerTimesOutAndSupervisionInterrupts) {
   }
   cfddem::Client watched(ctx, "dem_proc", watched_endpoint.uri());
   int polls = 0;
-  EXPECT_THROW(watched.call(protocol::Request::read_state(), 10s,
-                            [&] { if (++polls == 3) throw std::runtime_error("dem_proc died"); }),
-               std::runtime_error);
+  expect_error<std::runtime_error>(
+      [&] {
+        watched.call(protocol::Request::read_state(), 10s, [&] { if (++polls == 3) throw std::runtime_error("dem_proc died"); });
+      },
+      "dem_proc died");
   EXPECT_EQ(polls, 3);
 }
 

@@ -23,6 +23,7 @@
 #include "stage_checkpoint.hpp"
 #include "stage_plan.hpp"
 #include "watchdog.hpp"
+#include "expect_error.hpp"
 
 namespace fs = std::filesystem;
 using namespace cfddem;
@@ -219,7 +220,8 @@ TEST(TargetVoidRatio, ClosesToTheTargetsHeightAndEndsThereAtRest) {
 
   const auto late = action("target_void_ratio", c, stage, start);
   const observables::DemState denser = box_of_height(0.09);
-  EXPECT_THROW(late->ends_stage({wall_box(denser), denser, nullptr}, why), std::runtime_error);
+  expect_error<std::runtime_error>([&] { late->ends_stage({wall_box(denser), denser, nullptr}, why); },
+                                   "below its target_void_ratio 0.6; the walls only close");
 }
 
 // Beside the measured permeability, Ergun's for the wall box's void ratio and the grains'
@@ -302,7 +304,8 @@ TEST(StageActions, EachStageGetsTheActionsItsKeysAskFor) {
   const auto state = with_servo.state();
   EXPECT_TRUE(state.contains("erosion") && state.contains("servo") && state.contains("until")) << state.dump();
   EXPECT_FALSE(state.contains("loading") || state.contains("seepage")) << state.dump();
-  EXPECT_THROW(stage_actions().make("shake", {c, plain, start, g_log}), std::invalid_argument);
+  expect_error<std::invalid_argument>([&] { stage_actions().make("shake", {c, plain, start, g_log}); },
+                                       "'shake' (valid: ");
 }
 
 TEST(StageSections, EachActionReadsItsOwnSectionAndAnUnknownStageKeyListsThem) {
@@ -426,9 +429,9 @@ TEST(CostEstimate, ParticleStepsOverTheRate) {
   std::ofstream(file) << R"({"dry": 3e6})";  // runs without fluid: that kind from the dense specimen
   EXPECT_DOUBLE_EQ(load_rates(file).with_fluid, 1.5e6);
   std::ofstream(file) << R"({"measured_on": "nothing"})";
-  EXPECT_THROW(load_rates(file), std::runtime_error);
+  expect_error<std::runtime_error>([&] { load_rates(file); }, file.string() + ": expected {\"dry\"");
   fs::remove(file);
-  EXPECT_THROW(load_rates(file), std::runtime_error);  // named, but not there
+  expect_error<std::runtime_error>([&] { load_rates(file); }, file.string() + ": no such rate file");
 }
 
 // The step each stage kind can take (docs/convergence.md, "The DEM step"): past 0.5 of
@@ -653,9 +656,11 @@ TEST(Watchdog, StopsAPorosityFieldThatLostTheSolidAndAValueNoLongerFinite) {
   fluid.clipped_solid_share = 0.5 * kMostClippedSolid;
   EXPECT_NO_THROW(watchdog.check_interval(c.stages[0], 0.0, {}, &fluid, segment));
   fluid.clipped_solid_share = 2 * kMostClippedSolid;
-  EXPECT_THROW(watchdog.check_interval(c.stages[0], 0.0, {}, &fluid, segment), std::runtime_error);
+  expect_error<std::runtime_error>([&] { watchdog.check_interval(c.stages[0], 0.0, {}, &fluid, segment); },
+                                   "less solid than the particles");
   EXPECT_NO_THROW(watchdog.check_row({{"time", 1.0}}, c.stages[0], 1.0));
-  EXPECT_THROW(watchdog.check_row({{"specimen.void_ratio", NAN}}, c.stages[0], 1.0), std::runtime_error);
+  expect_error<std::runtime_error>([&] { watchdog.check_row({{"specimen.void_ratio", NAN}}, c.stages[0], 1.0); },
+                                   "specimen.void_ratio is no longer finite");
 }
 
 TEST(RunLock, ASecondOneOnABusyFolderIsRefusedNamingTheHolderAndTheFolderIsFreeAfterIt) {

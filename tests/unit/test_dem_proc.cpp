@@ -16,6 +16,7 @@
 #include "cfddem/channel.hpp"
 #include "cfddem/segment.hpp"
 #include "child_process.hpp"
+#include "expect_error.hpp"
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
@@ -134,13 +135,14 @@ TEST_F(DemProcOnFloor, MovingFloorCarriesTheGrainAndFeelsItsWeight) {
   EXPECT_NEAR(reply.values.at("wall_position.x_min"), 0.0, 1e-12);
   EXPECT_NEAR(vz(), 0.1, 0.01);
   EXPECT_NEAR(z(), 0.001 + 0.1 * 5000 * kDt, 2e-4);
-  EXPECT_NEAR(std::abs(reply.values.at("wall_force.z_min.z")), kMass * kG, 0.1 * kMass * kG);
+  EXPECT_NEAR(std::abs(reply.values.at("wall_force.z_min.z")), kMass * kG, 0.01 * kMass * kG);
   EXPECT_NEAR(reply.values.at("wall_position.z_min"), 0.1 * 5000 * kDt, 1e-9);
   call(protocol::Request::set_wall_motion({{"z_min", {0.0, 0.0, 0.0}}}));
   advance(20000);  // thrown up at 0.1 m/s, it lands on the stopped floor
   EXPECT_NEAR(z(), 0.001 + 0.1 * 5000 * kDt, 2e-5);
   EXPECT_NEAR(vz(), 0.0, 1e-3);
-  EXPECT_THROW(call(protocol::Request::set_wall_motion({{"roof", {0.0, 0.0, 1.0}}})), std::runtime_error);
+  expect_error<std::runtime_error>([&] { call(protocol::Request::set_wall_motion({{"roof", {0.0, 0.0, 1.0}}})); },
+                                   "no wall named 'roof' (walls: x_min x_max y_min y_max z_min z_max)");
 }
 
 // Grains softer than LIGGGHTS's own floor for SI units (5e6 Pa), which dem_proc lifts.

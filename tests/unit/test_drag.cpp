@@ -7,6 +7,7 @@
 #include "cfddem/case.hpp"
 #include "cfddem/drag.hpp"
 #include "cfddem/stability.hpp"
+#include "expect_error.hpp"
 
 using cfddem::DragQuery;
 
@@ -32,6 +33,20 @@ TEST(DiFelice, MatchesTheClosedFormAtModerateReynolds) {
   // Model-A drag is n times the paper's total force 1/8 Cd rho pi d^2 u^2 n^(1-chi).
   const double total = 0.125 * cd * kRho * M_PI * kD * kD * u * u * std::pow(n, 1 - chi);
   EXPECT_NEAR(law->coefficient({kD, n, u, kRho, kMu}) * u, n * total, 1e-9 * total);
+}
+
+// The closed form at porosities from a dense bed to a lone grain and particle Reynolds
+// numbers from creeping flow to 1000, where chi and Cd change most.
+TEST(DiFelice, MatchesTheClosedFormOverPorosityAndReynolds) {
+  const auto law = cfddem::make_drag_law("di_felice");
+  for (const double n : {0.35, 0.45, 0.6, 0.8, 0.95, 1.0})
+    for (const double re : {0.01, 0.3, 3.0, 30.0, 300.0, 1000.0}) {
+      const double u = re * kMu / (n * kRho * kD);
+      const double cd = std::pow(0.63 + 4.8 / std::sqrt(re), 2);
+      const double chi = 3.7 - 0.65 * std::exp(-std::pow(1.5 - std::log10(re), 2) / 2);
+      const double total = 0.125 * cd * kRho * M_PI * kD * kD * u * u * std::pow(n, 1 - chi);
+      EXPECT_NEAR(law->coefficient({kD, n, u, kRho, kMu}) * u / (n * total), 1.0, 1e-9) << "n " << n << ", Re " << re;
+    }
 }
 
 TEST(DiFelice, DenserBedsDragMore) {
@@ -134,6 +149,26 @@ TEST(Gidaspow, FixedBedGivesErgunsPressureGradient) {
   EXPECT_NEAR(gradient / ergun, 1.0, 1e-9);
 }
 
+// Both branches over the porosities and Reynolds numbers of beds and suspensions: Ergun's
+// gradient below the switch, Wen and Yu's beta = 3/4 Cd rho_f n (1 - n) |u_r| / d n^-2.65 above.
+TEST(Gidaspow, EachBranchIsItsClosedForm) {
+  const auto law = cfddem::make_drag_law("gidaspow");
+  const double grain = M_PI * std::pow(kD, 3) / 6;
+  for (const double n : {0.36, 0.5, 0.7, 0.79, 0.8, 0.9, 0.99})
+    for (const double re : {0.01, 1.0, 50.0, 500.0, 2000.0}) {
+      const double u = re * kMu / (n * kRho * kD);
+      double beta;
+      if (n < 0.8) {
+        beta = 150 * std::pow(1 - n, 2) * kMu / (n * kD * kD) + 1.75 * (1 - n) * kRho * u / kD;
+      } else {
+        const double cd = re < 1000 ? 24 / re * (1 + 0.15 * std::pow(re, 0.687)) : 0.44;
+        beta = 0.75 * cd * kRho * n * (1 - n) * u / kD * std::pow(n, -2.65);
+      }
+      EXPECT_NEAR(law->coefficient({kD, n, u, kRho, kMu}) / (beta * grain / (1 - n)), 1.0, 1e-9)
+          << "n " << n << ", Re " << re;
+    }
+}
+
 TEST(Gidaspow, ALoneGrainAtLowReynoldsFeelsStokes) {
   const auto law = cfddem::make_drag_law("gidaspow");
   EXPECT_NEAR(law->coefficient({kD, 1.0, 1e-9, kRho, kMu}) / (3 * M_PI * kMu * kD), 1.0, 1e-4);  // Re = 2e-6
@@ -148,5 +183,7 @@ TEST(Gidaspow, TakesErgunsConstantsAsParameters) {
   // Above the switch porosity (0.95 here) Wen and Yu's law does not see Ergun's constants.
   const auto late = cfddem::make_drag_law({"gidaspow", {{"switch_porosity", 0.95}, {"viscous_coefficient", 180}}});
   EXPECT_GT(late->coefficient({kD, 0.9, 0.01, kRho, kMu}), 1.1 * standard->coefficient({kD, 0.9, 0.01, kRho, kMu}));
-  EXPECT_THROW(cfddem::make_drag_law({"gidaspow", {{"switch_porosity", 1.5}}}), std::invalid_argument);
+  expect_error<std::invalid_argument>([] { cfddem::make_drag_law({"gidaspow", {{"switch_porosity", 1.5}}}); },
+                                       "drag law gidaspow needs viscous_coefficient > 0, inertial_coefficient >= 0, "
+                                       "switch_porosity in (0, 1]");
 }

@@ -83,7 +83,13 @@ TEST(Segment, GuardRemovesTheSegment) {
     cfddem::SegmentGuard guard(name);
     Segment::create(name, 4);
   }
-  EXPECT_ANY_THROW(Segment::attach(name));
+  // Gone from /dev/shm: attaching finds no such object.
+  try {
+    Segment::attach(name);
+    FAIL() << "attached a removed segment";
+  } catch (const boost::interprocess::interprocess_exception& e) {
+    EXPECT_EQ(e.get_error_code(), boost::interprocess::not_found_error) << e.what();
+  }
 }
 
 TEST(Segment, OnlyTheOwnerMayMapIt) {
