@@ -215,7 +215,9 @@ class Checks:
         1e-5): a change in results shows up here even while the physics checks still
         pass, and so does a reference value that is no longer measured.
         CFDDEM_UPDATE_REFERENCE=1 rewrites the values instead, printing every one that
-        moves; CFDDEM_RECORD_MEASURED=DIR writes what was measured to DIR/<scene>.json."""
+        moves; CFDDEM_RECORD_MEASURED=DIR writes what was measured to DIR/<scene>.json.
+        CFDDEM_REFERENCE_STRICT=1 holds every value to 1e-9 instead: on the machine that
+        recorded them, a change meant to keep results (a refactoring) must keep them all."""
         path = reference_path(scene)
         ref = read_reference(scene)
         if os.environ.get("CFDDEM_RECORD_MEASURED"):
@@ -243,8 +245,9 @@ class Checks:
             elif key not in ref["tolerance"]:
                 self._report(False, f"reference {scene}: no tolerance for {key}: scripts/reference_spread.py measures it")
             else:
+                tolerance = 1e-9 if os.environ.get("CFDDEM_REFERENCE_STRICT") else ref["tolerance"][key]
                 self.near(f"reference {scene}.{key} (spread {ref['spread'][key]:.1e})", value, ref["values"][key],
-                          ref["tolerance"][key])
+                          tolerance)
         for key in sorted(set(ref["values"]) - set(measured)):
             self._report(False, f"reference {scene}: {key} ({ref['values'][key]:.6g}) is no longer measured")
 
