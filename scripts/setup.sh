@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Installs every Debian package the project needs (if missing) and builds into build/.
+# Further package lists given as arguments are installed too (run_tests.sh: the suite's).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-mapfile -t packages < <(grep -v -e '^#' -e '^$' "$root/scripts/packages.txt")
+mapfile -t packages < <(grep -h -v -e '^#' -e '^$' "$root/scripts/packages.txt" "$@")
 
 sudo_cmd=""; [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
 

@@ -72,7 +72,7 @@ integration_test(snapshots snapshots.py)
 integration_test(sweep sweep.py)
 integration_test(stability stability.py)
 integration_test(campaign campaign.py)
-# A single-node Slurm started by the test (scripts/packages-optional.txt), or skipped.
+# A single-node Slurm started by the test (scripts/packages-test.txt, installed by run_tests.sh).
 integration_test(slurm slurm.py)
 integration_test(transport transport.py)
 integration_test(parallel parallel.py)

@@ -7,7 +7,8 @@ Known answers, as the local campaign test: every specimen completed, once, each 
 own array task; the table has a row per specimen with its run's erosion ratio; the
 stronger gradient drives more flow; the figures and table3.md are written by the
 analysis job, which ran after the array. Skipped (77) where the packages are missing
-(scripts/packages-optional.txt) or the daemons do not start."""
+(scripts/packages-test.txt, which scripts/run_tests.sh installs) or the daemons do not
+start."""
 import os
 import shutil
 import socket
@@ -23,7 +24,7 @@ shutil.rmtree(args.work, ignore_errors=True)
 os.makedirs(args.work)
 missing = [p for p in ("munged", "mungekey", "slurmctld", "slurmd", "sbatch", "squeue") if not shutil.which(p)]
 if missing:
-    print(f"skipped: {', '.join(missing)} not installed (Debian's munge and slurm-wlm; scripts/packages-optional.txt)")
+    print(f"skipped: {', '.join(missing)} not installed (Debian's munge and slurm-wlm; scripts/packages-test.txt)")
     sys.exit(77)
 
 
