@@ -4,8 +4,8 @@
 # members are. Every file in actions/ is one: adding a stage action is adding a file.
 file(GLOB stage_actions CONFIGURE_DEPENDS actions/*.cpp)
 add_library(cfddem_driver OBJECT commands.cpp coupled_run.cpp stage_plan.cpp stage_checkpoint.cpp peers.cpp
-            watchdog.cpp stop_signals.cpp stage_action.cpp case_rules.cpp child_process.cpp results.cpp snapshots.cpp run_folder.cpp
-            specimen.cpp live_line.cpp start_from.cpp cost_estimate.cpp ${stage_actions})
+            watchdog.cpp stop_signals.cpp stage_action.cpp case_rules.cpp child_process.cpp results.cpp
+            results_salvage.cpp snapshots.cpp run_folder.cpp specimen.cpp live_line.cpp start_from.cpp cost_estimate.cpp ${stage_actions})
 target_include_directories(cfddem_driver PUBLIC .)
 target_link_libraries(cfddem_driver PUBLIC cfddem_coupling ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
 target_include_directories(cfddem_driver PUBLIC ${HDF5_INCLUDE_DIRS})

@@ -162,6 +162,9 @@ int execute_run(const Case& c, RunFolder& folder, const json& done, bool resumin
   };
   int status = 0;
   try {
+    // At once, so that a run from another's checkpoint killed in its first stage of its
+    // own is taken up after the stages it started from, not from the beginning.
+    write_summary(done);
     // A run from another's checkpoint keeps the stages copied into its results, as a resumed one does.
     CoupledRun run(c, folder, log, live, resuming || !done.empty(), write_summary);
     const json stages = run.execute(done);

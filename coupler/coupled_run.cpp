@@ -18,6 +18,19 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using json = CoupledRun::json;
 
+// Which of a stage's first `rows` rows a damaged results file lost, and in how many
+// columns; empty when it lost none.
+std::string lost_rows(const Results& results, const std::string& stage, std::size_t rows) {
+  const auto columns = results.stored_rows(stage);
+  std::size_t first = columns.empty() ? 0 : rows, short_columns = 0;
+  for (const auto& [name, stored] : columns)
+    if (stored < rows) first = std::min(first, stored), ++short_columns;
+  if (first >= rows) return "";
+  return fmt::format("rows {}-{} of {} were lost in {} with a damaged results.h5 (kept as {})", first, rows - 1, rows,
+                     columns.empty() ? "every column" : fmt::format("{} of its {} columns", short_columns, columns.size()),
+                     results.rebuilt()->kept_as.filename().string());
+}
+
 Clock::duration seconds(double s) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
 }
@@ -86,6 +99,7 @@ json CoupledRun::execute(json done) {
     log_->info("resuming inside stage {} at t = {:.6g} s", stages[first].label, inside->at("time").get<double>());
   else if (first > 0)
     log_->info("resuming after stage {}", stages[first - 1].label);
+  if (results_.rebuilt()) report_damage(stages, first, summaries);
   for (std::size_t i = first; i < stages.size(); ++i) {
     const nlohmann::json* taken_up = i == first && inside ? &*inside : nullptr;
     if (taken_up)
@@ -186,12 +200,32 @@ void CoupledRun::warn_if_segregated(Stage& stage) {
   log_->warn("stage {}: {}", stage.label, stage.warnings.back());
 }
 
+// A damaged results file was taken up in a copy of what could be read: what it lost goes
+// in the log, and the rows each finished stage lost in that stage's warnings.
+void CoupledRun::report_damage(const std::vector<PlannedStage>& stages, std::size_t first, json& summaries) {
+  const auto& rebuilt = *results_.rebuilt();
+  log_->warn("{} could not be read whole: kept as {}; the run goes on in a copy of what could be read. Unreadable: {}",
+             folder_.results().string(), rebuilt.kept_as.string(), fmt::join(rebuilt.unreadable, "; "));
+  for (std::size_t i = 0; i < first; ++i) {
+    auto& summary = summaries[stages[i].label];
+    const std::string lost = lost_rows(results_, stages[i].label, summary.value("rows", std::size_t{0}));
+    if (lost.empty()) continue;
+    summary["warnings"].push_back(lost);
+    log_->warn("stage {}: {}", stages[i].label, lost);
+  }
+}
+
 // Back where a checkpoint inside the stage left it: its rows and snapshots so far (later
-// ones dropped), the erosion rate's last point, the servo's learnt state, the walls' motion.
+// ones dropped; rows a damaged file lost are NaN), the actions' state, the walls' motion.
 void CoupledRun::take_up(Stage& stage, const nlohmann::json& resume) {
-  const Observables last_row = results_.resume_stage(stage.label, resume.at("rows"));
+  const std::size_t rows = resume.at("rows");
+  if (const auto lost = results_.rebuilt() ? lost_rows(results_, stage.label, rows) : ""; !lost.empty()) {
+    stage.warnings.push_back(fmt::format("of the rows before its checkpoint, {}; they are NaN", lost));
+    log_->warn("stage {}: {}", stage.label, stage.warnings.back());
+  }
+  results_.resume_stage(stage.label, rows);
   snapshots_.resume_stage(results_.file(), results_.stage_group(), resume.at("snapshots"));
-  stage.actions.restore(resume.at("actions"), last_row);
+  stage.actions.restore(resume.at("actions"));
   if (!stage.cursor.wall_motion.empty())
     peers_.call(peers_.dem, protocol::Request::set_wall_motion(stage.cursor.wall_motion));
   peers_.dem.busy_seconds = resume.at("dem_wall_time");

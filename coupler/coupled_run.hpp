@@ -9,6 +9,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "cfddem/case.hpp"
 #include "cfddem/segment.hpp"
@@ -20,6 +21,7 @@
 #include "specimen.hpp"
 #include "stage_action.hpp"
 #include "stage_checkpoint.hpp"
+#include "stage_plan.hpp"
 #include "watchdog.hpp"
 
 namespace cfddem {
@@ -41,6 +43,7 @@ class CoupledRun {
   json run_stage(const StageSpec& spec, int index, const std::string& label, const nlohmann::json* resume);
   Stage begin_stage(const StageSpec& spec, int index, const std::string& label, const nlohmann::json* resume);
   void take_up(Stage& stage, const nlohmann::json& resume);
+  void report_damage(const std::vector<PlannedStage>& stages, std::size_t first, json& summaries);
   void warn_if_segregated(Stage& stage);
   bool run_interval(Stage& stage);
   void output(Stage& stage, const WallBox& box, bool settled);

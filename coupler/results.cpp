@@ -9,11 +9,71 @@
 #include <fstream>
 #include <system_error>
 
+#include "results_salvage.hpp"
+
 namespace cfddem {
 
-Results::Results(const std::filesystem::path& h5_path, bool append)
-    : file_(h5_path.string(), append && std::filesystem::exists(h5_path) ? H5F_ACC_RDWR : H5F_ACC_TRUNC) {
+namespace {
+
+// The next free name beside `path` for a damaged file kept aside.
+std::filesystem::path aside(const std::filesystem::path& path) {
+  auto kept = std::filesystem::path(path).replace_extension(".damaged.h5");
+  for (int k = 2; std::filesystem::exists(kept); ++k)
+    kept = std::filesystem::path(path).replace_extension(fmt::format(".damaged.{}.h5", k));
+  return kept;
+}
+
+// A resumed run writes into a fresh copy of its file; a damaged one is kept aside.
+H5::H5File open_results(const std::filesystem::path& path, bool append, std::optional<Results::Rebuild>& rebuilt) {
+  if (!append || !std::filesystem::exists(path)) return H5::H5File(path.string(), H5F_ACC_TRUNC);
+  const auto fresh = std::filesystem::path(path.string() + ".rebuilding");
+  std::vector<std::string> unreadable;
+  try {
+    unreadable = salvage_results(path, fresh);
+  } catch (const std::exception& e) {
+    std::error_code ignored;
+    std::filesystem::remove(fresh, ignored);
+    throw std::runtime_error(fmt::format("{} cannot be copied to take the run up again: {}", path.string(), e.what()));
+  }
+  if (!unreadable.empty()) {
+    rebuilt = Results::Rebuild{aside(path), unreadable};
+    std::filesystem::rename(path, rebuilt->kept_as);
+  }
+  std::filesystem::rename(fresh, path);
+  return H5::H5File(path.string(), H5F_ACC_RDWR);
+}
+
+constexpr hsize_t kChunk = 256;  // rows
+
+// Rows [from, to) of a column set to NaN, for rows it does not have.
+void write_missing(H5::DataSet& dataset, hsize_t from, hsize_t to) {
+  const hsize_t size[1] = {to}, offset[1] = {from}, count[1] = {to - from};
+  dataset.extend(size);
+  if (to == from) return;
+  const std::vector<double> nan(to - from, NAN);
+  H5::DataSpace file_space = dataset.getSpace();
+  file_space.selectHyperslab(H5S_SELECT_SET, count, offset);
+  dataset.write(nan.data(), H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, count), file_space);
+}
+
+}  // namespace
+
+Results::Results(const std::filesystem::path& h5_path, bool append) : file_(open_results(h5_path, append, rebuilt_)) {
   if (!file_.nameExists("/stages")) file_.createGroup("/stages");
+}
+
+std::map<std::string, std::size_t> Results::stored_rows(const std::string& name) const {
+  const std::string path = "/stages/" + name + "/series";
+  std::map<std::string, std::size_t> rows;
+  if (!file_.nameExists("/stages/" + name) || !file_.nameExists(path)) return rows;
+  const H5::Group series = file_.openGroup(path);
+  for (hsize_t i = 0; i < series.getNumObjs(); ++i) {
+    hsize_t size[1] = {0};
+    const std::string column = series.getObjnameByIdx(i);
+    series.openDataSet(column).getSpace().getSimpleExtentDims(size);
+    rows[column] = size[0];
+  }
+  return rows;
 }
 
 void Results::begin_stage(const std::string& name) {
@@ -24,49 +84,49 @@ void Results::begin_stage(const std::string& name) {
   columns_.clear();
   datasets_.clear();
   rows_.clear();
+  columns_fixed_ = false;
 }
 
-std::map<std::string, double> Results::resume_stage(const std::string& name, std::size_t rows) {
+void Results::resume_stage(const std::string& name, std::size_t rows) {
   const std::string path = "/stages/" + name;
-  if (!file_.nameExists(path) || !file_.nameExists(path + "/series"))
-    throw std::runtime_error(fmt::format("{}: no stage {} to take up again", file_.getFileName(), name));
-  stage_ = file_.openGroup(path);
+  stage_ = file_.nameExists(path) ? file_.openGroup(path) : file_.createGroup(path);
   if (stage_.nameExists("profiles")) stage_.unlink("profiles");
+  if (!stage_.nameExists("series")) stage_.createGroup("series");
   columns_.clear();
   datasets_.clear();
   rows_.assign(rows, {});
+  columns_fixed_ = false;
   const H5::Group series = stage_.openGroup("series");
   for (hsize_t i = 0; i < series.getNumObjs(); ++i) {
     columns_.push_back(series.getObjnameByIdx(i));
     datasets_.push_back(series.openDataSet(columns_.back()));
     hsize_t size[1] = {0};
     datasets_.back().getSpace().getSimpleExtentDims(size);
-    if (size[0] < rows)
-      throw std::runtime_error(fmt::format("{}: stage {} has {} rows of {}, the checkpoint saw {}", file_.getFileName(),
-                                           name, size[0], columns_.back(), rows));
     std::vector<double> values(size[0]);
     if (size[0] > 0) datasets_.back().read(values.data(), H5::PredType::NATIVE_DOUBLE);
-    const hsize_t kept[1] = {rows};
-    datasets_.back().extend(kept);
+    values.resize(rows, NAN);
+    write_missing(datasets_.back(), std::min<hsize_t>(size[0], rows), rows);
     for (std::size_t r = 0; r < rows; ++r) rows_[r].push_back(values[r]);
   }
   file_.flush(H5F_SCOPE_GLOBAL);
-  std::map<std::string, double> last;
-  for (std::size_t c = 0; c < columns_.size() && rows > 0; ++c) last[columns_[c]] = rows_.back()[c];
-  return last;
+}
+
+void Results::add_column(const std::string& name) {
+  const hsize_t initial[1] = {0}, unlimited[1] = {H5S_UNLIMITED}, chunk[1] = {kChunk};
+  H5::DSetCreatPropList props;
+  props.setChunk(1, chunk);
+  H5::DataSpace space(1, initial, unlimited);
+  columns_.push_back(name);
+  datasets_.push_back(stage_.createDataSet("series/" + name, H5::PredType::NATIVE_DOUBLE, space, props));
+  write_missing(datasets_.back(), 0, rows_.size());
+  for (auto& r : rows_) r.push_back(NAN);
 }
 
 void Results::append(const std::map<std::string, double>& row) {
-  if (columns_.empty()) {
-    const hsize_t initial[1] = {0}, unlimited[1] = {H5S_UNLIMITED}, chunk[1] = {256};
-    H5::DSetCreatPropList props;
-    props.setChunk(1, chunk);
-    for (const auto& kv : row) {
-      columns_.push_back(kv.first);
-      H5::DataSpace space(1, initial, unlimited);
-      datasets_.push_back(stage_.createDataSet("series/" + kv.first, H5::PredType::NATIVE_DOUBLE, space, props));
-    }
-  }
+  if (!columns_fixed_)
+    for (const auto& kv : row)
+      if (std::find(columns_.begin(), columns_.end(), kv.first) == columns_.end()) add_column(kv.first);
+  columns_fixed_ = true;
   std::vector<double> values;
   const hsize_t n = rows_.size();
   for (std::size_t c = 0; c < columns_.size(); ++c) {

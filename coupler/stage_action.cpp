@@ -80,8 +80,8 @@ nlohmann::json StageActionList::state() const {
   return out;
 }
 
-void StageActionList::restore(const nlohmann::json& state, const Observables& last_row) {
-  for (const auto& [name, a] : actions_) a->restore(state.value(name, nlohmann::json()), last_row);
+void StageActionList::restore(const nlohmann::json& state) {
+  for (const auto& [name, a] : actions_) a->restore(state.value(name, nlohmann::json()));
 }
 
 }  // namespace cfddem

@@ -56,10 +56,10 @@ class StageAction {
   virtual bool ends_stage(const RowInputs& /*now*/, std::string& /*why*/) { return false; }
   virtual void record(const RowInputs& /*in*/, Observables& /*row*/) {}
   virtual void summarise(const Results& /*results*/, nlohmann::ordered_json& /*summary*/) const {}
-  // Its state for a checkpoint inside the stage, and back (`last_row`: the last row the
-  // checkpoint kept).
+  // Its state for a checkpoint inside the stage, and back. The checkpoint keeps all an
+  // action needs: the rows may be lost with a damaged results file.
   virtual nlohmann::json state() const { return nullptr; }
-  virtual void restore(const nlohmann::json& /*state*/, const Observables& /*last_row*/) {}
+  virtual void restore(const nlohmann::json& /*state*/) {}
 };
 
 // Kinetic energy / (mean wall stress x solid volume): a stage's grains are at rest under
@@ -99,7 +99,7 @@ class StageActionList {
   void summarise(const Results& results, nlohmann::ordered_json& summary) const;
   // {action name: its state}, and back.
   nlohmann::json state() const;
-  void restore(const nlohmann::json& state, const Observables& last_row);
+  void restore(const nlohmann::json& state);
 
  private:
   std::vector<std::pair<std::string, std::unique_ptr<StageAction>>> actions_;

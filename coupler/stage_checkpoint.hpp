@@ -51,7 +51,8 @@ class StageCheckpoint {
 // reserve for the rows (HDF5 grows its file a chunk of every column at a time); else it
 // stops with a message instead of writing half a checkpoint or a results file that no
 // longer closes. A disk that fills up from elsewhere within one row can still damage
-// results.h5. The checkpoints are measured when one has been written, not every row.
+// results.h5, which a resume then rebuilds (results_salvage.hpp). The checkpoints are
+// measured when one has been written, not every row.
 class DiskGuard {
  public:
   explicit DiskGuard(const RunFolder& folder) : folder_(folder) { checkpoint_written(); }

@@ -12,8 +12,6 @@ namespace cfddem {
 
 namespace {
 
-constexpr const char* kRatio = "erosion.ratio";
-
 double time_of(const Observables& row) {
   const auto it = row.find("time");
   if (it == row.end()) throw std::logic_error("a row without its time");
@@ -41,17 +39,19 @@ class ErosionRecord final : public StageAction {
     row["erosion.eroded_count"] = count;
     row["erosion.eroded_mass"] = mass;
     row["erosion.initial_fines_mass"] = mass + remaining;
-    row[kRatio] = ratio;
+    row["erosion.ratio"] = ratio;
     // A stage's first row has no rate yet.
     row["erosion.rate"] =
         previous_ && time > previous_->first ? (ratio - previous_->second) / (time - previous_->first) : 0.0;
     previous_ = {time, ratio};
   }
 
-  // Taken up after the last row a checkpoint inside the stage kept.
-  void restore(const nlohmann::json&, const Observables& last_row) override {
-    if (fines_.empty()) return;
-    previous_ = {time_of(last_row), last_row.at(kRatio)};
+  // The last row's time and ratio, for the rate at the row after a checkpoint.
+  nlohmann::json state() const override {
+    return previous_ ? nlohmann::json{previous_->first, previous_->second} : nlohmann::json();
+  }
+  void restore(const nlohmann::json& state) override {
+    if (state.is_array()) previous_ = {state.at(0).get<double>(), state.at(1).get<double>()};
   }
 
  private:

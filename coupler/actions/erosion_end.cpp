@@ -67,7 +67,7 @@ class ErosionEnd final : public StageAction {
     return {{"eroding", eroding_}, {"samples", samples}};
   }
 
-  void restore(const nlohmann::json& state, const Observables&) override {
+  void restore(const nlohmann::json& state) override {
     eroding_ = state.at("eroding");
     samples_.clear();
     for (const auto& s : state.at("samples")) samples_.push_back({s.at(0).get<double>(), s.at(1).get<double>()});

@@ -50,7 +50,7 @@ class ServoWalls final : public StageAction {
     return out;
   }
 
-  void restore(const nlohmann::json& state, const Observables&) override {
+  void restore(const nlohmann::json& state) override {
     if (state.size() != controllers_.size())
       throw std::runtime_error(
           fmt::format("checkpoint: {} servo controllers, the stage has {}", state.size(), controllers_.size()));

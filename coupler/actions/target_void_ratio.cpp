@@ -110,7 +110,7 @@ class TargetVoidRatio final : public StageAction {
 
   nlohmann::json state() const override { return spell_.state(); }
 
-  void restore(const nlohmann::json& state, const Observables&) override {
+  void restore(const nlohmann::json& state) override {
     spell_.restore(state);
     first_ = false;
   }

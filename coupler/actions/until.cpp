@@ -40,7 +40,7 @@ class UntilSettled final : public StageAction {
 
   nlohmann::json state() const override { return spell_.state(); }
 
-  void restore(const nlohmann::json& state, const Observables&) override { spell_.restore(state); }
+  void restore(const nlohmann::json& state) override { spell_.restore(state); }
 
  private:
   // The largest relative stress error over the servo walls.

@@ -167,6 +167,15 @@ def processes_of(folder):
     return names
 
 
+def in_stage_checkpoint(folder):
+    """The coupler's part of the run's checkpoint inside a stage ({} while there is none)."""
+    try:
+        with open(os.path.join(folder, "checkpoints", "in_stage", "coupler.json")) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return {}
+
+
 def summary(folder):
     with open(os.path.join(folder, "summary.json")) as f:
         return json.load(f)

@@ -57,13 +57,6 @@ def segments_of(pid):
     return [name for name in os.listdir("/dev/shm") if name.startswith("cfddem-") and name.endswith(f"-{pid}")]
 
 
-def in_stage_checkpoint(folder):
-    try:
-        with open(os.path.join(folder, "checkpoints", "in_stage", "coupler.json")) as f:
-            return json.load(f)
-    except (OSError, ValueError):
-        return {}
-
 
 def kill_and_resume(label, inside, checkpoint_of=None):
     """Kills the coupler during shear (after a checkpoint inside it when `inside`) and resumes;
@@ -76,7 +69,7 @@ def kill_and_resume(label, inside, checkpoint_of=None):
                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.time() + 120
     if inside:
-        while in_stage_checkpoint(folder).get("stage") != "shear" and time.time() < deadline and coupler.poll() is None:
+        while harness.in_stage_checkpoint(folder).get("stage") != "shear" and time.time() < deadline and coupler.poll() is None:
             time.sleep(0.05)
         time.sleep(0.3)  # past the checkpoint: rows and snapshots it has not seen are dropped
     else:
@@ -99,7 +92,7 @@ def kill_and_resume(label, inside, checkpoint_of=None):
         shear_rows = len(f["stages/shear/series/time"]) if "stages/shear/series/time" in f else 0
     checks.true(f"{label}: the killed run's results file opens, with the finished stage's rows", rows > 10,
                 f"({rows} rows)")
-    seen = in_stage_checkpoint(folder)
+    seen = harness.in_stage_checkpoint(folder)
     if inside:
         checks.true(f"{label}: the file has shear rows beyond those the checkpoint saw", shear_rows > seen.get("rows", 0),
                     f"({shear_rows} rows, checkpoint {seen.get('rows')})")

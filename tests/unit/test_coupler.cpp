@@ -177,7 +177,7 @@ TEST(UntilRule, ItsCountSurvivesACheckpoint) {
   const auto until = action("until", c, stage, start);
   for (int i = 0; i < 9; ++i) until->ends_stage({start, still, nullptr}, why);
   const auto taken_up = action("until", c, stage, start);
-  taken_up->restore(until->state(), {});
+  taken_up->restore(until->state());
   EXPECT_TRUE(taken_up->ends_stage({start, still, nullptr}, why));
 }
 
@@ -279,7 +279,7 @@ TEST(ErosionEndRule, EndsOnceErosionThatStartedHasStopped) {
   std::string why;
   for (double t = 0; t < 0.0735; t += 0.002) EXPECT_FALSE(rule->ends_stage({start, at(t, eroded(t)), nullptr}, why)) << t;
   const auto taken_up = action("until_erosion_stops", c, seepage, start);
-  taken_up->restore(nlohmann::json::parse(rule->state().dump()), {});
+  taken_up->restore(nlohmann::json::parse(rule->state().dump()));
   // Over the window back from t the rate is (0.004 - 0.05 t) / 0.02 once erosion ended at
   // 0.06 s: 0.0125 at 0.075 s, 0.0075 at 0.077 s.
   EXPECT_FALSE(taken_up->ends_stage({start, at(0.075, eroded(0.075)), nullptr}, why));
@@ -591,9 +591,15 @@ TEST(ErosionRecord, RatioOfTheInitialFinesAndItsRate) {
   EXPECT_NEAR(second.at("erosion.initial_fines_mass"), 0.9, 1e-12);
   EXPECT_NEAR(second.at("erosion.rate"), 0.2, 1e-12);
   EXPECT_DOUBLE_EQ(second.at("erosion.eroded_count"), 90);
-  // Taken up after the first row, the rate is the same.
+  // Taken up from a checkpoint after the first row (its state through JSON text, as
+  // coupler.json keeps it), the rate is the same.
   const auto taken_up = action("erosion", c, c.stages[0], box);
-  taken_up->restore(nullptr, first);
+  const auto after_first = action("erosion", c, c.stages[0], box);
+  Observables first_again{{"time", 1.0}};
+  dem.groups[fines] = {900, 0.9, 0, 0};
+  after_first->record({box, dem, nullptr}, first_again);
+  taken_up->restore(nlohmann::json::parse(after_first->state().dump()));
+  dem.groups[fines] = {810, 0.81, 90, 0.09};
   Observables again{{"time", 1.5}};
   taken_up->record({box, dem, nullptr}, again);
   EXPECT_NEAR(again.at("erosion.rate"), 0.2, 1e-12);
