@@ -2,15 +2,19 @@
 //
 // Two real processes stand in for dem_proc and the fluid process and do exactly their
 // share of an exchange, with no physics: on `advance` the DEM peer writes radius,
-// type, position and velocity of N particles into the shared segment (slot = tag - 1)
-// and the fluid peer reads them and writes force, drag coefficient and fluid velocity.
-// The coupler side times the two request/reply round trips (ZeroMQ over ipc).
-//   bench_exchange [--particles 10000,50000] [--repeats 2000]
+// type, position and velocity of N particles into the segment (slot = tag - 1) and the
+// fluid peer reads them and writes force, drag coefficient and fluid velocity. The
+// coupler side times the two request/reply round trips, for each transport: shared
+// memory (ZeroMQ over ipc for the commands), TCP on loopback with the arrays in the
+// messages in the clear, and the same encrypted with CURVE (the TCP transport's own).
+//   bench_exchange [--particles 10000,50000] [--repeats 2000] [--transports shm,tcp,curve]
 #include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <numeric>
+#include <optional>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -66,11 +70,17 @@ void fluid_share(cfddem::Segment& seg, LocalParticles& p) {
   }
 }
 
-int serve_peer(const std::string& role, const std::string& segment_name, const std::string& endpoint) {
-  cfddem::Segment seg = cfddem::Segment::attach(segment_name);
+protocol::Role role_of(const std::string& peer) { return peer == "dem" ? protocol::Role::Dem : protocol::Role::Fluid; }
+
+// `segment_name` empty: TCP, with a segment of `capacity` of the peer's own.
+int serve_peer(const std::string& role, const std::string& segment_name, std::size_t capacity,
+               const std::string& endpoint, const std::string& keys) {
+  const bool tcp = segment_name.empty();
+  cfddem::Segment seg = tcp ? cfddem::Segment::create_private(capacity) : cfddem::Segment::attach(segment_name);
   LocalParticles local(seg.capacity());
   zmq::context_t ctx;
-  cfddem::Server server(ctx, endpoint);
+  const auto child_keys = keys.empty() ? std::nullopt : std::optional(cfddem::curve::read_child_keys(keys));
+  cfddem::Server server(ctx, endpoint, role_of(role), tcp ? &seg : nullptr, child_keys ? &*child_keys : nullptr);
   server.serve([&](const protocol::Request& r) {
     if (r.command == protocol::Command::Advance) {
       if (role == "dem") dem_share(seg, local);
@@ -86,18 +96,54 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-void measure(std::size_t particles, int repeats, const fs::path& self) {
-  const std::string name = fmt::format("cfddem-bench-{}-{}", ::getpid(), particles);
-  cfddem::SegmentGuard guard(name);
-  cfddem::Segment seg = cfddem::Segment::create(name, particles);
-  zmq::context_t ctx;
+// The coupler's side of one transport: its segment, its channels and the two peers.
+struct Coupled {
+  Coupled(const std::string& transport, std::size_t particles, const fs::path& self)
+      : name(fmt::format("cfddem-bench-{}-{}", ::getpid(), particles)),
+        guard(name),
+        seg(transport == "shm" ? cfddem::Segment::create(name, particles) : cfddem::Segment::create_private(particles)) {
+    const bool tcp = transport != "shm", curve = transport == "curve";
+    if (curve) gatekeeper = std::make_unique<cfddem::curve::Gatekeeper>(ctx);
+    for (const char* role : {"dem", "fluid"}) {
+      const std::string bind = tcp ? "tcp://127.0.0.1:*" : fmt::format("ipc://{}/{}-{}.ipc", dir.string(), name, role);
+      clients.push_back(std::make_unique<cfddem::Client>(ctx, role, bind, role_of(role), tcp ? &seg : nullptr,
+                                                         curve ? &keys : nullptr));
+      std::vector<std::string> args{"--peer", role, "--endpoint", clients.back()->endpoint()};
+      if (tcp)
+        args.insert(args.end(), {"--capacity", std::to_string(particles)});
+      else
+        args.insert(args.end(), {"--segment", name});
+      if (curve) {
+        const cfddem::curve::ChildKeys child{keys.public_key, cfddem::curve::make_key_pair()};
+        gatekeeper->allow(child.own.public_key);
+        const fs::path file = dir / fmt::format("{}-{}.keys", name, role);
+        cfddem::curve::write_child_keys(file, child);
+        args.insert(args.end(), {"--keys", file.string()});
+        key_files.push_back(file);
+      }
+      peers.push_back(std::make_unique<cfddem::ChildProcess>(role, self, args, dir / fmt::format("{}-{}.log", name, role)));
+    }
+  }
+  ~Coupled() {
+    for (const auto& f : key_files) fs::remove(f);
+  }
+
   const fs::path dir = fs::temp_directory_path();
-  const auto endpoint = [&](const char* role) { return fmt::format("ipc://{}/{}-{}.ipc", dir.string(), name, role); };
-  cfddem::Client dem(ctx, "dem", endpoint("dem")), fluid(ctx, "fluid", endpoint("fluid"));
-  cfddem::ChildProcess dem_proc("dem", self, {"--peer", "dem", "--segment", name, "--endpoint", endpoint("dem")},
-                                dir / (name + "-dem.log"));
-  cfddem::ChildProcess fluid_proc("fluid", self, {"--peer", "fluid", "--segment", name, "--endpoint", endpoint("fluid")},
-                                  dir / (name + "-fluid.log"));
+  std::string name;
+  cfddem::SegmentGuard guard;
+  cfddem::Segment seg;
+  zmq::context_t ctx;
+  cfddem::curve::KeyPair keys = cfddem::curve::make_key_pair();
+  std::unique_ptr<cfddem::curve::Gatekeeper> gatekeeper;
+  std::vector<std::unique_ptr<cfddem::Client>> clients;
+  std::vector<std::unique_ptr<cfddem::ChildProcess>> peers;
+  std::vector<fs::path> key_files;
+};
+
+void measure(const std::string& transport, std::size_t particles, int repeats, const fs::path& self) {
+  Coupled coupled(transport, particles, self);
+  cfddem::Client &dem = *coupled.clients[0], &fluid = *coupled.clients[1];
+  cfddem::ChildProcess &dem_proc = *coupled.peers[0], &fluid_proc = *coupled.peers[1];
   const auto alive = [&] { dem_proc.check_alive(); fluid_proc.check_alive(); };
   const auto timeout = std::chrono::seconds(30);
 
@@ -131,8 +177,8 @@ void measure(std::size_t particles, int repeats, const fs::path& self) {
     from[i % bytes] = static_cast<char>(i);
   }
   const double e = median(exchange), s = median(sync), m = median(copies);
-  fmt::print("{:>9} {:>9.2f} MB {:>12.1f} us {:>14.1f} us {:>12.1f} us {:>8.1f}\n", particles, bytes / 1e6, e * 1e6,
-             s * 1e6, m * 1e6, e / m);
+  fmt::print("{:>9} {:>9} {:>9.2f} MB {:>12.1f} us {:>14.1f} us {:>12.1f} us {:>8.1f}\n", transport, particles,
+             bytes / 1e6, e * 1e6, s * 1e6, m * 1e6, e / m);
 }
 
 }  // namespace
@@ -141,20 +187,29 @@ int main(int argc, char** argv) {
   CLI::App app{"cost of one coupling exchange"};
   std::vector<std::size_t> counts{10000, 50000};
   int repeats = 2000;
-  std::string peer, segment, endpoint;
+  std::vector<std::string> transports{"shm", "tcp", "curve"};
+  std::string peer, segment, endpoint, keys;
+  std::size_t capacity = 0;
   app.add_option("--particles", counts, "particle counts")->delimiter(',');
   app.add_option("--repeats", repeats, "exchanges per count");
+  app.add_option("--transports", transports, "shm, tcp (in the clear), curve (encrypted)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"shm", "tcp", "curve"}));
   app.add_option("--peer", peer, "internal: run as the dem or fluid peer");
   app.add_option("--segment", segment, "internal");
+  app.add_option("--capacity", capacity, "internal");
   app.add_option("--endpoint", endpoint, "internal");
+  app.add_option("--keys", keys, "internal");
   CLI11_PARSE(app, argc, argv);
-  if (!peer.empty()) return serve_peer(peer, segment, endpoint);
+  if (!peer.empty()) return serve_peer(peer, segment, capacity, endpoint, keys);
 
   const fs::path self = fs::canonical("/proc/self/exe");
   fmt::print("median of {} exchanges (two request/reply round trips with the particle copies in\n"
              "the peers), of the round trips alone, and of a memcpy of the same bytes\n\n", repeats);
-  fmt::print("{:>9} {:>12} {:>15} {:>17} {:>15} {:>8}\n", "particles", "bytes", "exchange", "round trips only",
-             "memcpy", "ratio");
-  for (auto n : counts) measure(n, repeats, self);
+  fmt::print("{:>9} {:>9} {:>12} {:>15} {:>17} {:>15} {:>8}\n", "transport", "particles", "bytes", "exchange",
+             "round trips only", "memcpy", "ratio");
+  // Side by side in one run, each count through every transport in turn.
+  for (auto n : counts)
+    for (const auto& t : transports) measure(t, n, repeats, self);
   return 0;
 }

@@ -55,7 +55,11 @@ void find_children(const Case& c) {
   if (c.fluid_process.ranks > 1) find_launcher("mpirun", "processes.fluid.ranks");
 }
 
-Peers::Peers(const Case& c, const RunFolder& folder, Segment& segment) : case_(c), folder_(folder), segment_(segment) {}
+Peers::Peers(const Case& c, const RunFolder& folder, Segment& segment) : case_(c), folder_(folder), segment_(segment) {
+  if (!tcp()) return;
+  keys_ = curve::make_key_pair();
+  gatekeeper_ = std::make_unique<curve::Gatekeeper>(context_);
+}
 
 void Peers::start() {
   start_peer(dem, "dem_proc", "dem", protocol::Role::Dem, case_.dem_process);
@@ -64,16 +68,22 @@ void Peers::start() {
 }
 
 // The coupler binds each child's endpoint (a socket in the run folder, or with TCP a port
-// the system picks on the case's interface) and starts the child, through its launcher.
+// the system picks on the case's interface, which lets in only the child given the key
+// pair made for it) and starts the child, through its launcher.
 void Peers::start_peer(Peer& peer, const std::string& executable, const std::string& work, protocol::Role role,
                        const ProcessSpec& how) {
   const std::string bind = tcp() ? fmt::format("tcp://{}:*", case_.transport.interface) : folder_.endpoint(work);
-  peer.client = std::make_unique<Client>(context_, executable, bind, role, tcp() ? &segment_ : nullptr);
+  peer.client = std::make_unique<Client>(context_, executable, bind, role, tcp() ? &segment_ : nullptr,
+                                         tcp() ? &keys_ : nullptr);
   std::vector<std::string> args{"--case", folder_.resolved_case().string(), "--endpoint", peer.client->endpoint()};
-  if (tcp())
-    args.push_back("--tcp");
-  else
+  if (tcp()) {
+    const curve::ChildKeys child{keys_.public_key, curve::make_key_pair()};
+    gatekeeper_->allow(child.own.public_key);
+    curve::write_child_keys(folder_.keys(work), child);
+    args.insert(args.end(), {"--tcp", "--keys", folder_.keys(work).string()});
+  } else {
     args.insert(args.end(), {"--segment", segment_.name()});
+  }
   args.insert(args.end(), {"--workdir", folder_.workdir(work).string()});
   // The command line: the launcher's words, mpirun for several ranks, the executable.
   std::vector<std::string> words = how.launcher;
@@ -130,6 +140,9 @@ void Peers::shutdown(spdlog::logger& log) {
     }
     p->process->stop(10);
   }
+  if (gatekeeper_ && gatekeeper_->refused() > 0)
+    log.warn("{} connection(s) to the run's TCP endpoints came with CURVE keys not of this run and were refused",
+             gatekeeper_->refused());
 }
 
 }  // namespace cfddem

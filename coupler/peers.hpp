@@ -12,6 +12,7 @@
 
 #include "cfddem/case.hpp"
 #include "cfddem/channel.hpp"
+#include "cfddem/curve.hpp"
 #include "cfddem/observables.hpp"
 #include "cfddem/segment.hpp"
 #include "child_process.hpp"
@@ -36,6 +37,9 @@ struct Peer {
 
 class Peers {
   zmq::context_t context_;  // first: the channels' sockets close before it ends
+  // With TCP: the run's CURVE pair and the check of the children's keys on the context.
+  curve::KeyPair keys_;
+  std::unique_ptr<curve::Gatekeeper> gatekeeper_;
 
  public:
   Peers(const Case& c, const RunFolder& folder, Segment& segment);

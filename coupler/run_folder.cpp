@@ -42,7 +42,10 @@ RunFolder RunFolder::view(const fs::path& root) {
 }
 
 void RunFolder::remove_endpoints() const {
-  for (const char* process : kChildWorkdirs) fs::remove(endpoint(process).substr(std::string("ipc://").size()));
+  for (const char* process : kChildWorkdirs) {
+    fs::remove(endpoint(process).substr(std::string("ipc://").size()));
+    fs::remove(keys(process));
+  }
 }
 
 std::string RunFolder::endpoint(const std::string& process) const {

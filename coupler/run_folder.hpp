@@ -33,7 +33,9 @@ struct RunFolder {
   // Endpoint of a child's channel: a socket in the run folder, or under /tmp when the
   // folder's path is too long for a Unix socket.
   std::string endpoint(const std::string& process) const;
-  // Removes the socket files of the children's endpoints (ZeroMQ leaves them).
+  // A child's CURVE keys with the TCP transport (owner-only), in its own folder.
+  std::filesystem::path keys(const std::string& process) const { return workdir(process) / "keys.json"; }
+  // Removes the socket files of the children's endpoints (ZeroMQ leaves them) and their keys.
   void remove_endpoints() const;
   // Shared-memory name unique to this folder and this coupler process.
   std::string segment_name() const;

@@ -13,6 +13,7 @@ add_library(cfddem_coupling STATIC
   src/observables.cpp
   src/segment.cpp
   src/channel.cpp
+  src/curve.cpp
   src/case.cpp
   src/stability.cpp
   src/stage_sections.cpp

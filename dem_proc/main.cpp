@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
       throw std::runtime_error("several ranks share the particle arrays through shared memory: not with --tcp");
     cfddem::Segment segment = cfddem::open_segment(options, c);
     cfddem::dem::DemSession session(c, segment, options.workdir);
-    cfddem::ranks::serve_coupler(options.endpoint, cfddem::protocol::Role::Dem, options.tcp ? &segment : nullptr,
+    cfddem::ranks::serve_coupler(options, cfddem::protocol::Role::Dem, segment,
                                  [&](const cfddem::protocol::Request& r) { return session.handle(r); });
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dem_proc: %s\n", e.what());

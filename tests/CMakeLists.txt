@@ -29,6 +29,10 @@ target_compile_definitions(dem_proc_tests PRIVATE CFDDEM_SOURCE_DIR="${CMAKE_SOU
 add_dependencies(dem_proc_tests dem_proc)
 gtest_discover_tests(dem_proc_tests PROPERTIES TIMEOUT 120)
 
+# A peer without the run's keys, for the transport test.
+add_executable(stranger tools/stranger.cpp)
+target_link_libraries(stranger PRIVATE cfddem_coupling)
+
 # Integration tests: real dem_proc, cfd_native or cfd_openfoam and coupler processes, driven through
 # the cfddem command line and checked against physics in Python (Debian's python3).
 set(CFDDEM_PYTHON /usr/bin/python3)
@@ -86,7 +90,9 @@ set_tests_properties(campaign PROPERTIES TIMEOUT 900 PROCESSORS 2)
 set_tests_properties(prepared_specimen PROPERTIES FIXTURES_SETUP quick_prepared)
 set_tests_properties(programme campaign slurm target_void_ratio seepage_setups damaged_results
                      PROPERTIES FIXTURES_REQUIRED quick_prepared)
-set_tests_properties(slurm PROPERTIES TIMEOUT 900 PROCESSORS 2 SKIP_RETURN_CODE 77)
+# Its array's tasks ask for two CPUs each, so on this node they run one at a time, and
+# each coupled run keeps about one core busy (the DEM and the fluid take turns).
+set_tests_properties(slurm PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 set_tests_properties(programme PROPERTIES FIXTURES_SETUP programme_runs)
 set_tests_properties(snapshots PROPERTIES FIXTURES_REQUIRED programme_runs)
 set_tests_properties(packed_bed packed_bed_openfoam settling_implicit settling_implicit_openfoam

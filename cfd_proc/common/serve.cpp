@@ -69,7 +69,7 @@ int serve(int argc, char** argv, const std::string& solver_name, const SolverFac
     const Case c = load_case(options.case_path, {}, ActionSections::Unread);
     Segment segment = open_segment(options, c);
     auto solver = make_solver(c, segment, options.workdir);
-    ranks::serve_coupler(options.endpoint, protocol::Role::Fluid, options.tcp ? &segment : nullptr,
+    ranks::serve_coupler(options, protocol::Role::Fluid, segment,
                          [&](const protocol::Request& r) { return handle(*solver, c, r); });
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cfd_%s: %s\n", solver_name.c_str(), e.what());

@@ -56,9 +56,10 @@ int poll_once(zmq::pollitem_t& item) {
 }  // namespace
 
 Client::Client(zmq::context_t& ctx, std::string peer_name, const std::string& endpoint, protocol::Role role,
-               Segment* carried)
+               Segment* carried, const curve::KeyPair* keys)
     : peer_name_(std::move(peer_name)), socket_(ctx, zmq::socket_type::req), role_(role), carried_(carried) {
   socket_.set(zmq::sockopt::linger, 0);
+  if (keys) curve::make_server(socket_, *keys);
   socket_.bind(endpoint);
   // Only this user's processes may connect to a run's IPC socket.
   const std::string ipc = "ipc://";
@@ -96,9 +97,11 @@ protocol::Reply Client::call(const protocol::Request& request, std::chrono::mill
   return reply;
 }
 
-Server::Server(zmq::context_t& ctx, const std::string& endpoint, protocol::Role role, Segment* carried)
+Server::Server(zmq::context_t& ctx, const std::string& endpoint, protocol::Role role, Segment* carried,
+               const curve::ChildKeys* keys)
     : socket_(ctx, zmq::socket_type::rep), role_(role), carried_(carried) {
   socket_.set(zmq::sockopt::linger, 0);
+  if (keys) curve::make_client(socket_, *keys);
   socket_.connect(endpoint);
 }
 

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <climits>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 #include <zmq.hpp>
@@ -121,12 +122,14 @@ void follow(const std::function<protocol::Reply(const protocol::Request&)>& carr
   }
 }
 
-void serve_coupler(const std::string& endpoint, protocol::Role role, Segment* carried,
+void serve_coupler(const ChildOptions& options, protocol::Role role, Segment& segment,
                    const std::function<protocol::Reply(const protocol::Request&)>& carry_out) {
   const bool several_ranks = several();
   if (several_ranks && !root()) return follow(carry_out);
+  const std::optional<curve::ChildKeys> keys =
+      options.keys.empty() ? std::nullopt : std::optional(curve::read_child_keys(options.keys));
   zmq::context_t ctx;
-  Server server(ctx, endpoint, role, carried);
+  Server server(ctx, options.endpoint, role, options.tcp ? &segment : nullptr, keys ? &*keys : nullptr);
   server.serve([&](const protocol::Request& r) {
     if (!several_ranks) return carry_out(r);
     hand_on(r);

@@ -28,7 +28,7 @@ checks = harness.Checks()
 shutil.rmtree(args.work, ignore_errors=True)
 os.makedirs(args.work)
 prepared = harness.prepared_specimen(args)
-short = ["stages[2].duration=0.15", "stages[3].duration=0.1", "stages[4].duration=0.05", "confining_pressures=[100000]",
+short = ["stages[2].duration=0.1", "stages[3].duration=0.05", "stages[4].duration=0.02", "confining_pressures=[100000]",
          "stages[2].seepage.hydraulic_gradient=3.2", "supervision.checkpoint_interval=2"] + harness.QUICK_SOFT_ARGS
 
 # Killed inside the seepage once its checkpoint there has a few rows behind it.
@@ -48,6 +48,10 @@ checkpoint = harness.in_stage_checkpoint(killed)
 coupler.send_signal(signal.SIGKILL)
 coupler.wait()
 time.sleep(1)
+# Its segment stays until a run in this folder clears it; the copies resumed below are
+# other folders, so the test clears it itself.
+for name in glob.glob(f"/dev/shm/cfddem-*-{coupler.pid}"):
+    os.remove(name)
 rows_before = checkpoint.get("rows", 0)
 checks.true("killed inside the seepage after a checkpoint there", checkpoint.get("stage") == "seepage" and rows_before >= 5,
             f"({checkpoint.get('stage')}, {rows_before} rows)")

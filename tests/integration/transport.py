@@ -7,9 +7,13 @@ Known answers: the arrays that travel inside the messages are the arrays shared 
 holds, so every time series and every snapshot (particles, contacts, fluid cells) is
 the same, bit for bit; each child really runs in its own namespace; children that cannot
 reach the coupler's loopback endpoint from another namespace end the run with a message
-naming the endpoint's peer, no process left. Needs root and `ip netns`; where namespaces
+naming the endpoint's peer, no process left. With TCP the connections are CURVE's: each
+child's keys are in a file only its owner can read, and strangers that connect to the
+endpoints during the loopback run (in the clear, or with keys of their own) are handed no
+request while the run goes on to the same results. Needs root and `ip netns`; where namespaces
 cannot be made the test passes or fails on the loopback part and says the two-host part
 was skipped."""
+import json
 import os
 import shutil
 import subprocess
@@ -101,9 +105,40 @@ reference = folder("shared_memory")
 rc, err, _ = harness.run(args, case, reference, *scene)
 checks.true("shared memory: run completed", rc == 0, err[-800:])
 loopback = folder("tcp_loopback")
-rc, err, _ = harness.run(args, case, loopback, *scene, *tcp)
-checks.true("tcp on loopback: run completed", rc == 0, err[-800:])
-same_results("tcp on loopback", loopback, reference)
+run = subprocess.Popen([args.cfddem, "run", os.path.join(args.root, case), "--out", loopback]
+                       + [w for o in scene + tcp + ["supervision.reply_timeout=30"] for w in ("--set", o)],
+                       stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+children, deadline = {}, time.time() + 60
+while len(children) < 2 and time.time() < deadline and run.poll() is None:
+    children = {k: v[0] for k, v in harness.processes_of(loopback).items() if k in ("dem_proc", "cfd_native")}
+    time.sleep(0.05)
+# Strangers at each child's endpoint: in the clear, and with keys of their own and the
+# coupler's public key (the test is root: it reads it from the dem's key file).
+key_files = {name: os.path.join(loopback, work, "keys.json") for name, work in (("dem_proc", "dem"), ("cfd_native", "cfd"))}
+modes = {name: os.stat(path).st_mode & 0o777 if os.path.exists(path) else None for name, path in key_files.items()}
+with open(key_files["dem_proc"]) as f:
+    coupler_key = json.load(f)["coupler_public"]
+strangers = []
+for name, pid in children.items():
+    with open(f"/proc/{pid}/cmdline") as f:
+        words = f.read().split("\0")
+    endpoint = words[words.index("--endpoint") + 1]
+    for extra in ([], ["--coupler-key", coupler_key]):
+        strangers.append(subprocess.Popen([os.path.join(os.path.dirname(args.cfddem), "stranger"), endpoint,
+                                           "--seconds", "2"] + extra, stdout=subprocess.PIPE, text=True))
+received = [p.communicate(timeout=30)[0].strip() for p in strangers]
+listened_while_running = run.poll() is None
+_, err = run.communicate(timeout=280)
+checks.true("tcp on loopback: run completed", run.returncode == 0, err[-800:])
+checks.true("tcp on loopback: each child's CURVE keys in a file only its owner may read",
+            modes == {"dem_proc": 0o600, "cfd_native": 0o600}, f"({modes})")
+checks.true("tcp on loopback: no key file left after the run", not any(os.path.exists(p) for p in key_files.values()))
+checks.true("tcp on loopback: four strangers at the two endpoints (two in the clear, two with keys of their own) "
+            "were handed no request while the run exchanged", listened_while_running and len(received) == 4
+            and all(r == "received 0" for r in received), f"({received}; run still going: {listened_while_running})")
+checks.true("tcp on loopback: the coupler's log counts the strangers' refused keys",
+            "came with CURVE keys not of this run and were refused" in err, err[-400:])
+same_results("tcp on loopback, strangers at its endpoints", loopback, reference)
 if checks.failed:
     checks.finish()
 

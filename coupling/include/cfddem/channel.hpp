@@ -11,6 +11,7 @@
 
 #include <zmq.hpp>
 
+#include "cfddem/curve.hpp"
 #include "cfddem/protocol.hpp"
 #include "cfddem/segment.hpp"
 
@@ -25,9 +26,10 @@ struct PeerTimeout : std::runtime_error {
 class Client {
  public:
   // `carried`: the coupler's copy of the segment when the arrays travel in the messages
-  // to and from a peer of `role`; nullptr when both map the same segment.
+  // to and from a peer of `role`; nullptr when both map the same segment. `keys`: the
+  // coupler's CURVE pair, which makes the endpoint a CURVE server (curve.hpp).
   Client(zmq::context_t& ctx, std::string peer_name, const std::string& endpoint,
-         protocol::Role role = protocol::Role::Dem, Segment* carried = nullptr);
+         protocol::Role role = protocol::Role::Dem, Segment* carried = nullptr, const curve::KeyPair* keys = nullptr);
   // Sends a request and waits for the reply. Between poll slices it calls `alive`,
   // which throws if the peer process has died; throws PeerTimeout on timeout and
   // std::runtime_error on a reply with ok == false (with the peer's own message).
@@ -49,9 +51,10 @@ class Client {
 // Child side: connects to the coupler's endpoint and answers requests.
 class Server {
  public:
-  // `carried`: this process's own copy of the segment with the TCP transport.
+  // `carried`: this process's own copy of the segment with the TCP transport; `keys`:
+  // the CURVE keys it connects with.
   Server(zmq::context_t& ctx, const std::string& endpoint, protocol::Role role = protocol::Role::Dem,
-         Segment* carried = nullptr);
+         Segment* carried = nullptr, const curve::ChildKeys* keys = nullptr);
   // Answers requests with `handle` until a shutdown request has been answered. An
   // exception from `handle` becomes a reply with ok == false and its message.
   void serve(const std::function<protocol::Reply(const protocol::Request&)>& handle);

@@ -17,13 +17,15 @@ struct ChildOptions {
   std::string segment;    // the shared-memory segment's name (shared-memory transport)
   std::string workdir;    // the child's own folder in the run folder
   bool tcp = false;       // the arrays travel in the messages; the segment is this process's own
+  std::string keys;       // with tcp: the file of the CURVE keys this process connects with
 };
 
 inline void add_child_options(CLI::App& app, ChildOptions& o) {
   app.add_option("--case", o.case_path, "resolved case file")->required();
   app.add_option("--endpoint", o.endpoint, "ZeroMQ endpoint of the coupler")->required();
   auto* segment = app.add_option("--segment", o.segment, "shared-memory segment name");
-  app.add_flag("--tcp", o.tcp, "arrays inside the messages (processes on different hosts)")->excludes(segment);
+  auto* tcp = app.add_flag("--tcp", o.tcp, "arrays inside the messages (processes on different hosts)")->excludes(segment);
+  app.add_option("--keys", o.keys, "CURVE key file (owner-only) for the TCP connection")->needs(tcp);
   app.add_option("--workdir", o.workdir, "folder for this process's own files")->required();
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "cfddem/child_options.hpp"
 #include "cfddem/protocol.hpp"
 #include "cfddem/segment.hpp"
 
@@ -37,11 +38,11 @@ void all_or_none(const std::function<void()>& local_part);
 protocol::Reply together(const std::function<protocol::Reply()>& carry_out);
 void follow(const std::function<protocol::Reply(const protocol::Request&)>& carry_out);
 
-// A child process's whole command loop: answers the coupler at `endpoint` until it says
+// A child process's whole command loop: answers the coupler at its endpoint until it says
 // shutdown, carrying out each request on every rank when there are several (rank 0
-// answers and hands it on) and directly on one. `carried`: the process's own copy of the
-// segment with the TCP transport, nullptr with shared memory.
-void serve_coupler(const std::string& endpoint, protocol::Role role, Segment* carried,
+// answers and hands it on) and directly on one. With the TCP transport `segment` is the
+// process's own copy, which the messages keep up to date, and its key file proves it.
+void serve_coupler(const ChildOptions& options, protocol::Role role, Segment& segment,
                    const std::function<protocol::Reply(const protocol::Request&)>& carry_out);
 
 }  // namespace cfddem::ranks
