@@ -261,7 +261,8 @@ void salvage_stage(const fs::path& from, haddr_t end, const std::string& stage, 
   Salvage salvage(source.id(), target.id(), end);
   salvage.object("/stages/" + stage);
   for (const auto& l : salvage.lost) lines.push_back(kLost + l);
-  if (H5Fflush(target.id(), H5F_SCOPE_GLOBAL) < 0) throw std::runtime_error(fmt::format("cannot write {}", to.string()));
+  if (H5Fflush(target.id(), H5F_SCOPE_GLOBAL) < 0)
+    throw std::runtime_error(fmt::format("cannot write {}", to.string()));
 }
 
 // A file cut short, copied and filled with zeros to its recorded end, opens.
@@ -284,7 +285,7 @@ bool starts(const std::string& line, const char* prefix) { return line.rfind(pre
 }  // namespace
 
 std::vector<std::string> salvage_results(const fs::path& from, const fs::path& to) {
-  std::vector<std::string> lost, listed = told(in_child([&](auto& l) { list_stages(from, l); }), "the whole file");
+  std::vector<std::string> lost, listed = told(in_child([&](auto&l) { list_stages(from, l); }), "the whole file");
   fs::path source = from, padded;
   haddr_t end = HADDR_UNDEF;
   if (listed.size() == 1 && starts(listed[0], kLost) && !(padded = padded_copy(from)).empty()) {
@@ -317,7 +318,8 @@ std::vector<std::string> salvage_results(const fs::path& from, const fs::path& t
     fs::remove(part);
   }
   if (!padded.empty()) fs::remove(padded);
-  if (H5Fflush(target.id(), H5F_SCOPE_GLOBAL) < 0) throw std::runtime_error(fmt::format("cannot write {}", to.string()));
+  if (H5Fflush(target.id(), H5F_SCOPE_GLOBAL) < 0)
+    throw std::runtime_error(fmt::format("cannot write {}", to.string()));
   return lost;
 }
 

@@ -58,6 +58,7 @@ integration_test(seepage_setups seepage_setups.py)
 integration_test(programme programme.py)
 integration_test(resume resume.py)
 integration_test(damaged_results damaged_results.py)
+integration_test(chaos chaos.py)
 integration_test(bad_input bad_input.py)
 integration_test(hostile_input hostile_input.py)
 integration_test(killed_child killed_child.py)
@@ -88,7 +89,7 @@ set_tests_properties(sweep seepage_setups PROPERTIES PROCESSORS 2)
 set_tests_properties(campaign PROPERTIES TIMEOUT 900 PROCESSORS 2)
 # The quick specimen generated and prepared once; the programme and the campaign start from it.
 set_tests_properties(prepared_specimen PROPERTIES FIXTURES_SETUP quick_prepared)
-set_tests_properties(programme campaign slurm target_void_ratio seepage_setups damaged_results
+set_tests_properties(programme campaign slurm target_void_ratio seepage_setups damaged_results chaos
                      PROPERTIES FIXTURES_REQUIRED quick_prepared)
 # Its array's tasks ask for two CPUs each, so on this node they run one at a time, and
 # each coupled run keeps about one core busy (the DEM and the fluid take turns).

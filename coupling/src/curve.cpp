@@ -23,15 +23,17 @@ namespace fs = std::filesystem;
 KeyPair make_key_pair() {
   std::array<char, 41> public_key{}, secret_key{};
   if (zmq_curve_keypair(public_key.data(), secret_key.data()) != 0)
-    throw std::runtime_error(fmt::format("cannot make CURVE keys: {} (libzmq without libsodium?)", zmq_strerror(errno)));
+    throw std::runtime_error(
+        fmt::format("cannot make CURVE keys: {} (libzmq without libsodium?)", zmq_strerror(errno)));
   return {public_key.data(), secret_key.data()};
 }
 
 void write_child_keys(const fs::path& path, const ChildKeys& keys) {
-  const std::string text =
-      nlohmann::json{{"coupler_public", keys.coupler_public}, {"public", keys.own.public_key},
-                     {"secret", keys.own.secret_key}}
-          .dump();
+  const std::string text = nlohmann::json{
+      {"coupler_public", keys.coupler_public},
+      {"public", keys.own.public_key},
+      {"secret",
+       keys.own.secret_key}}.dump();
   fs::remove(path);
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL, S_IRUSR | S_IWUSR);
   if (fd < 0) throw std::runtime_error(fmt::format("cannot write the key file {}: {}", path.string(), strerror(errno)));
@@ -87,9 +89,12 @@ struct Gatekeeper::State {
       ok = allowed.count(request[6].to_string()) > 0;
     }
     if (!ok) ++refused;
-    const std::array<std::string, 6> reply{
-        "1.0", request.size() > 1 ? request[1].to_string() : "", ok ? "200" : "400", ok ? "OK" : "not a key of this run",
-        "", ""};
+    const std::array<std::string, 6> reply{"1.0",
+                                           request.size() > 1 ? request[1].to_string() : "",
+                                           ok ? "200" : "400",
+                                           ok ? "OK" : "not a key of this run",
+                                           "",
+                                           ""};
     for (std::size_t i = 0; i < reply.size(); ++i)
       socket.send(zmq::buffer(reply[i]), i + 1 < reply.size() ? zmq::send_flags::sndmore : zmq::send_flags::none);
   }

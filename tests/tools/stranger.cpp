@@ -3,9 +3,9 @@
 // coupler's public key, and counts the requests it is handed.
 //   stranger ENDPOINT --seconds S [--coupler-key Z85]
 // Prints `received N`.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <zmq.hpp>
 
