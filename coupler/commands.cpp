@@ -236,7 +236,12 @@ int run_case(const fs::path& case_path, const RunOptions& options) {
   std::optional<RunFolder> folder;
   json done = json::object();
   try {
-    c = load_case(case_path, options.overrides);
+    auto overrides = options.overrides;
+    if (!options.until.empty()) {
+      const auto skips = skips_after(case_path, overrides, options.until);
+      overrides.insert(overrides.end(), skips.begin(), skips.end());
+    }
+    c = load_case(case_path, overrides);
     check_case_rules(*c);
     find_children(*c);
     const fs::path out = options.out.empty() ? fs::path("runs") / c->name : options.out;

@@ -12,6 +12,7 @@ struct RunOptions {
   std::vector<std::string> overrides;  // key=value
   std::filesystem::path from;          // a run whose stage-end checkpoint this run starts from
   std::string from_stage;              // that stage's label
+  std::string until;                   // the case's last stage to run (later ones skipped)
 };
 
 // Exit codes: 0 done, 1 the run failed or was interrupted, 2 bad input (nothing started).

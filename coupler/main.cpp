@@ -60,6 +60,9 @@ int main(int argc, char** argv) {
   run->add_option("--stage", options.from_stage, "the stage of --from to start after (its label, e.g. prepare)")
       ->needs(from);
   from->needs("--stage");
+  run->add_option("--until", options.until,
+                  "run the case's stages up to this one (its name) and skip the later ones, e.g. --from a "
+                  "prepared specimen --stage prepare --until seepage");
 
   std::string run_folder;
   auto* resume = app.add_subcommand("resume", "continue an interrupted or failed run from its last stage checkpoint");

@@ -467,9 +467,10 @@ StageDemSpec read_stage_dem(CaseReader r, const DemSpec& dem, bool with_fluid, d
   return s;
 }
 
-// The engine's own keys of a stage.
+// The engine's own keys of a stage. A `skipped` one is checked for its keys, not for
+// what only a stage that runs needs (its confining pressures).
 StageSpec read_stage(CaseReader& r, const DemSpec& dem, const std::optional<FluidSpec>& fluid, int case_interval,
-                     const std::vector<double>& confining_pressures) {
+                     const std::vector<double>& confining_pressures, bool skipped) {
   StageSpec s{};
   // It names files and HDF5 groups, and goes into paths LIGGGHTS takes.
   const char* name_rule = "a stage name of letters, digits, '_', '-' and '.'";
@@ -485,9 +486,11 @@ StageSpec read_stage(CaseReader& r, const DemSpec& dem, const std::optional<Flui
     r.fail("coupling_interval", "a positive whole number of DEM steps", fmt::format("{}", s.coupling_interval));
   s.fluid = r.optional<bool>("fluid", fluid.has_value(), "true or false");
   if (s.fluid && !fluid) r.fail("fluid", "false (the case has no fluid section)", "true");
-  if (r.has("servo")) s.servo = read_servo(r.child("servo"), s.per_confining_pressure, !confining_pressures.empty());
-  const double highest_pressure =
-      s.per_confining_pressure ? *std::max_element(confining_pressures.begin(), confining_pressures.end()) : 0.0;
+  if (r.has("servo"))
+    s.servo = read_servo(r.child("servo"), s.per_confining_pressure, !confining_pressures.empty() || skipped);
+  const double highest_pressure = s.per_confining_pressure && !confining_pressures.empty()
+                                      ? *std::max_element(confining_pressures.begin(), confining_pressures.end())
+                                      : 0.0;
   s.dem = read_stage_dem(r.child_or_empty("dem"), dem, s.fluid, highest_pressure);
   const double exchange_time = s.coupling_interval * s.dem.timestep;
   s.integrate = r.optional<bool>("integrate", true, "true or false");
@@ -563,8 +566,6 @@ void check_stage_order(const Case& c, const CaseReader& top) {
       top.fail(where, "fluid: false (the branches restart the DEM only)", "a per-pressure stage with fluid");
     branched = branched || s.per_confining_pressure;
   }
-  if (!c.confining_pressures.empty() && !branched)
-    top.fail("confining_pressures", "a stage with servo target_stress: confining to use them", "none");
 }
 
 // `a.b[2].c=value` or `a.b.2.c=value`: walks or creates the path, the value parsed as YAML.
@@ -659,11 +660,12 @@ ProcessSpec read_process(CaseReader r) {
 std::uint64_t Case::segment_slots() const { return std::max<std::uint64_t>(1, dem.capacity()); }
 std::uint64_t Case::segment_cells() const { return fluid ? fluid->cell_count() : 0; }
 
-Case load_case(const std::filesystem::path& path, const std::vector<std::string>& overrides,
-               ActionSections sections) {
+namespace {
+
+// The case file's YAML with the overrides applied.
+YAML::Node read_root(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
   const std::string file = path.string();
-  if (!std::filesystem::is_regular_file(path))
-    throw CaseError(fmt::format("{}: no such case file", file));
+  if (!std::filesystem::is_regular_file(path)) throw CaseError(fmt::format("{}: no such case file", file));
   YAML::Node root;
   try {
     root = YAML::LoadFile(file);
@@ -672,7 +674,31 @@ Case load_case(const std::filesystem::path& path, const std::vector<std::string>
   }
   if (!root.IsMap()) throw CaseError(fmt::format("{}: expected a mapping of keys at the top level", file));
   for (const auto& o : overrides) apply_override(root, o, file);
+  return root;
+}
 
+}  // namespace
+
+std::vector<std::string> skips_after(const std::filesystem::path& path, const std::vector<std::string>& overrides,
+                                     const std::string& last) {
+  const YAML::Node stages = read_root(path, overrides)["stages"];
+  std::vector<std::string> names;
+  for (std::size_t i = 0; stages.IsSequence() && i < stages.size(); ++i)
+    names.push_back(stages[i]["name"] && stages[i]["name"].IsScalar() ? stages[i]["name"].Scalar() : "");
+  const auto it = std::find(names.begin(), names.end(), last);
+  if (it == names.end())
+    throw CaseError(fmt::format("--until {}: {} has no stage of that name (its stages: {})", last, path.string(),
+                                fmt::join(names, ", ")));
+  std::vector<std::string> skips;
+  for (auto i = static_cast<std::size_t>(it - names.begin()) + 1; i < names.size(); ++i)
+    skips.push_back(fmt::format("stages[{}].skip=true", i));
+  return skips;
+}
+
+Case load_case(const std::filesystem::path& path, const std::vector<std::string>& overrides,
+               ActionSections sections) {
+  const std::string file = path.string();
+  YAML::Node root = read_root(path, overrides);
   CaseReader top(root, "", file);
   Case c;
   c.source = path;
@@ -708,16 +734,20 @@ Case load_case(const std::filesystem::path& path, const std::vector<std::string>
                fmt::format("[{}]", fmt::join(c.confining_pressures, ", ")));
   }
   std::set<std::string> names;
+  bool branches = false;  // a stage per confining pressure, skipped or not
   for (auto& s : top.list("stages")) {
     // `skip: true` leaves a stage out (e.g. seepage, for the specimen before erosion).
     const bool skip = s.optional<bool>("skip", false, "true or false");
-    StageSpec stage = read_stage(s, c.dem, c.fluid, c.coupling_interval, c.confining_pressures);
+    StageSpec stage = read_stage(s, c.dem, c.fluid, c.coupling_interval, c.confining_pressures, skip);
+    branches = branches || stage.per_confining_pressure;
     read_action_sections(s, c, stage, sections);
     if (!names.insert(stage.name).second) s.fail("name", "a stage name used once", stage.name);
     if (stage.fluid && !skip) check_fluid_boundaries(stage.boundaries, file, s.path() + ".boundaries");
     if (!skip) c.stages.push_back(stage);
   }
   if (c.stages.empty()) top.fail("stages", "at least one stage without skip: true", "none");
+  if (!c.confining_pressures.empty() && !branches)
+    top.fail("confining_pressures", "a stage with servo target_stress: confining to use them", "none");
   for (std::size_t i = 1; i < c.stages.size(); ++i)
     if (c.stages[i].grain_growth)
       top.fail(fmt::format("stage '{}'", c.stages[i].name),

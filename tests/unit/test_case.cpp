@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "cfddem/case.hpp"
+#include "expect_error.hpp"
 
 namespace fs = std::filesystem;
 using cfddem::CaseError;
@@ -216,6 +217,35 @@ TEST(Case, PerPressureStagesComeLastAndSkippedStagesAreLeftOut) {
   EXPECT_NE(error_of(kQuick, {"stages[0].skip=true", "stages[1].skip=true", "stages[2].skip=true"})
                 .find("a shared stage before the per-pressure stages"),
             std::string::npos);
+}
+
+// A skipped stage is checked for its keys, not for what only a running one needs: the
+// per-pressure stages left out, with or without confining pressures, is a case that loads.
+TEST(Case, ASkippedStageNeedsNoConfiningPressures) {
+  const std::vector<std::string> dry{"stages[3].skip=true", "stages[4].skip=true"};
+  auto without = dry;
+  without.push_back("confining_pressures=[]");
+  EXPECT_EQ(load_case(kQuick, without).stages.size(), 3u);
+  EXPECT_EQ(load_case(kQuick, dry).stages.size(), 3u);
+  EXPECT_NE(error_of(kQuick, {"confining_pressures=[]"}).find("'confining' without confining_pressures"),
+            std::string::npos);
+  auto typo = dry;
+  typo.push_back("stages[3].servo.target_stres=1000");
+  EXPECT_NE(error_of(kQuick, typo).find("stages[3].servo.target_stres"), std::string::npos) << error_of(kQuick, typo);
+}
+
+// `cfddem run --until NAME` skips the stages after NAME, in the resolved case too.
+TEST(Case, UntilAStageSkipsTheLaterOnes) {
+  const auto skips = cfddem::skips_after(kQuick, {}, "seepage");
+  EXPECT_EQ(skips, (std::vector<std::string>{"stages[3].skip=true", "stages[4].skip=true"}));
+  const auto c = load_case(kQuick, skips);
+  ASSERT_EQ(c.stages.size(), 3u);
+  EXPECT_EQ(c.stages.back().name, "seepage");
+  EXPECT_NE(c.resolved_yaml.find("skip: true"), std::string::npos);
+  expect_error<cfddem::CaseError>([] { cfddem::skips_after(kQuick, {}, "shaer"); },
+                                  "--until shaer: " + kQuick.string() +
+                                      " has no stage of that name (its stages: generate, prepare, seepage, "
+                                      "consolidate, shear)");
 }
 
 TEST(Case, AVoidRatioTargetNeedsRoomToCloseAndWallsOfItsOwnOnOneAxis) {

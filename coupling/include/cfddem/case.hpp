@@ -271,6 +271,12 @@ struct Case {
 // and takes the coupler's resolved case only for its own keys.
 enum class ActionSections { Read, Unread };
 
+// `cfddem run --until NAME`: the overrides that skip every stage after the one named NAME,
+// so that the resolved case says so too. Throws CaseError naming the case's stages when
+// none is called NAME.
+std::vector<std::string> skips_after(const std::filesystem::path& path, const std::vector<std::string>& overrides,
+                                     const std::string& last);
+
 // Reads, overrides (`key.sub=value`, list items by index) and validates a case file.
 Case load_case(const std::filesystem::path& path, const std::vector<std::string>& overrides = {},
                ActionSections sections = ActionSections::Read);
