@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <utility>
 
 #include "cost_estimate.hpp"
 #include "stage_plan.hpp"
@@ -54,6 +55,7 @@ struct CoupledRun::Stage {
   Clock::time_point started = Clock::now(), next_live = Clock::now();
   bool settled = false;
   std::string ended_by = "duration";  // or the stage action whose rule ended it
+  nlohmann::json next_motion = nlohmann::json::object();  // the walls' motion the next advance carries
   std::vector<std::string> warnings;   // for its summary
 };
 
@@ -226,23 +228,24 @@ void CoupledRun::take_up(Stage& stage, const nlohmann::json& resume) {
   results_.resume_stage(stage.label, rows);
   snapshots_.resume_stage(results_.file(), results_.stage_group(), resume.at("snapshots"));
   stage.actions.restore(resume.at("actions"));
-  if (!stage.cursor.wall_motion.empty())
-    peers_.call(peers_.dem, protocol::Request::set_wall_motion(stage.cursor.wall_motion));
+  stage.next_motion = stage.cursor.wall_motion;
   peers_.dem.busy_seconds = resume.at("dem_wall_time");
   peers_.fluid.busy_seconds = resume.at("fluid_wall_time");
   started_ -= seconds(resume.at("run_wall_time").get<double>());
   stage.started = Clock::now() - seconds(stage.cursor.elapsed);
 }
 
-// One coupling interval: the DEM advances, the walls' rule is checked, the fluid follows,
-// the watchdog looks, the walls get their next motion, and a row is written when due.
+// One coupling interval: the DEM advances (with the walls' motion for it), the walls' rule
+// is checked, the fluid follows, the watchdog looks, the walls' next motion is worked out
+// (it rides on the next advance), and a row is written when due.
 // Returns whether the stage's `until` rule has ended it.
 bool CoupledRun::run_interval(Stage& stage) {
   auto& cursor = stage.cursor;
   const std::int64_t steps = std::min<std::int64_t>(stage.chunk, stage.total - cursor.done);
   const bool output_row =
       cursor.done + steps >= std::min(cursor.next_output, cursor.next_snapshot) || cursor.done + steps == stage.total;
-  peers_.call(peers_.dem, protocol::Request::advance(steps, steps * stage.spec.dem.timestep));
+  peers_.call(peers_.dem, protocol::Request::advance(steps, steps * stage.spec.dem.timestep,
+                                                     std::exchange(stage.next_motion, nlohmann::json::object())));
   const auto dem = peers_.dem_state();
   const WallBox box = wall_box(dem);  // the walls as this interval left them
   std::string why;
@@ -253,10 +256,8 @@ bool CoupledRun::run_interval(Stage& stage) {
     fluid = peers_.fluid_state();
   }
   watchdog_.check_interval(stage.spec, stage.actions.wall_speed(), dem, fluid ? &*fluid : nullptr, segment_);
-  if (stage.actions.moves_walls()) {
-    cursor.wall_motion = stage.actions.move_walls(box, case_.exchange_time(stage.spec));
-    peers_.call(peers_.dem, protocol::Request::set_wall_motion(cursor.wall_motion));
-  }
+  if (stage.actions.moves_walls())
+    stage.next_motion = cursor.wall_motion = stage.actions.move_walls(box, case_.exchange_time(stage.spec));
   cursor.done += steps;
   if (output_row || settled) output(stage, box, settled);
   if (settled)

@@ -512,6 +512,7 @@ protocol::Reply DemSession::handle(const protocol::Request& r) {
       {Command::Advance,
        [](DemSession& d, const protocol::Request& r, protocol::Reply&) {
          if (r.steps <= 0) throw std::runtime_error("advance needs a positive number of steps");
+         if (!r.walls.empty()) d.set_wall_motion(r.walls);
          d.advance(r.steps);
        }},
       {Command::SetWallMotion,

@@ -68,10 +68,11 @@ Request Request::begin_stage(int stage, std::map<std::string, double> pressures,
   return r;
 }
 
-Request Request::advance(std::int64_t steps, double duration) {
+Request Request::advance(std::int64_t steps, double duration, nlohmann::json walls) {
   Request r = of(Command::Advance);
   r.steps = steps;
   r.duration = duration;
+  r.walls = std::move(walls);
   return r;
 }
 

@@ -137,8 +137,9 @@ TEST_F(DemProcOnFloor, MovingFloorCarriesTheGrainAndFeelsItsWeight) {
   EXPECT_NEAR(z(), 0.001 + 0.1 * 5000 * kDt, 2e-4);
   EXPECT_NEAR(std::abs(reply.values.at("wall_force.z_min.z")), kMass * kG, 0.01 * kMass * kG);
   EXPECT_NEAR(reply.values.at("wall_position.z_min"), 0.1 * 5000 * kDt, 1e-9);
-  call(protocol::Request::set_wall_motion({{"z_min", {0.0, 0.0, 0.0}}}));
-  advance(20000);  // thrown up at 0.1 m/s, it lands on the stopped floor
+  // Thrown up at 0.1 m/s, it lands on the stopped floor; the halt rides on the advance it
+  // applies to, as the coupler sends it.
+  call(protocol::Request::advance(20000, 20000 * kDt, {{"z_min", {0.0, 0.0, 0.0}}}));
   EXPECT_NEAR(z(), 0.001 + 0.1 * 5000 * kDt, 2e-5);
   EXPECT_NEAR(vz(), 0.0, 1e-3);
   expect_error<std::runtime_error>([&] { call(protocol::Request::set_wall_motion({{"roof", {0.0, 0.0, 1.0}}})); },

@@ -125,7 +125,8 @@ enum class Role { Dem, Fluid };
 enum class Command {
   BeginStage,     // stage: index into the case's stages; pressures: {face: Pa} for the fluid
   ReadContacts,   // returns contact statistics and writes the contacts' arrays
-  Advance,        // steps: DEM steps of this interval; duration: its simulated time [s]
+  Advance,        // steps: DEM steps of this interval; duration: its simulated time [s];
+                  // walls (DEM): their velocities from this interval on, when they change
   ReadState,      // returns observables only
   SetWallMotion,  // walls: {name: [vx, vy, vz]}
   WriteRestart,   // path
@@ -157,7 +158,8 @@ struct Request {
   double confining_pressure = 0;
 
   static Request begin_stage(int stage, std::map<std::string, double> pressures = {}, double confining_pressure = 0);
-  static Request advance(std::int64_t steps, double duration);
+  // The walls' next motion rides on the interval it applies to: one call per interval.
+  static Request advance(std::int64_t steps, double duration, nlohmann::json walls = nlohmann::json::object());
   static Request read_state() { return {}; }
   static Request read_contacts() { return of(Command::ReadContacts); }
   static Request set_wall_motion(nlohmann::json walls);
