@@ -55,7 +55,7 @@ class QuietErrors {
 
 constexpr hsize_t kBlock = 256;  // rows read at a time: the series' chunk
 
-// The names of a group's members (empty when they cannot be read).
+// The names of a group's members (none when they cannot be read).
 std::optional<std::vector<std::string>> members(hid_t file, const std::string& path) {
   const Handle group(H5Gopen2(file, path.c_str(), H5P_DEFAULT), H5Gclose);
   H5G_info_t info;

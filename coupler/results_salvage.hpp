@@ -10,9 +10,10 @@
 namespace cfddem {
 
 // Copies `from` into the new file `to` object by object. A group or dataset that does
-// not copy whole is taken apart: a group's members one by one, a series column up to its
-// first unreadable row. Returns what was left out, one line each (empty: a whole copy).
-// Throws when `to` cannot be written (no room).
+// not copy whole is taken apart: a group's members one by one (a group with attributes,
+// a snapshot, is kept whole or lost), a series column up to its first unreadable row.
+// Returns what was left out, one line each (empty: a whole copy). Throws when `to` cannot
+// be written (no room).
 std::vector<std::string> salvage_results(const std::filesystem::path& from, const std::filesystem::path& to);
 
 }  // namespace cfddem
