@@ -231,7 +231,11 @@ def main(argv=None):
     faults, starts, report, left, ok, resumes = [], 0, {}, [], True, 0
     while len(faults) < args.faults:
         folder = args.out / ("disturbed" if not report else f"disturbed_{len(report) + 1}")
+        sent_before = len(faults)
         starts += disturb(args, folder, set(names), rng, log, faults)
+        if len(faults) == sent_before:
+            log(f"{folder.name}: the campaign completed before a fault landed: a shorter --gap sends them")
+            return 1
         report[folder.name], round_ok = compare(args, folder, names, tolerances)
         ok &= round_ok
         left += leftovers(folder, names)
