@@ -145,9 +145,8 @@ json CoupledRun::run_stage(const StageSpec& spec, int index, const std::string& 
 // (or, taken up, from where a checkpoint inside the stage left it).
 CoupledRun::Stage CoupledRun::begin_stage(const StageSpec& spec, int index, const std::string& label,
                                           const nlohmann::json* resume) {
-  // A planned branch's servo holds its confining pressure.
-  const double confining = spec.per_confining_pressure ? spec.servo->target_stress : 0.0;
-  peers_.call(peers_.dem, protocol::Request::begin_stage(index, {}, confining));
+  // The stage's DEM settings as planned: a branch's are those at its own pressure.
+  peers_.call(peers_.dem, protocol::Request::begin_stage(index, {}, dem_settings(spec.dem)));
   StageCursor cursor = resume ? StageCursor::load(*resume) : StageCursor{};
   if (!resume) cursor.start = peers_.dem.last.values;
   const WallBox start = wall_box(observables::read_dem_state(cursor.start, case_.dem.particles));

@@ -168,7 +168,7 @@ void DemSession::fill_fluid_force(int nlocal, const int* tags, double** force) c
   }
 }
 
-void DemSession::begin_stage(int index, double confining_pressure) {
+void DemSession::begin_stage(int index, const std::map<std::string, double>& dem_settings) {
   if (index < 0 || index >= static_cast<int>(case_.stages.size()))
     throw std::runtime_error(fmt::format("no stage {} in the case", index));
   const StageSpec& stage = case_.stages[index];
@@ -188,7 +188,7 @@ void DemSession::begin_stage(int index, double confining_pressure) {
     friction_ = stage.friction;
     needs_setup_ = true;
   }
-  apply_dem_settings(stage_dem_at(stage.dem, case_.dem, confining_pressure));
+  apply_dem_settings(from_dem_settings(dem_settings));
   set_gravity(stage.gravity);
   begin_growth(stage);
   if (stage.integrate != integrating_) {
@@ -508,7 +508,7 @@ protocol::Reply DemSession::handle(const protocol::Request& r) {
   using Handler = void (*)(DemSession&, const protocol::Request&, protocol::Reply&);
   static const std::map<Command, Handler> table{
       {Command::BeginStage,
-       [](DemSession& d, const protocol::Request& r, protocol::Reply&) { d.begin_stage(r.stage, r.confining_pressure); }},
+       [](DemSession& d, const protocol::Request& r, protocol::Reply&) { d.begin_stage(r.stage, r.dem_settings); }},
       {Command::Advance,
        [](DemSession& d, const protocol::Request& r, protocol::Reply&) {
          if (r.steps <= 0) throw std::runtime_error("advance needs a positive number of steps");

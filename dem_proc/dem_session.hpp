@@ -31,7 +31,8 @@ class DemSession {
  private:
   void command(const std::string& text);
   void set_up(const std::string& restart);
-  void begin_stage(int index, double confining_pressure);
+  // `dem_settings`: the stage's as the coupler planned them (a branch's its own).
+  void begin_stage(int index, const std::map<std::string, double>& dem_settings);
   void apply_dem_settings(const StageDemSpec& dem);
   void set_gravity(bool on);
   void begin_growth(const StageSpec& stage);

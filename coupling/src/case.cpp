@@ -624,6 +624,19 @@ StageDemSpec stage_dem_at(const StageDemSpec& s, const DemSpec& dem, double conf
   return at;
 }
 
+std::map<std::string, double> dem_settings(const StageDemSpec& s) {
+  return {{"youngs_modulus", s.youngs_modulus}, {"timestep", s.timestep}, {"density_scale", s.density_scale}};
+}
+
+StageDemSpec from_dem_settings(const std::map<std::string, double>& settings) {
+  const auto at = [&](const char* key) {
+    const auto it = settings.find(key);
+    if (it == settings.end()) throw std::runtime_error(fmt::format("begin_stage without the stage's DEM {}", key));
+    return it->second;
+  };
+  return {at("youngs_modulus"), at("timestep"), at("density_scale"), 0, 0};
+}
+
 std::size_t Case::branch_point() const {
   const auto it = std::find_if(stages.begin(), stages.end(), [](const StageSpec& s) { return s.per_confining_pressure; });
   return static_cast<std::size_t>(it - stages.begin());

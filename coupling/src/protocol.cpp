@@ -60,11 +60,12 @@ std::vector<Part> parts_returned(Role role, Command cmd) {
   return role == Role::Dem ? info(cmd).dem_returned : info(cmd).fluid_returned;
 }
 
-Request Request::begin_stage(int stage, std::map<std::string, double> pressures, double confining_pressure) {
+Request Request::begin_stage(int stage, std::map<std::string, double> pressures,
+                             std::map<std::string, double> dem_settings) {
   Request r = of(Command::BeginStage);
   r.stage = stage;
   r.pressures = std::move(pressures);
-  r.confining_pressure = confining_pressure;
+  r.dem_settings = std::move(dem_settings);
   return r;
 }
 

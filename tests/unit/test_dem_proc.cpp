@@ -46,7 +46,16 @@ class DemProc : public ::testing::Test {
         std::vector<std::string>{"--case", (dir_ / "case.yaml").string(), "--endpoint", endpoint, "--segment",
                                  segment_name_, "--workdir", (dir_ / "dem").string()},
         dir_ / "dem_proc.log");
-    call(protocol::Request::begin_stage(0));
+    begin(0);
+  }
+
+  // Begins stage `index` with its DEM settings as the coupler plans them (at a branch's
+  // `pressure`).
+  protocol::Reply begin(int index, double pressure = 0) {
+    const cfddem::Case c = cfddem::load_case(dir_ / "case.yaml");
+    const auto& dem = c.stages.at(index).dem;
+    return call(protocol::Request::begin_stage(
+        index, {}, cfddem::dem_settings(pressure > 0 ? cfddem::stage_dem_at(dem, c.dem, pressure) : dem)));
   }
 
   void TearDown() override {
@@ -172,7 +181,7 @@ TEST_F(DemProc, RestartContinuesWhereTheRunWas) {
   const double z_continued = z(), v_continued = vz();
   call(protocol::Request::read_restart(restart));
   EXPECT_EQ(segment_->header().dem_step, 500u);
-  call(protocol::Request::begin_stage(0));
+  begin(0);
   advance(500);
   EXPECT_NEAR(z(), z_continued, 1e-9);
   EXPECT_NEAR(vz(), v_continued, 1e-9);
@@ -221,7 +230,7 @@ class DemProcStageSettings : public DemProc {
 // the grain's weight whatever E and the inertia, and the clock runs at each stage's step.
 TEST_F(DemProcStageSettings, AStageTakesItsOwnStiffnessStepAndInertia) {
   const auto rest = [&](int stage, std::int64_t steps, double dt) {
-    call(protocol::Request::begin_stage(stage));
+    begin(stage);
     return advance(steps, dt);
   };
   const double weight = kMass * kG, radius = 0.001;
@@ -245,14 +254,14 @@ TEST_F(DemProcStageSettings, AStageTakesItsOwnStiffnessStepAndInertia) {
 
 // A checkpoint keeps the clock and the scaled inertia: taken back, the grain still rests.
 TEST_F(DemProcStageSettings, ACheckpointKeepsTheClockAndTheInertia) {
-  call(protocol::Request::begin_stage(2));
+  begin(2);
   advance(40000, 5e-6);
   const std::string restart = (dir_ / "dem" / "heavy.restart").string();
   call(protocol::Request::write_restart(restart));
   const double resting = z();
   const auto back = call(protocol::Request::read_restart(restart));
   EXPECT_NEAR(back.values.at("time"), 0.2, 1e-9);
-  call(protocol::Request::begin_stage(2));
+  begin(2);
   const auto after = advance(20000, 5e-6);
   EXPECT_NEAR(after.values.at("time"), 0.3, 1e-9);
   EXPECT_NEAR(z(), resting, 1e-7);
@@ -280,7 +289,7 @@ TEST_F(DemProcBranchStiffness, EachBranchTakesTheModulusOfItsOwnPressure) {
   std::map<double, double> overlap;
   for (double pressure : {1e5, 8e5}) {
     const auto at = cfddem::stage_dem_at(c.stages[1].dem, c.dem, pressure);
-    const double before = call(protocol::Request::begin_stage(1, {}, pressure)).values.at("time");
+    const double before = begin(1, pressure).values.at("time");
     const auto steps = std::llround(0.2 / at.timestep);
     const auto reply = advance(steps, at.timestep);
     EXPECT_NEAR(reply.values.at("time") - before, steps * at.timestep, 1e-9) << pressure;
@@ -301,7 +310,7 @@ class DemProcStepOnly : public DemProc {
 };
 
 TEST_F(DemProcStepOnly, TheIntegratorTakesTheStagesStep) {
-  call(protocol::Request::begin_stage(1));
+  begin(1);
   const auto reply = advance(1000, 2e-5);
   EXPECT_NEAR(vz(), -kG * 1000 * 2e-5, 1e-6);
   EXPECT_NEAR(reply.values.at("time"), 0.02, 1e-12);

@@ -187,6 +187,10 @@ struct GrainGrowthSpec {
 // The stage's DEM settings in the branch at confining pressure p [Pa] (or as they are,
 // where the stage sets no stiffness number).
 StageDemSpec stage_dem_at(const StageDemSpec& s, const DemSpec& dem, double confining_pressure);
+// What dem_proc is sent as a stage begins (protocol::Request::dem_settings), and back
+// (throws naming a missing setting).
+std::map<std::string, double> dem_settings(const StageDemSpec& s);
+StageDemSpec from_dem_settings(const std::map<std::string, double>& settings);
 
 struct StageSpec {
   std::string name;

@@ -154,10 +154,12 @@ struct Request {
   nlohmann::json walls = nlohmann::json::object();
   // Pressure faces whose value the coupler sets for this stage (a seepage's inlet).
   std::map<std::string, double> pressures;
-  // [Pa] the branch's, for a stage run once per confining pressure (0: a shared stage).
-  double confining_pressure = 0;
+  // BeginStage, to dem_proc: the stage's DEM settings as planned, a branch's its own
+  // (youngs_modulus [Pa], timestep [s], density_scale; cfddem::dem_settings).
+  std::map<std::string, double> dem_settings;
 
-  static Request begin_stage(int stage, std::map<std::string, double> pressures = {}, double confining_pressure = 0);
+  static Request begin_stage(int stage, std::map<std::string, double> pressures = {},
+                             std::map<std::string, double> dem_settings = {});
   // The walls' next motion rides on the interval it applies to: one call per interval.
   static Request advance(std::int64_t steps, double duration, nlohmann::json walls = nlohmann::json::object());
   static Request read_state() { return {}; }
@@ -191,7 +193,7 @@ inline void to_json(nlohmann::json& j, const Request& r) {
        {"path", r.path},
        {"walls", r.walls},
        {"pressures", r.pressures},
-       {"confining_pressure", r.confining_pressure}};
+       {"dem_settings", r.dem_settings}};
 }
 inline void from_json(const nlohmann::json& j, Request& r) {
   r.command = command_from_name(j.at("command").get<std::string>());
@@ -201,7 +203,7 @@ inline void from_json(const nlohmann::json& j, Request& r) {
   r.path = j.value("path", std::string{});
   r.walls = j.value("walls", nlohmann::json::object());
   r.pressures = j.value("pressures", std::map<std::string, double>{});
-  r.confining_pressure = j.value("confining_pressure", 0.0);
+  r.dem_settings = j.value("dem_settings", std::map<std::string, double>{});
 }
 inline void to_json(nlohmann::json& j, const Reply& r) {
   j = {{"ok", r.ok}, {"error", r.error}, {"values", r.values}, {"profiles", r.profiles}};
