@@ -160,6 +160,13 @@ def layer_profile(h5, case, name):
     return series["time"][:], z, fines, voids
 
 
+def whole_rows(profile):
+    """The rows whose time and every layer's fines are known (a rebuilt damaged file has
+    NaN rows: results.damaged.h5)."""
+    t, _, fines, _ = profile
+    return np.flatnonzero(np.isfinite(t) & np.isfinite(fines).all(axis=1))
+
+
 def fines_profile(h5, case, path):
     """The layers as seepage starts, halfway and at its end (or the run's first and last
     rows without a seepage stage)."""
@@ -167,15 +174,17 @@ def fines_profile(h5, case, path):
     seepage = [s["name"] for s in case["stages"] if s.get("seepage") and s["name"] in stages]
     if seepage:
         profile = layer_profile(h5, case, seepage[0])
-        if profile is None:
+        whole = whole_rows(profile) if profile is not None else []
+        if not len(whole):
             return False
-        rows, title = [0, len(profile[0]) // 2, len(profile[0]) - 1], seepage[0]
+        rows, title = [whole[0], whole[len(whole) // 2], whole[-1]], seepage[0]
         moments = [profile] * 3
     else:
         first, last = layer_profile(h5, case, stages[0]), layer_profile(h5, case, stages[-1])
-        if first is None or last is None:
+        if first is None or last is None or not len(whole_rows(first)) or not len(whole_rows(last)):
             return False
-        rows, title, moments = [0, len(last[0]) - 1], f"{stages[0]} start, {stages[-1]} end", [first, last]
+        rows = [whole_rows(first)[0], whole_rows(last)[-1]]
+        title, moments = f"{stages[0]} start, {stages[-1]} end", [first, last]
     fig, (ax_f, ax_e) = plt.subplots(1, 2, figsize=(SIZE[0] * 1.5, SIZE[1]), sharey=True)
     for (t, z, fines, voids), row in zip(moments, rows):
         text = f"t = {t[row]:.3g} s"
