@@ -114,10 +114,8 @@ struct Coupled {
       else
         args.insert(args.end(), {"--segment", name});
       if (curve) {
-        const cfddem::curve::ChildKeys child{keys.public_key, cfddem::curve::make_key_pair()};
-        gatekeeper->allow(child.own.public_key);
         const fs::path file = dir / fmt::format("{}-{}.keys", name, role);
-        cfddem::curve::write_child_keys(file, child);
+        gatekeeper->admit_child(keys, file);
         args.insert(args.end(), {"--keys", file.string()});
         key_files.push_back(file);
       }

@@ -77,9 +77,7 @@ void Peers::start_peer(Peer& peer, const std::string& executable, const std::str
                                          tcp() ? &keys_ : nullptr);
   std::vector<std::string> args{"--case", folder_.resolved_case().string(), "--endpoint", peer.client->endpoint()};
   if (tcp()) {
-    const curve::ChildKeys child{keys_.public_key, curve::make_key_pair()};
-    gatekeeper_->allow(child.own.public_key);
-    curve::write_child_keys(folder_.keys(work), child);
+    gatekeeper_->admit_child(keys_, folder_.keys(work));
     args.insert(args.end(), {"--tcp", "--keys", folder_.keys(work).string()});
   } else {
     args.insert(args.end(), {"--segment", segment_.name()});

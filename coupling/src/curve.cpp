@@ -131,6 +131,12 @@ void Gatekeeper::allow(const std::string& public_key) {
   state_->allowed.emplace(reinterpret_cast<const char*>(binary.data()), binary.size());
 }
 
+void Gatekeeper::admit_child(const KeyPair& coupler, const fs::path& path) {
+  const ChildKeys child{coupler.public_key, make_key_pair()};
+  allow(child.own.public_key);
+  write_child_keys(path, child);
+}
+
 int Gatekeeper::refused() const { return state_->refused; }
 
 }  // namespace cfddem::curve

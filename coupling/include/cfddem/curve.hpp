@@ -42,6 +42,9 @@ class Gatekeeper {
   Gatekeeper(const Gatekeeper&) = delete;
   Gatekeeper& operator=(const Gatekeeper&) = delete;
   void allow(const std::string& public_key);
+  // A new child of the coupler whose pair is `coupler`: its own pair made, let in, and
+  // written to its key file at `path`.
+  void admit_child(const KeyPair& coupler, const std::filesystem::path& path);
   // Handshakes refused so far.
   int refused() const;
 
