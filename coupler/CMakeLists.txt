@@ -13,9 +13,9 @@ target_include_directories(cfddem_driver PUBLIC ${HDF5_INCLUDE_DIRS})
 add_executable(cfddem main.cpp)
 target_link_libraries(cfddem PRIVATE cfddem_driver)
 
-# The subcommands written in Python run beside cfddem (`cfddem render`, `sweep`, `campaign`; `analyse` is
+# The subcommands written in Python run beside cfddem (`cfddem render`, `report`, `sweep`, `campaign`; `analyse` is
 # suffusion/'s) and the module they share (runs).
-foreach(script render sweep campaign runs)
+foreach(script render report sweep campaign runs)
   configure_file(${script}.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/cfddem_${script}.py COPYONLY
                  FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
 endforeach()

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <optional>
@@ -123,6 +124,24 @@ json with_estimates(json stages, const std::vector<StageCost>& costs) {
 
 // Runs (or resumes) the case in its folder; summary.json is rewritten after every
 // stage, so a run that dies keeps what it finished.
+// The run's report (report/index.html, `cfddem report`), whatever its status: a failed
+// run's is worth reading too. CFDDEM_REPORT=off leaves it out (the test suite's runs).
+void write_report(const RunFolder& folder, spdlog::logger& log) {
+  const char* wanted = std::getenv("CFDDEM_REPORT");
+  if (wanted && std::string(wanted) == "off") return;
+  const fs::path report_log = folder.logs() / "report.log";
+  try {
+    ChildProcess report("cfddem report", find_executable("cfddem_report.py"), {folder.root.string()}, report_log);
+    const std::string how = report.stop(900);
+    if (how == "exited with status 0")
+      log.info("report: {}", (folder.root / "report" / "index.html").string());
+    else
+      log.warn("no report: cfddem report {}; see {}", how, report_log.string());
+  } catch (const std::exception& e) {
+    log.warn("no report: {}", e.what());
+  }
+}
+
 // `started_from`: {run, stage} of a run started from another's checkpoint (else null).
 int execute_run(const Case& c, RunFolder& folder, const json& done, bool resuming, const json& started_from = nullptr) {
   stop_signals::install();
@@ -180,6 +199,7 @@ int execute_run(const Case& c, RunFolder& folder, const json& done, bool resumin
   folder.remove_endpoints();
   log->info("{}: {} in {:.1f} s; results in {}", c.name, summary["status"].get<std::string>(),
             summary["wall_time"].get<double>(), folder.root.string());
+  write_report(folder, *log);
   return status;
 }
 

@@ -110,8 +110,11 @@ json CoupledRun::execute(json done) {
       peers_.call(peers_.dem, protocol::Request::read_restart(folder_.checkpoint(*from).string()));
     disk_.require_room();
     const StageSpec spec = planned_spec(case_, stages[i]);
-    summaries[stages[i].label] = run_stage(spec, stages[i].index, stages[i].label, taken_up);
-    summaries[stages[i].label]["cost"] = measured_cost(case_, spec, summaries[stages[i].label]);
+    auto& summary = summaries[stages[i].label] = run_stage(spec, stages[i].index, stages[i].label, taken_up);
+    summary["cost"] = measured_cost(case_, spec, summary);
+    // What a reader needs to place the stage without parsing its label.
+    summary["stage"] = case_.stages[stages[i].index].name;
+    if (stages[i].pressure) summary["confining_pressure"] = *stages[i].pressure;
     // Each stage ends with a checkpoint of the DEM: branches start from one, and a run
     // can be taken up again from it; it supersedes any checkpoint inside the stage.
     disk_.require_room();

@@ -84,6 +84,9 @@ int main(int argc, char** argv) {
 
   auto* render = app.add_subcommand("render", "pictures of a run from its snapshots, into RUN_FOLDER/pictures");
   render->add_option("run_folder", run_folder, "the run's folder")->required();
+  auto* report = app.add_subcommand(
+      "report", "an HTML report of a run or a campaign into FOLDER/report (index.html; cfddem run writes it too)");
+  report->add_option("folder", run_folder, "a run's folder, or a campaign's")->required();
 
   const auto script_commands = add_script_commands(app);
 
@@ -94,6 +97,7 @@ int main(int argc, char** argv) {
     if (*run) leave(cfddem::run_case(case_path, options));
     if (*resume) leave(cfddem::resume_run(run_folder));
     if (*render) return cfddem::exec_script("render", {run_folder});
+    if (*report) return cfddem::exec_script("report", {run_folder});
     for (auto* sub : script_commands)
       if (*sub) return cfddem::exec_script(sub->get_name(), sub->remaining());
     if (stage_settings) return cfddem::print_stage_settings(case_path, options.overrides);

@@ -38,3 +38,12 @@ fi
 
 cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$root/build" -j2
+
+# The results package (python/cfddem) for Debian's Python, so that `import cfddem` works
+# in a notebook or a script from anywhere: a .pth file naming this checkout's python/.
+site=$(/usr/bin/python3 -c 'import site; print(site.getsitepackages()[0])')
+if [ "$(cat "$site/cfddem.pth" 2>/dev/null)" != "$root/python" ]; then
+  $sudo_cmd mkdir -p "$site"
+  echo "$root/python" | $sudo_cmd tee "$site/cfddem.pth" >/dev/null
+  echo "setup: the Python package cfddem ($root/python) is importable by /usr/bin/python3"
+fi
