@@ -46,7 +46,9 @@ from concurrent.futures import ThreadPoolExecutor
 
 import yaml
 
+import cfddem
 import cfddem_analyse as analysis
+import cfddem_report as report
 import cfddem_runs as runs
 
 
@@ -173,6 +175,8 @@ def slurm_scripts(programme, out, count, options):
 def finish(out, specimens, statuses):
     specs = analysis.analyse(out)
     table(out, specimens, statuses, specs)
+    if report.wanted() and cfddem.is_campaign(out):
+        print(f"campaign: report {report.campaign_report(cfddem.Campaign(out))}")
     done = statuses.count("completed")
     print(f"campaign: {done} of {len(specimens)} specimens completed; "
           + (f"figures, table3.md and campaign.csv in {out}" if specs else f"campaign.csv in {out}, nothing to plot"))

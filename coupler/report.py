@@ -14,6 +14,7 @@ A campaign's: its table (campaign.csv) with a link to each specimen's report, an
 figures and tables."""
 import html
 import math
+import os
 import pathlib
 import shutil
 import subprocess
@@ -38,9 +39,14 @@ tr.bad td { background: #fbe3e3; }
 figure { display: inline-block; margin: 0.5em; } figure img { max-width: 36em; border: 1px solid #ddd; }
 figcaption { font-size: 0.85em; color: #555; }
 pre { background: #f7f7f7; padding: 1em; overflow-x: auto; font-size: 0.85em; }
-nav a { margin-right: 1em; }
+nav a { margin-right: 1em; } .wide { overflow-x: auto; }
 """
 RAW_GROUPS = ("dem", "fluid", "particles")  # the processes' own values: every stage has them
+
+
+def wanted():
+    """Whether runs and campaigns write their reports (CFDDEM_REPORT=off: not)."""
+    return os.environ.get("CFDDEM_REPORT") != "off"
 
 
 def fail(message):
@@ -68,7 +74,7 @@ def table(header, rows, bad=None):
     head = "".join(f'<th class="text">{html.escape(h)}</th>' for h in header)
     body = "".join(f'<tr{" class=bad" if bad and bad(r) else ""}>' + "".join(cell("td", v) for v in r) + "</tr>"
                    for r in rows)
-    return f"<table><tr>{head}</tr>{body}</table>"
+    return f'<div class="wide"><table><tr>{head}</tr>{body}</table></div>'
 
 
 class Markup(str):
@@ -193,12 +199,16 @@ def warnings_section(run):
     return "<ul>" + "".join(f"<li><code>{html.escape(i)}</code></li>" for i in items) + "</ul>"
 
 
+PICTURE_ORDER = ("specimen", "strong_contacts", "fluid", "fines_profile")  # the grains, then what is in them
+
+
 def pictures(run):
     """The run's pictures, drawn first when it has snapshots and none yet."""
     if not run.pictures() and any(s.snapshots for s in map(run.stage, run.labels)):
         subprocess.run([sys.executable, str(pathlib.Path(__file__).with_name("cfddem_render.py")), str(run.folder)],
                        check=False, capture_output=True)
-    return run.pictures()
+    rank = lambda p: next((k for k, start in enumerate(PICTURE_ORDER) if p.stem.startswith(start)), len(PICTURE_ORDER))  # noqa: E731
+    return sorted(run.pictures(), key=lambda p: (rank(p), "after" in p.stem, p.stem))
 
 
 def application_figures(folder, out):
@@ -234,10 +244,10 @@ def run_report(run):
     sections = [
         ("findings", "Check findings", findings_section(run)),
         ("cost", "Cost per stage", cost_section(run)),
-        ("stages", "Stages", frame_table(stages, "stage") if not stages.empty else "<p>no stage finished</p>"),
+        ("stages", "Stages", frame_table(stages, "label") if not stages.empty else "<p>no stage finished</p>"),
     ]
     if not run.triaxial.empty:
-        sections.append(("triaxial", "Triaxial figures", frame_table(run.triaxial, "stage")))
+        sections.append(("triaxial", "Triaxial figures", frame_table(run.triaxial, "label")))
     sections.append(("warnings", "Warnings", warnings_section(run)))
     shown = "".join(figure(out, p, p.stem.replace("_", " ")) for p in pictures(run))
     sections.append(("pictures", "Pictures", shown or "<p>none (the run wrote no snapshots)</p>"))

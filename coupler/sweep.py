@@ -27,17 +27,15 @@ stage's own `dem` settings take effect as it begins; docs/convergence.md)."""
 import argparse
 import csv
 import itertools
-import json
 import math
 import pathlib
 import sys
 from concurrent.futures import ThreadPoolExecutor
 
-import h5py
 import matplotlib
 import numpy as np
-import yaml
 
+import cfddem
 import cfddem_runs as runs
 
 matplotlib.use("Agg")
@@ -87,41 +85,30 @@ def run_variant(case, out, values, extra, start):
     return folder
 
 
-def stage_series(h5, stage, *columns):
-    s = h5[f"stages/{stage}/series"]
-    return [s[c][:] for c in columns]
-
-
 def observe(folder):
     """The run's observables: scalars, and curves as (x, y) to compare on the reference's x."""
-    summary = json.loads((folder / "summary.json").read_text())
-    case = yaml.safe_load((folder / "case.yaml").read_text())
+    run = cfddem.Run(folder)
     scalars, curves = {}, {}
-    stages = summary["stages"]
-    with h5py.File(folder / "results.h5", "r") as h5:
-        for spec in case["stages"]:
-            name = spec["name"]
-            if spec.get("skip"):
-                continue
-            if spec.get("seepage") and name in stages:
-                t, ratio = stage_series(h5, name, "time", "erosion.ratio")
-                curves["erosion_ratio"] = (t - t[0], ratio)
-                final = stages[name]["final"]
-                scalars["final_erosion_ratio"] = final["erosion.ratio"]
-                scalars["final_permeability_cm_per_s"] = final["seepage.permeability_cm_per_s"]
-                start = h5[f"stages/{name}/series/specimen.void_ratio"][0]
-                scalars["void_ratio_change"] = final["specimen.void_ratio"] - start
-        for label, stage in stages.items():
-            if "triaxial" in stage:
-                tri = stage["triaxial"]
-                scalars[f"{label}.peak_friction_angle"] = tri["peak_friction_angle"]
-                scalars[f"{label}.residual_friction_angle"] = tri["residual_friction_angle"]
-                strain, q = stage_series(h5, label, "triaxial.axial_strain", "triaxial.deviatoric_stress")
-                curves[f"{label}.q"] = (strain, q)
-    last = list(stages.values())[-1]["mean_last_fifth"]
+    for stage in run.stages_with("seepage"):
+        series = stage.series
+        t = series.index.to_numpy()
+        curves["erosion_ratio"] = (t - t[0], series["erosion.ratio"].to_numpy())
+        final = stage.summary["final"]
+        scalars["final_erosion_ratio"] = final["erosion.ratio"]
+        scalars["final_permeability_cm_per_s"] = final["seepage.permeability_cm_per_s"]
+        scalars["void_ratio_change"] = final["specimen.void_ratio"] - series["specimen.void_ratio"].iloc[0]
+    for label in run.labels:
+        stage = run.stage(label)
+        if stage.triaxial:
+            scalars[f"{label}.peak_friction_angle"] = stage.triaxial["peak_friction_angle"]
+            scalars[f"{label}.residual_friction_angle"] = stage.triaxial["residual_friction_angle"]
+            series = stage.series
+            curves[f"{label}.q"] = (series["triaxial.axial_strain"].to_numpy(),
+                                    series["triaxial.deviatoric_stress"].to_numpy())
+    last = run.stage(run.labels[-1]).summary["mean_last_fifth"] if run.labels else {}
     if "particles.mean_velocity.z" in last:
         scalars["mean_vertical_velocity"] = last["particles.mean_velocity.z"]
-    return summary, scalars, curves
+    return run.summary, scalars, curves
 
 
 def curve_difference(curve, reference):
@@ -231,8 +218,7 @@ def main():
     rows, observed = [], {}
     for values, folder in zip(variants, folders):
         name = variant_name(values)
-        summary_path = folder / "summary.json"
-        status = json.loads(summary_path.read_text())["status"] if summary_path.is_file() else "failed"
+        status = runs.status_of(folder) or "failed"
         rows.append({"variant": name, **values, "status": status})
         if status == "completed":
             observed[name] = observe(folder)

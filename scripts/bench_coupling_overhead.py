@@ -31,8 +31,9 @@ import subprocess
 import tempfile
 import time
 
-import h5py
 import yaml
+
+import cfddem
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 p = argparse.ArgumentParser()
@@ -108,12 +109,12 @@ def liggghts_alone_script(run_dir, summary, stages):
         ["thermo 100000", "thermo_modify lost ignore", "run 0"]
     begun = stage_commands(run_dir)
     forced = []
-    with h5py.File(os.path.join(run_dir, "results.h5"), "r") as f:
-        for name in stages:
-            series = f[f"stages/{name}/series"]
-            script += [f"unfix {fix.split()[1]}" for fix in forced] + begun[name]
-            forced = fixed_force_commands(case, series) if "fluid.fluid_time" in series else []
-            script += forced + [f"run {summary['stages'][name]['steps']}"]
+    run = cfddem.Run(run_dir)
+    for name in stages:
+        series = run.stage(name).arrays()
+        script += [f"unfix {fix.split()[1]}" for fix in forced] + begun[name]
+        forced = fixed_force_commands(case, series) if "fluid.fluid_time" in series else []
+        script += forced + [f"run {summary['stages'][name]['steps']}"]
     path = os.path.join(work, "alone.liggghts")
     script = without_undoing_the_unmade(script)
     with open(path, "w") as out:
@@ -173,10 +174,9 @@ with open(os.path.join(run_dir, "case.yaml")) as f:
 dem = sum(summary["stages"][s]["dem_wall_time"] for s in stages)
 fluid = sum(summary["stages"][s]["fluid_wall_time"] for s in stages)
 steps = sum(summary["stages"][s]["steps"] for s in stages)
-with h5py.File(os.path.join(run_dir, "results.h5"), "r") as f:
-    particles = int(f[f"stages/{stages[0]}/series/dem.particles"][0])
-    particle_steps = sum(f[f"stages/{s}/series/dem.particles"][:].mean() * summary["stages"][s]["steps"]
-                         for s in stages)
+results = cfddem.Run(run_dir)
+particles = int(results.stage(stages[0]).column("dem.particles").iloc[0])
+particle_steps = sum(results.stage(s).column("dem.particles").mean() * summary["stages"][s]["steps"] for s in stages)
 scene = " ".join([os.path.relpath(args.case, root)] + args.set)
 scope = f"stages {', '.join(stages)}, " if args.from_stage else ""
 print(f"scene: {scene}, {scope}{particles} particles, {steps} DEM steps, exchange every {interval} steps; "

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Reproduces the performance numbers of the README (run after scripts/setup.sh).
+# Reproduces the performance numbers of docs/performance.md (run after scripts/setup.sh).
 # With --dense also the paper-size dense specimen against LIGGGHTS alone (about an hour:
 # its generation and preparation run once into runs/bench_paper_dense and are kept).
 set -euo pipefail

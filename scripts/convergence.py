@@ -8,14 +8,15 @@ from the previous row of the same stage.
 
 A chart plots the peak friction angle of each shear stage against KEY (a resolved-case
 key such as stages.4.dem.youngs_modulus), on a log axis; `--x stiffness_number` plots it
-against (E / p)^(2/3), E the shear's modulus and p its confining pressure (from its
-label, NAME_<p>kPa)."""
+against (E / p)^(2/3), E the shear's modulus and p its branch's confining pressure (both
+from its stage summary)."""
 import argparse
 import json
 import pathlib
 
 import matplotlib
-import yaml
+
+import cfddem
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -29,9 +30,9 @@ def flatten(node, prefix=""):
     return {prefix[:-1]: node}
 
 
-def load(run):
-    case = flatten(yaml.safe_load((run / "case.yaml").read_text()))
-    return case, json.loads((run / "summary.json").read_text())
+def load(folder):
+    run = cfddem.Run(folder)
+    return flatten(run.case), run
 
 
 def differing(cases):
@@ -39,14 +40,12 @@ def differing(cases):
     return [k for k in keys if len({json.dumps(c.get(k)) for c in cases}) > 1 and "seed" not in k]
 
 
-def chart_x(key, case, label, stage):
+def chart_x(key, case, stage):
     if key != "stiffness_number":
         return float(case[key])
-    pressure = float(label.rsplit("_", 1)[1].removesuffix("kPa")) * 1e3
-    if "youngs_modulus" in stage:  # what the stage ran at (a stiffness number gives each branch its own)
-        return (stage["youngs_modulus"] / pressure) ** (2 / 3)
-    index = next(i for i in range(len(case)) if label.startswith(str(case.get(f"stages.{i}.name")) + "_"))
-    return (float(case[f"stages.{index}.dem.youngs_modulus"]) / pressure) ** (2 / 3)
+    # What the stage ran at (a stiffness number gives each branch its own).
+    modulus = stage.summary.get("youngs_modulus") or stage.spec["dem"]["youngs_modulus"]
+    return (modulus / stage.confining_pressure) ** (2 / 3)
 
 
 def inner_dilation(stages, label, final):
@@ -67,24 +66,25 @@ def main():
     p.add_argument("--chart", type=pathlib.Path)
     p.add_argument("--x", help="the resolved-case key along the chart's axis")
     args = p.parse_args()
-    loaded = [(run, *load(run)) for run in args.runs if (run / "summary.json").exists()]
+    loaded = [(folder, *load(folder)) for folder in args.runs if cfddem.is_run(folder)]
     keys = differing([c for _, c, _ in loaded])
     short = [k.replace("stages.", "s").replace(".dem.", ".") for k in keys]
     shear_rows, seepage_rows, previous, curves = [], [], {}, {}
-    for run, case, summary in loaded:
+    for _, case, run in loaded:
         settings = [f"{case.get(k)}" for k in keys]
-        for label, stage in summary["stages"].items():
+        summaries = {label: run.stage(label).summary for label in run.labels}
+        for label, stage in summaries.items():
             tri, final = stage.get("triaxial"), stage.get("final", {})
             if tri:
                 peak = tri["peak_friction_angle"]
                 change = f"{peak - previous[label]:+.2f}" if label in previous else ""
                 previous[label] = peak
                 if args.x:
-                    curves.setdefault(label, []).append((chart_x(args.x, case, label, stage), peak))
+                    curves.setdefault(label, []).append((chart_x(args.x, case, run.stage(label)), peak))
                 shear_rows.append(settings + [label, f"{peak:.2f}", change, f"{tri['residual_friction_angle']:.2f}",
                                               f"{tri['axial_strain_at_peak']:.4f}",
                                               f"{tri['largest_contraction'] - tri['final_volumetric_strain']:.4f}",
-                                              inner_dilation(summary["stages"], label, final),
+                                              inner_dilation(summaries, label, final),
                                               f"{stage['wall_time']:.0f}"])
             elif "seepage.permeability_cm_per_s" in final:
                 seepage_rows.append(settings + [label, f"{final['erosion.ratio']:.4f}",

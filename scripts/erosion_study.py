@@ -32,12 +32,13 @@ import pathlib
 import subprocess
 from concurrent.futures import ThreadPoolExecutor
 
-import h5py
 import matplotlib
 import yaml
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+import cfddem  # noqa: E402
 
 CFDDEM = pathlib.Path(__file__).resolve().parent.parent / "build" / "bin" / "cfddem"
 LOAD = 1.0e5  # [Pa], the paper's validation test's confining pressure
@@ -136,9 +137,7 @@ def run(args):
 
 
 def seepage_series(folder):
-    with h5py.File(folder / "results.h5", "r") as f:
-        g = f["stages/seepage/series"]
-        return {k: g[k][:] for k in g}
+    return cfddem.Run(folder).stage("seepage").arrays()
 
 
 def row(folder):

@@ -22,9 +22,7 @@ import shutil
 import subprocess
 import sys
 
-import h5py
-import numpy as np
-import yaml
+import cfddem
 
 
 def default_path():
@@ -34,40 +32,31 @@ def default_path():
     return pathlib.Path(data) / "cfddem/rates.json"
 
 
-def stage_spec(case, label):
-    """The case's stage a label runs (a per-pressure stage's label is NAME_<p>kPa)."""
-    for stage in case["stages"]:
-        if label == stage["name"] or label.startswith(stage["name"] + "_"):
-            return stage
-    raise KeyError(label)
-
-
-def read_run(run, cfddem):
+def read_run(folder, cfddem_executable):
     """(DEM ranks, [(particle-steps, wall seconds, with fluid)] of its dense stages, [stage lengths])."""
-    case = yaml.safe_load((run / "case.yaml").read_text())
-    ranks = case.get("processes", {}).get("dem", {}).get("ranks", 1)
-    summary = json.loads((run / "summary.json").read_text())
-    planned = json.loads(subprocess.run([cfddem, "check", str(run / "case.yaml"), "--stage-settings"],
+    run = cfddem.Run(folder)
+    ranks = run.case.get("processes", {}).get("dem", {}).get("ranks", 1)
+    planned = json.loads(subprocess.run([cfddem_executable, "check", str(folder / "case.yaml"), "--stage-settings"],
                                         check=True, capture_output=True, text=True).stdout)
     # A run started from another's checkpoint holds that run's stages up to it, not run here.
-    copied = summary.get("started_from", {}).get("stage")
+    copied = run.summary.get("started_from", {}).get("stage")
     dense, lengths = [], []
-    with h5py.File(run / "results.h5", "r") as results:
-        for label, stage in summary["stages"].items():
-            if copied:
-                copied = None if label == copied else copied
-                continue
-            spec = stage_spec(case, label)
-            if not stage.get("steps") or label not in planned:
-                continue
-            # Per DEM core, on the case's particles as check counts them.
-            rate = stage["steps"] * planned[label]["particles"] / (stage["wall_time"] * ranks)
-            lengths.append({**planned[label], "length": stage["steps"] * stage["timestep"],
-                            "ended_by": stage["ended_by"], "run": f"{run}:{label}", "ranks": ranks, "rate": rate})
-            if spec["name"] == case["stages"][0]["name"]:
-                continue  # the generation: grains falling apart from each other
-            particles = float(np.mean(results[f"stages/{label}/series/dem.particles"][()]))
-            dense.append((stage["steps"] * particles, stage["wall_time"] * ranks, bool(spec.get("fluid"))))
+    for label in run.labels:
+        if copied:
+            copied = None if label == copied else copied
+            continue
+        stage = run.stage(label)
+        summary = stage.summary
+        if not summary.get("steps") or label not in planned:
+            continue
+        # Per DEM core, on the case's particles as check counts them.
+        rate = summary["steps"] * planned[label]["particles"] / (summary["wall_time"] * ranks)
+        lengths.append({**planned[label], "length": summary["steps"] * summary["timestep"],
+                        "ended_by": summary["ended_by"], "run": f"{folder}:{label}", "ranks": ranks, "rate": rate})
+        if stage.name == run.case["stages"][0]["name"]:
+            continue  # the generation: grains falling apart from each other
+        particles = float(stage.column("dem.particles").mean())
+        dense.append((summary["steps"] * particles, summary["wall_time"] * ranks, bool(stage.spec.get("fluid"))))
     return ranks, dense, lengths
 
 

@@ -11,19 +11,19 @@ stage beside what `cfddem check` estimates for the run's own case.yaml; --figure
 the erosion ratio, the permeability, the void ratios, the fines per layer and the
 q- and volumetric-strain curves, with the paper's figures marked."""
 import argparse
-import json
 import math
 import pathlib
 import re
 import subprocess
 
-import h5py
 import matplotlib
 import numpy as np
 import yaml
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+import cfddem  # noqa: E402
 
 CFDDEM = pathlib.Path(__file__).resolve().parent.parent / "build" / "bin" / "cfddem"
 
@@ -40,11 +40,9 @@ PAPER = {
 class Run:
     def __init__(self, folder):
         self.folder = pathlib.Path(folder)
-        self.case = yaml.safe_load((self.folder / "case.yaml").read_text())
-        self.summary = json.loads((self.folder / "summary.json").read_text())
-        with h5py.File(self.folder / "results.h5", "r") as f:
-            self.series = {name: {k: np.array(v) for k, v in f["stages"][name]["series"].items()}
-                           for name in self.summary["stages"] if name in f["stages"]}
+        run = cfddem.Run(self.folder)
+        self.case, self.summary = run.case, run.summary
+        self.series = {label: run.stage(label).arrays() for label in run.labels}
 
     def stage(self, role):
         """The first stage whose name starts with `role` (seepage, consolidate, shear)."""

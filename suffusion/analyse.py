@@ -22,23 +22,13 @@ import math
 import pathlib
 import sys
 
-import h5py
 import matplotlib
 import numpy as np
-import yaml
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
 
-
-def load_run(folder):
-    case = yaml.safe_load((folder / "case.yaml").read_text())
-    summary = json.loads((folder / "summary.json").read_text())
-    with h5py.File(folder / "results.h5", "r") as f:
-        # In the order the stages ran (summary.json keeps it; HDF5 lists names alphabetically).
-        order = [n for n in summary.get("stages", {}) if n in f["stages"]]
-        stages = {name: {k: np.array(v) for k, v in f["stages"][name]["series"].items()} for name in order}
-    return case, summary, stages
+import cfddem  # noqa: E402
 
 
 def fines_content(case):
@@ -46,13 +36,6 @@ def fines_content(case):
         if "fines_content" in group:
             return group["fines_content"]["mass_fraction"]
     return 0.0
-
-
-def seepage_stage(case):
-    for stage in case["stages"]:
-        if "seepage" in stage and not stage.get("skip", False):
-            return stage
-    return None
 
 
 def last(series, key):
@@ -96,36 +79,42 @@ def shear_result(series, summary):
     }
 
 
-def stage_roles(case):
+def stage_roles(run):
     """The prepared specimen's stage (the last shared stage before seepage, or the last
-    shared one without seepage), the seepage stage, and the first per-pressure stage."""
-    ran = [st for st in case["stages"] if not st.get("skip", False)]
-    per_pressure = [st for st in ran if st.get("servo", {}).get("target_stress") == "confining"]
-    shared = [st for st in ran if st not in per_pressure]
-    seepage = seepage_stage(case)
-    before = shared[:shared.index(seepage)] if seepage else shared
-    prepared = before[-1]["name"] if before else None
-    return prepared, seepage, per_pressure[0]["name"] if per_pressure else None
+    shared one without seepage), the seepage stage, and the first per-pressure stage's
+    name in the case."""
+    shared = [label for label in run.labels if not run.stage(label).branch]
+    seepage = run.stages_with("seepage")
+    seepage = seepage[0] if seepage else None
+    before = shared[:shared.index(seepage.label)] if seepage else shared
+    branches = [run.stage(label) for label in run.labels if run.stage(label).branch]
+    return before[-1] if before else None, seepage, branches[0].name if branches else None
+
+
+def pressure_key(stage):
+    """A branch's key in analysis.json and campaign.csv, from its pressure: 100kPa."""
+    return f"{stage.confining_pressure / 1e3:g}kPa"
 
 
 def analyse_run(folder):
-    case, summary, stages = load_run(folder)
-    if summary.get("status") != "completed":
-        print(f"{folder.name}: skipped, its run {summary.get('status')}: {summary.get('error', '')[:200]}")
+    run = cfddem.Run(folder)
+    if run.status != "completed":
+        print(f"{folder.name}: skipped, its run {run.status}: {run.summary.get('error', '')[:200]}")
         return None
-    prepared, seepage, consolidation = stage_roles(case)
-    spec = {"name": folder.name, "fines_content": fines_content(case),
-            "hydraulic_gradient": seepage["seepage"]["hydraulic_gradient"] if seepage else None,
+    prepared, seepage, consolidation = stage_roles(run)
+    stages = {label: run.stage(label).arrays() for label in run.labels}
+    spec = {"name": folder.name, "fines_content": fines_content(run.case),
+            "hydraulic_gradient": seepage.spec["seepage"]["hydraulic_gradient"] if seepage else None,
             "void_ratio": {}, "void_ratio_whole_box": {}, "shear": {}, "contacts": {}}
     # Void ratio after preparation, after seepage, and after each consolidation.
     for name, series in stages.items():
-        if name in (prepared, seepage and seepage["name"]) or (consolidation and name.startswith(consolidation + "_")):
+        if name in (prepared, seepage and seepage.label) or run.stage(name).name == consolidation:
             spec["void_ratio"][name] = last(series, "specimen.void_ratio_measured")
             spec["void_ratio_whole_box"][name] = last(series, "specimen.void_ratio")
     if prepared:
         spec["contacts"]["after preparation"] = contact_counts(stages[prepared])
     if seepage:
-        s = stages[seepage["name"]]
+        s = stages[seepage.label]
         spec["contacts"]["after seepage"] = contact_counts(s)
         spec["seepage"] = {
             "time": s["time"] - s["time"][0], "erosion_ratio": s["erosion.ratio"],
@@ -134,13 +123,14 @@ def analyse_run(folder):
             "final_erosion_ratio": last(s, "erosion.ratio"), "eroded_count": last(s, "erosion.eroded_count"),
             "final_permeability_cm_per_s": last(s, "seepage.permeability_cm_per_s"),
         }
-    after = seepage["name"] if seepage else prepared
+    after = seepage.label if seepage else prepared
     spec["void_ratio_after_erosion"] = spec["void_ratio"].get(after, math.nan)
     spec["initial_void_ratio"] = spec["void_ratio"].get(prepared, math.nan)
     for name, series in stages.items():
         if "triaxial.deviatoric_stress" in series:
-            pressure = name.rsplit("_", 1)[-1]
-            spec["shear"][pressure] = shear_result(series, summary["stages"][name].get("triaxial", {}))
+            stage = run.stage(name)
+            spec["shear"][pressure_key(stage)] = shear_result(series, stage.triaxial) | {
+                "confining_pressure": stage.confining_pressure}
     if spec["shear"]:
         spec["peak_envelope"] = envelope([r["peak"] for r in spec["shear"].values()])
         spec["residual_envelope"] = envelope([r["residual"] for r in spec["shear"].values()])
@@ -219,11 +209,17 @@ def plot_void_ratio(specs, out):
     save(fig, out / "fig08_void_ratio.png", legend=ax)
 
 
+def by_pressure(specs):
+    """The branches' keys (100kPa, ...) over the specimens, by their confining pressure."""
+    pressures = {p: r["confining_pressure"] for s in specs for p, r in s["shear"].items()}
+    return sorted(pressures, key=pressures.get)
+
+
 def plot_shear(specs, out):
     sheared = [s for s in specs if s["shear"]]
     if not sheared:
         return
-    pressures = sorted({p for s in sheared for p in s["shear"]}, key=lambda p: float(p.removesuffix("kPa")))
+    pressures = by_pressure(sheared)
     for key, ylabel, name in (("q", "deviatoric stress q [kPa]", "fig10_deviatoric.png"),
                               ("volumetric", "volumetric strain (compression +) [-]", "fig12_volumetric.png")):
         fig, axes = plt.subplots(1, len(pressures), figsize=(4.5 * len(pressures), 4), squeeze=False)
@@ -251,7 +247,7 @@ def friction_against_void_ratio(specs, out):
     points = [s for s in specs if "peak_envelope" in s]
     if not points:
         return {}
-    pressures = sorted({p for s in points for p in s["shear"]}, key=lambda p: float(p.removesuffix("kPa")))
+    pressures = by_pressure(points)
     measures = {f"peak at {p}": {s["name"]: phi_of(s["shear"][p]["peak"]) for s in points if p in s["shear"]}
                 for p in pressures}
     measures["peak envelope"] = {s["name"]: s["peak_envelope"]["phi"] for s in points}
@@ -314,7 +310,7 @@ def json_ready(spec):
     out = {k: v for k, v in spec.items() if k not in ("seepage", "shear")}
     if "seepage" in spec:
         out["seepage"] = {k: v for k, v in spec["seepage"].items() if not isinstance(v, np.ndarray)}
-    out["shear"] = {p: {"peak_friction_angle": phi_of(r["peak"]), "residual_friction_angle": phi_of(r["residual"]),
+    out["shear"] = {p: {"confining_pressure": r["confining_pressure"], "peak_friction_angle": phi_of(r["peak"]), "residual_friction_angle": phi_of(r["residual"]),
                         "peak_principal_stresses": r["peak"], "residual_principal_stresses": r["residual"],
                         **r["summary"]} for p, r in spec["shear"].items()}
     return out
@@ -323,8 +319,7 @@ def json_ready(spec):
 def analyse(folder):
     """Writes the plots, table3.md and analysis.json into `folder`; returns the analysed
     specimens (None when there is no completed run)."""
-    runs = [folder] if (folder / "summary.json").is_file() else sorted(
-        p for p in folder.iterdir() if (p / "summary.json").is_file())
+    runs = [folder] if cfddem.is_run(folder) else sorted(p for p in folder.iterdir() if cfddem.is_run(p))
     specs = [s for s in (analyse_run(r) for r in runs) if s is not None]
     if not specs:
         return None

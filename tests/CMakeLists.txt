@@ -41,7 +41,8 @@ function(integration_test name script)
            COMMAND ${CFDDEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/integration/${script}
                    --cfddem $<TARGET_FILE:cfddem> --root ${CMAKE_SOURCE_DIR}
                    --work ${CMAKE_CURRENT_BINARY_DIR}/runs/${name} ${ARGN})
-  set_tests_properties(${name} PROPERTIES TIMEOUT 300)
+  # Runs write no HTML report (cfddem report) unless the test is about it.
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300 ENVIRONMENT CFDDEM_REPORT=off)
 endfunction()
 
 integration_test(settling_implicit settling.py --treatment implicit)
@@ -78,6 +79,9 @@ integration_test(snapshots snapshots.py)
 integration_test(sweep sweep.py)
 integration_test(stability stability.py)
 integration_test(campaign campaign.py)
+integration_test(results_package results_package.py)
+integration_test(report report.py)
+integration_test(notebook notebook.py)
 # A single-node Slurm started by the test (scripts/packages-test.txt, installed by run_tests.sh).
 integration_test(slurm slurm.py)
 integration_test(transport transport.py)
@@ -95,7 +99,10 @@ set_tests_properties(programme campaign slurm target_void_ratio seepage_setups d
 # each coupled run keeps about one core busy (the DEM and the fluid take turns).
 set_tests_properties(slurm PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 set_tests_properties(programme PROPERTIES FIXTURES_SETUP programme_runs)
-set_tests_properties(snapshots PROPERTIES FIXTURES_REQUIRED programme_runs)
+set_tests_properties(snapshots results_package report notebook PROPERTIES FIXTURES_REQUIRED programme_runs)
+# The runs of these write their reports, as a user's do: the report test reads the programme's.
+set_tests_properties(programme campaign PROPERTIES ENVIRONMENT CFDDEM_REPORT=on)
+set_tests_properties(report PROPERTIES SKIP_RETURN_CODE 77)
 set_tests_properties(packed_bed packed_bed_openfoam settling_implicit settling_implicit_openfoam
                      PROPERTIES FIXTURES_SETUP solver_runs)
 set_tests_properties(solver_swap PROPERTIES FIXTURES_REQUIRED solver_runs)

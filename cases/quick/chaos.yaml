@@ -1,5 +1,5 @@
-# The chaos campaign's long form (scripts/chaos_campaign.py; results in the README's
-# reliability section): the campaign test's three quick specimens, each generated and
+# The chaos campaign's long form (scripts/chaos_campaign.py; results in docs/running.md,
+# "the chaos campaign"): the campaign test's three quick specimens, each generated and
 # prepared by itself, at the soft contacts the tests use in every stage, with short
 # seepage and shear and a checkpoint every 2 s of wall time:
 #   python3 scripts/chaos_campaign.py cases/quick/chaos.yaml --out runs/chaos --faults 50 --seed S

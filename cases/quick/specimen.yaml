@@ -12,7 +12,7 @@
 #   specimen between the fixed walls of seepage; the erosion ratio is 13 % lower at
 #   2e8 Pa and not shown converged), consolidation and shear 1.28e10 Pa (5e-7 s, as the
 #   paper's step; below a stiffness number (E/p)^(2/3) of 1,000 every factor 4 moved the
-#   peak friction angle by 2.3-4 degrees). One modulus for every branch, as the README's
+#   peak friction angle by 2.3-4 degrees). One modulus for every branch, as docs/programme.md's
 #   table was measured; `dem: {stiffness_number: 1000, rayleigh_fraction: 0.2}` (as
 #   cases/paper) would run the 100 and 200 kPa branches at 2 and 1.4 times the step.
 # - its strength is of a specimen three grains wide: 6 degrees above that of 5 x 5 x 7.5

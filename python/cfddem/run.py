@@ -48,6 +48,10 @@ class Stage:
         frame.attrs["units"] = {c: unit_of(c) for c in frame.columns} | {"time": "s"}
         return frame
 
+    def arrays(self):
+        """The stage's rows as {column: numpy array}, `time` among them (for numpy code)."""
+        return {name: values.to_numpy() for name, values in self.series.reset_index().items()}
+
     def column(self, name):
         """One column of the rows as a Series over time, NaN rows (lost to a damaged file)
         left out."""
