@@ -10,7 +10,9 @@ has a row per specimen with its erosion ratio (its run's own) and friction angle
 stronger gradient drives at least 1.4 times the flow; the figures are written; a third campaign runs nothing. With --slurm it
 writes a job array of three tasks whose task script, run here as Slurm would run it,
 finds its specimen completed. Bad programmes exit 2 naming what is wrong."""
+import math
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -87,6 +89,20 @@ checks.reference("campaign", {**{f"{n}.final_erosion_ratio": float(rows[n]["fina
                               **{f"{n}.peak_friction_angle_100kPa": float(rows[n]["peak_friction_angle_100kPa"]) for n in rows}})
 for figure in ("fig05_erosion.png", "fig06_final_erosion.png", "fig13_friction_void.png", "table3.md"):
     checks.true(f"campaign wrote {figure}", os.path.getsize(os.path.join(out, figure)) > 0)
+# Its report, a row per specimen linking to that specimen's own (the browser test, report.py,
+# looks at both kinds), and the folder read back by the results package.
+report = os.path.join(out, "report", "index.html")
+linked = re.findall(r'href="\.\./([^/"]+)/report/index\.html"', open(report).read()) if os.path.isfile(report) else []
+checks.true("campaign wrote its report, linking each specimen's own, which exists",
+            sorted(linked) == sorted(rows) and all(os.path.isfile(os.path.join(out, n, "report", "index.html"))
+                                                   for n in linked), f"({linked})")
+import cfddem  # noqa: E402  (the package reads what the campaign wrote)
+campaign = cfddem.open(out)
+table = campaign.specimens
+checks.true("the results package opens it as a campaign, its table campaign.csv's",
+            isinstance(campaign, cfddem.Campaign) and sorted(table.index) == sorted(rows)
+            and all(math.isclose(table.loc[n, "peak_friction_angle_100kPa"], float(rows[n]["peak_friction_angle_100kPa"]))
+                    for n in rows), f"({campaign})")
 
 third = subprocess.run(command, capture_output=True, text=True, timeout=120)
 checks.true("third campaign keeps everything", third.returncode == 0 and third.stdout.count("completed before, kept") == 3,

@@ -1,6 +1,7 @@
 """The HTML reports, looked at in a real headless browser (Debian's chromium): the report
 `cfddem run` wrote when the programme test's strong run ended, and the one `cfddem
-report` writes for the folder of the programme's runs as a campaign. Each page loads with
+report` writes for the folder of the programme's runs as a campaign (after `cfddem
+analyse`, as a campaign's). Each page loads with
 no script error and no resource that failed to load; every image on it resolves and has
 pixels; its tables hold the run's numbers (each stage, each shear's peak friction angle,
 the check findings); the campaign's links reach each run's own report. Skipped, saying
@@ -85,6 +86,9 @@ checks.true("the strong run sheared twice", len(peaks) == 2)
 look("run report", os.path.dirname(index), peaks + findings + [s["wall_time"] for s in stages.values()],
      list(stages) + ["completed", "Check findings", "Cost per stage", "Pictures", "The resolved case"])
 
+# As a campaign ends: the paper's figures over its runs, then the report.
+p = subprocess.run([args.cfddem, "analyse", programme], capture_output=True, text=True, timeout=300)
+checks.true("cfddem analyse draws the figures of the programme's runs", p.returncode == 0, p.stderr[-800:])
 p = subprocess.run([args.cfddem, "report", programme], capture_output=True, text=True, timeout=600)
 checks.true("cfddem report writes the campaign's report", p.returncode == 0, p.stderr[-800:])
 runs = sorted(d for d in os.listdir(programme) if os.path.isfile(os.path.join(programme, d, "summary.json")))
