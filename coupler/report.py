@@ -41,7 +41,7 @@ figcaption { font-size: 0.85em; color: #555; }
 pre { background: #f7f7f7; padding: 1em; overflow-x: auto; font-size: 0.85em; }
 nav a { margin-right: 1em; } .wide { overflow-x: auto; }
 """
-RAW_GROUPS = ("dem", "fluid", "particles")  # the processes' own values: every stage has them
+RAW_GROUPS = ("dem", "fluid", "particles")  # the processes' own values: every stage has them (and time, wall_time)
 
 
 def wanted():
@@ -126,9 +126,24 @@ def page(title, top, sections):
             f"<style>{STYLE}</style></head><body>{top}<nav>{nav}</nav>{body}</body></html>")
 
 
+def same_scale(series, columns, units):
+    """The columns in panels that share a unit and a scale (within a factor of 20), the
+    largest panels first."""
+    size = {c: float(series[c].abs().max()) for c in columns}
+    panels = []
+    for c in sorted(columns, key=lambda c: (units[c], -size[c])):
+        last = panels[-1] if panels else None
+        if last and units[last[0]] == units[c] and size[c] * 20 >= size[last[0]]:
+            last.append(c)
+        else:
+            panels.append([c])
+    return sorted(panels, key=len, reverse=True)
+
+
 def stage_figure(stage, path):
-    """A panel per group of the stage's own columns (its actions' and the specimen's: the
-    unit most of them share), and the grains' kinetic energy; False when it has no rows."""
+    """Panels of each group of the stage's own columns (its actions' and the specimen's:
+    up to three per group, each of columns of one unit and scale), and the grains'
+    kinetic energy; False when it has no rows."""
     series = stage.series
     if series.empty:
         return False
@@ -136,14 +151,11 @@ def stage_figure(stage, path):
     groups = {}
     for column in series.columns:
         group = column.split(".")[0]
-        if group not in RAW_GROUPS and ".layer." not in column and series[column].notna().any():
+        if "." in column and group not in RAW_GROUPS and ".layer." not in column and series[column].notna().any():
             groups.setdefault(group, []).append(column)
     panels = [(["dem.kinetic_energy"], "log")] if "dem.kinetic_energy" in series else []
-    for group, columns in groups.items():
-        by_unit = {}
-        for c in columns:
-            by_unit.setdefault(units[c], []).append(c)
-        panels.append((max(by_unit.values(), key=len)[:5], "linear"))
+    for columns in groups.values():
+        panels += [(same[:5], "linear") for same in same_scale(series, columns, units)[:3]]
     cols = 2 if len(panels) > 1 else 1
     rows = math.ceil(len(panels) / cols)
     fig, axes = plt.subplots(rows, cols, figsize=(5.5 * cols, 3.2 * rows), squeeze=False)
@@ -229,7 +241,7 @@ def stage_sections(run, out):
         parts.append(f'<h3 id="stage-{html.escape(label)}">{html.escape(label)}</h3>{picture}'
                      f"<details><summary>its last row ({len(rows)} columns)</summary>"
                      + table(["column", "unit", "last row", "mean over its last fifth"], rows) + "</details>")
-    return "".join(parts)
+    return "".join(parts) or "<p>no stage finished</p>"
 
 
 def heading(title, status, lines):
