@@ -24,7 +24,8 @@ target_include_directories(cfddem_coupling PUBLIC include)
 target_link_libraries(cfddem_coupling PUBLIC "$<LINK_LIBRARY:WHOLE_ARCHIVE,cfddem_models>"
   CLI11::CLI11 Boost::boost zeromq yaml-cpp nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog rt pthread)
 
-# The MPI side of processes that run on several ranks; the coupler does not link it.
-add_library(cfddem_ranks STATIC src/ranks.cpp)
+# The MPI side of processes that run on several ranks, and every child's start-up and
+# serve loop; the coupler does not link it.
+add_library(cfddem_ranks STATIC src/ranks.cpp src/child.cpp)
 target_include_directories(cfddem_ranks PUBLIC include)
 target_link_libraries(cfddem_ranks PUBLIC cfddem_coupling MPI::MPI_CXX)

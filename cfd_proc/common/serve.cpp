@@ -2,12 +2,10 @@
 
 #include <fmt/format.h>
 
-#include <cstdio>
 #include <map>
 
-#include "cfddem/child_options.hpp"
+#include "cfddem/child.hpp"
 #include "cfddem/observables.hpp"
-#include "cfddem/ranks.hpp"
 
 namespace cfddem::cfd {
 
@@ -60,22 +58,11 @@ protocol::Reply handle(FluidSolver& solver, const Case& c, const protocol::Reque
 }  // namespace
 
 int serve(int argc, char** argv, const std::string& solver_name, const SolverFactory& make_solver) {
-  CLI::App app{fmt::format("cfddem fluid process ({})", solver_name)};
-  ChildOptions options;
-  add_child_options(app, options);
-  CLI11_PARSE(app, argc, argv);
-  try {
-    enter_workdir(options);
-    const Case c = load_case(options.case_path, {}, ActionSections::Unread);
-    Segment segment = open_segment(options, c);
-    auto solver = make_solver(c, segment, options.workdir);
-    ranks::serve_coupler(options, protocol::Role::Fluid, segment,
-                         [&](const protocol::Request& r) { return handle(*solver, c, r); });
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "cfd_%s: %s\n", solver_name.c_str(), e.what());
-    return 1;
-  }
-  return 0;
+  return run_child(argc, argv, "cfd_" + solver_name, protocol::Role::Fluid,
+                   [&](const Case& c, Segment& segment, const ChildOptions& options) -> ChildHandler {
+                     std::shared_ptr<FluidSolver> solver = make_solver(c, segment, options.workdir);
+                     return [solver, &c](const protocol::Request& r) { return handle(*solver, c, r); };
+                   });
 }
 
 }  // namespace cfddem::cfd

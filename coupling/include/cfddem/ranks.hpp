@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "cfddem/child_options.hpp"
+#include "cfddem/child.hpp"
 #include "cfddem/protocol.hpp"
 #include "cfddem/segment.hpp"
 

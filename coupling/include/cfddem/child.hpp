@@ -1,12 +1,15 @@
-// The command line every child process takes from the coupler.
+// A child process of the coupler (dem_proc, each fluid solver): the command line it
+// takes, and its one start-up and serve loop.
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "cfddem/case.hpp"
+#include "cfddem/protocol.hpp"
 #include "cfddem/segment.hpp"
 
 namespace cfddem {
@@ -44,5 +47,14 @@ inline Segment open_segment(const ChildOptions& o, const Case& c) {
   if (o.segment.empty()) throw std::runtime_error("--segment NAME or --tcp is needed");
   return Segment::attach(o.segment);
 }
+
+// What a child does with each request, made once its case and segment are there.
+using ChildHandler = std::function<protocol::Reply(const protocol::Request&)>;
+using MakeChildHandler = std::function<ChildHandler(const Case& c, Segment& segment, const ChildOptions& options)>;
+
+// Every child's life: its command line, its own folder, the resolved case, the segment,
+// its handler, then the coupler's requests until shutdown (ranks::serve_coupler, on
+// every rank). Returns the exit status; an error is printed as "NAME: what" and gives 1.
+int run_child(int argc, char** argv, const std::string& name, protocol::Role role, const MakeChildHandler& make);
 
 }  // namespace cfddem
