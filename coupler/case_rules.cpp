@@ -2,19 +2,13 @@
 
 namespace cfddem {
 
-namespace {
-std::map<std::string, CaseRule>& rules() {
-  static std::map<std::string, CaseRule> table;
-  return table;
-}
-}  // namespace
-
-CaseRuleRegistration::CaseRuleRegistration(const std::string& name, CaseRule rule) {
-  rules().emplace(name, std::move(rule));
+CaseRules& case_rules() {
+  static CaseRules rules{"case rule"};
+  return rules;
 }
 
 void check_case_rules(const Case& c) {
-  for (const auto& [name, rule] : rules()) rule(c);
+  for (const auto& [name, rule] : case_rules().entries()) rule(c);
 }
 
 }  // namespace cfddem

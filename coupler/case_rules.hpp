@@ -9,14 +9,13 @@
 #include <string>
 
 #include "cfddem/case.hpp"
+#include "cfddem/registry.hpp"
 
 namespace cfddem {
 
 using CaseRule = std::function<void(const Case&)>;
-
-struct CaseRuleRegistration {
-  CaseRuleRegistration(const std::string& name, CaseRule rule);
-};
+using CaseRules = Table<CaseRule>;
+CaseRules& case_rules();
 
 // Every registered rule, in name order.
 void check_case_rules(const Case& c);

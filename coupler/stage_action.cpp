@@ -10,6 +10,12 @@ StageActions& stage_actions() {
   return registry;
 }
 
+StageActionRegistration::StageActionRegistration(const std::string& name, StageActions::Factory make,
+                                                 std::optional<StageSection> section) {
+  stage_actions().add(name, std::move(make));
+  if (section) stage_sections().add(name, std::move(*section));
+}
+
 double kinetic_energy_ratio(const RowInputs& now) {
   const WallBox& box = now.box;
   const double stress = (box.axis_stress(0) + box.axis_stress(1) + box.axis_stress(2)) / 3;

@@ -11,12 +11,14 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "cfddem/case.hpp"
 #include "cfddem/observables.hpp"
 #include "cfddem/registry.hpp"
+#include "cfddem/stage_sections.hpp"
 #include "specimen.hpp"
 
 namespace cfddem {
@@ -81,7 +83,12 @@ class SettledSpell {
 // The factory of an action gives nullptr for a stage that does not use it.
 using StageActions = Registry<StageAction, const ActionContext&>;
 StageActions& stage_actions();
-using StageActionRegistration = Registration<StageActions>;
+// An action registers itself once, from its own file of its name, with the case section
+// it owns when it has one (the case reader reads the stage key of the action's name).
+struct StageActionRegistration {
+  StageActionRegistration(const std::string& name, StageActions::Factory make,
+                          std::optional<StageSection> section = std::nullopt);
+};
 
 // The actions of one stage, in name order, called together.
 class StageActionList {

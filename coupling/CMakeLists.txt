@@ -4,7 +4,7 @@
 # own files, which nothing refers to: every program takes the whole archive, or the
 # linker would leave them out. Every file in src/drag/, src/servo/ and src/fluid/ is one.
 file(GLOB models CONFIGURE_DEPENDS src/drag/*.cpp src/servo/*.cpp src/fluid/*.cpp)
-add_library(cfddem_models STATIC src/drag_laws.cpp src/servo_laws.cpp src/fluid_solvers.cpp ${models})
+add_library(cfddem_models STATIC src/drag.cpp src/servo.cpp src/fluid_solvers.cpp ${models})
 target_include_directories(cfddem_models PUBLIC include)
 target_link_libraries(cfddem_models PUBLIC nlohmann_json::nlohmann_json fmt::fmt)
 

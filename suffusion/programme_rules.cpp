@@ -28,7 +28,7 @@ void check_programme_order(const Case& c) {
   }
 }
 
-const CaseRuleRegistration registration{"suffusion programme order", check_programme_order};
+const Registration<CaseRules> registration{case_rules(), "programme_rules", check_programme_order};
 
 }  // namespace
 

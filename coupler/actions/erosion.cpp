@@ -59,9 +59,9 @@ class ErosionRecord final : public StageAction {
   std::optional<std::pair<double, double>> previous_;  // time, erosion ratio
 };
 
-const StageActionRegistration registration{stage_actions(), "erosion", [](const ActionContext& c) {
-                                             return c.c.dem.screen ? std::make_unique<ErosionRecord>(c.c.dem) : nullptr;
-                                           }};
+const StageActionRegistration registration{
+    "erosion",
+    [](const ActionContext& c) { return c.c.dem.screen ? std::make_unique<ErosionRecord>(c.c.dem) : nullptr; }};
 
 }  // namespace
 

@@ -139,13 +139,12 @@ class AxialLoading final : public StageAction {
   double start_length_, start_volume_;
 };
 
-const StageSectionRegistration section{"loading", {read_loading, loading_findings}};
-
 const StageActionRegistration registration{
-    stage_actions(), "loading", [](const ActionContext& c) -> std::unique_ptr<StageAction> {
+    "loading", [](const ActionContext& c) -> std::unique_ptr<StageAction> {
       const auto* spec = c.stage.section<LoadingSpec>("loading");
       return spec ? std::make_unique<AxialLoading>(*spec, c.start) : nullptr;
-    }};
+    },
+    StageSection{read_loading, loading_findings}};
 
 }  // namespace
 

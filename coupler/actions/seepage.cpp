@@ -103,9 +103,8 @@ class Seepage final : public StageAction {
 };
 
 // The case reader allows seepage only in a stage with fluid.
-const StageActionRegistration registration{stage_actions(), "seepage", [](const ActionContext& c) {
-                                             return c.stage.seepage ? std::make_unique<Seepage>(c) : nullptr;
-                                           }};
+const StageActionRegistration registration{
+    "seepage", [](const ActionContext& c) { return c.stage.seepage ? std::make_unique<Seepage>(c) : nullptr; }};
 
 }  // namespace
 

@@ -63,7 +63,7 @@ class ServoWalls final : public StageAction {
 };
 
 const StageActionRegistration registration{
-    stage_actions(), "servo",
+    "servo",
     [](const ActionContext& c) { return c.stage.servo ? std::make_unique<ServoWalls>(*c.stage.servo) : nullptr; }};
 
 }  // namespace

@@ -128,13 +128,12 @@ class TargetVoidRatio final : public StageAction {
   SettledSpell spell_;
 };
 
-const StageSectionRegistration section{"target_void_ratio", {read_target, nullptr}};
-
 const StageActionRegistration registration{
-    stage_actions(), "target_void_ratio", [](const ActionContext& c) -> std::unique_ptr<StageAction> {
+    "target_void_ratio", [](const ActionContext& c) -> std::unique_ptr<StageAction> {
       const auto* spec = c.stage.section<TargetVoidRatioSpec>("target_void_ratio");
       return spec ? std::make_unique<TargetVoidRatio>(*spec, c.stage.name) : nullptr;
-    }};
+    },
+    StageSection{read_target, nullptr}};
 
 }  // namespace
 

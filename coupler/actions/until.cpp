@@ -56,14 +56,13 @@ class UntilSettled final : public StageAction {
   SettledSpell spell_;
 };
 
-const StageSectionRegistration section{"until", {read_until, nullptr}};
-
 // Its section is read only beside a servo, whose walls it watches.
 const StageActionRegistration registration{
-    stage_actions(), "until", [](const ActionContext& c) -> std::unique_ptr<StageAction> {
+    "until", [](const ActionContext& c) -> std::unique_ptr<StageAction> {
       const auto* spec = c.stage.section<UntilSpec>("until");
       return spec ? std::make_unique<UntilSettled>(*spec, *c.stage.servo) : nullptr;
-    }};
+    },
+    StageSection{read_until, nullptr}};
 
 }  // namespace
 

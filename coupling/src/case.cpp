@@ -530,20 +530,20 @@ StageSpec read_stage(CaseReader& r, const DemSpec& dem, const std::optional<Flui
 void read_action_sections(CaseReader& r, const Case& c, StageSpec& s, ActionSections mode) {
   const auto& registered = stage_sections();
   for (const auto& key : r.unread()) {
-    const auto it = registered.find(key);
+    const StageSection* registered_section = registered.find(key);
     if (mode == ActionSections::Unread) {
       r.raw(key);
       s.sections[key];
       continue;
     }
-    if (it == registered.end()) {
+    if (!registered_section) {
       auto valid = r.known();
-      for (const auto& kv : registered) valid.push_back(kv.first);
+      for (const auto& name : registered.names()) valid.push_back(name);
       std::sort(valid.begin(), valid.end());
       r.unknown(key, valid);
     }
     CaseReader section = r.child(key);
-    s.sections[key] = it->second.read(section, c, s);
+    s.sections[key] = registered_section->read(section, c, s);
     section.done();
   }
   r.done();

@@ -13,6 +13,7 @@
 
 #include "cfddem/case.hpp"
 #include "cfddem/case_reader.hpp"
+#include "cfddem/registry.hpp"
 #include "cfddem/stability.hpp"
 
 namespace cfddem {
@@ -25,10 +26,7 @@ struct StageSection {
   std::function<std::vector<Finding>(const Case& c, const StageSpec& stage)> findings;
 };
 
-std::map<std::string, StageSection>& stage_sections();
-
-struct StageSectionRegistration {
-  StageSectionRegistration(const std::string& key, StageSection section);
-};
+using StageSections = Table<StageSection>;
+StageSections& stage_sections();
 
 }  // namespace cfddem

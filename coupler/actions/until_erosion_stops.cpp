@@ -83,13 +83,12 @@ class ErosionEnd final : public StageAction {
   bool eroding_ = false;        // faster than the rate over a window of this stage
 };
 
-const StageSectionRegistration section{"until_erosion_stops", {read_erosion_end, nullptr}};
-
 const StageActionRegistration registration{
-    stage_actions(), "until_erosion_stops", [](const ActionContext& c) -> std::unique_ptr<StageAction> {
+    "until_erosion_stops", [](const ActionContext& c) -> std::unique_ptr<StageAction> {
       const auto* spec = c.stage.section<ErosionEndSpec>("until_erosion_stops");
       return spec ? std::make_unique<ErosionEnd>(*spec, c.c.dem) : nullptr;
-    }};
+    },
+    StageSection{read_erosion_end, nullptr}};
 
 }  // namespace
 
