@@ -14,7 +14,11 @@ add_library(cfddem_coupling STATIC
   src/segment.cpp
   src/channel.cpp
   src/curve.cpp
-  src/case.cpp
+  src/case/case.cpp
+  src/case/dem.cpp
+  src/case/fluid.cpp
+  src/case/named_model.cpp
+  src/case/stage.cpp
   src/stability.cpp
   src/stage_sections.cpp
   src/neighbour_bins.cpp
