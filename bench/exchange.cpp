@@ -22,8 +22,8 @@
 #include <unistd.h>
 #include <zmq.hpp>
 
-#include "cfddem/channel.hpp"
-#include "cfddem/segment.hpp"
+#include "cfddem/wire/channel.hpp"
+#include "cfddem/wire/segment.hpp"
 #include "child_process.hpp"
 
 namespace fs = std::filesystem;

@@ -8,8 +8,8 @@
 #include <map>
 #include <string>
 
-#include "cfddem/case.hpp"
-#include "cfddem/registry.hpp"
+#include "cfddem/case/case.hpp"
+#include "cfddem/models/registry.hpp"
 
 namespace cfddem {
 

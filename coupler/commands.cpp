@@ -15,8 +15,8 @@
 #include <fstream>
 #include <optional>
 
-#include "cfddem/case.hpp"
-#include "cfddem/stability.hpp"
+#include "cfddem/case/case.hpp"
+#include "cfddem/case/stability.hpp"
 #include "case_rules.hpp"
 #include "child_process.hpp"
 #include "coupled_run.hpp"

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "cfddem/case.hpp"
+#include "cfddem/case/case.hpp"
 #include "stage_plan.hpp"
 
 namespace cfddem {

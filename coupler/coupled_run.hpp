@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "cfddem/case.hpp"
-#include "cfddem/segment.hpp"
+#include "cfddem/case/case.hpp"
+#include "cfddem/wire/segment.hpp"
 #include "live_line.hpp"
 #include "peers.hpp"
 #include "results.hpp"

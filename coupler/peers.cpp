@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "cfddem/fluid_solvers.hpp"
+#include "cfddem/models/fluid_solvers.hpp"
 #include "stop_signals.hpp"
 
 namespace fs = std::filesystem;

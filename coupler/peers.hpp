@@ -10,11 +10,11 @@
 #include <string>
 #include <zmq.hpp>
 
-#include "cfddem/case.hpp"
-#include "cfddem/channel.hpp"
-#include "cfddem/curve.hpp"
-#include "cfddem/observables.hpp"
-#include "cfddem/segment.hpp"
+#include "cfddem/case/case.hpp"
+#include "cfddem/wire/channel.hpp"
+#include "cfddem/wire/curve.hpp"
+#include "cfddem/wire/observables.hpp"
+#include "cfddem/wire/segment.hpp"
 #include "child_process.hpp"
 #include "run_folder.hpp"
 

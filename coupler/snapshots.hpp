@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "cfddem/case.hpp"
-#include "cfddem/segment.hpp"
+#include "cfddem/case/case.hpp"
+#include "cfddem/wire/segment.hpp"
 
 namespace cfddem {
 

@@ -7,7 +7,7 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "cfddem/geometry.hpp"
+#include "cfddem/case/geometry.hpp"
 
 namespace cfddem {
 

@@ -7,10 +7,10 @@
 #include <optional>
 #include <string>
 
-#include "cfddem/case.hpp"
-#include "cfddem/observables.hpp"
-#include "cfddem/segment.hpp"
-#include "cfddem/servo.hpp"
+#include "cfddem/case/case.hpp"
+#include "cfddem/wire/observables.hpp"
+#include "cfddem/wire/segment.hpp"
+#include "cfddem/models/servo.hpp"
 
 namespace cfddem {
 

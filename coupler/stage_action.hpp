@@ -15,10 +15,10 @@
 #include <string>
 #include <vector>
 
-#include "cfddem/case.hpp"
-#include "cfddem/observables.hpp"
-#include "cfddem/registry.hpp"
-#include "cfddem/stage_sections.hpp"
+#include "cfddem/case/case.hpp"
+#include "cfddem/wire/observables.hpp"
+#include "cfddem/models/registry.hpp"
+#include "cfddem/case/stage_sections.hpp"
 #include "specimen.hpp"
 
 namespace cfddem {

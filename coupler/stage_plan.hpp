@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "cfddem/case.hpp"
+#include "cfddem/case/case.hpp"
 
 namespace cfddem {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "cfddem/case.hpp"
+#include "cfddem/case/case.hpp"
 #include "run_folder.hpp"
 
 namespace cfddem {

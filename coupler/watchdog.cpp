@@ -6,8 +6,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "cfddem/drag.hpp"
-#include "cfddem/stability.hpp"
+#include "cfddem/models/drag.hpp"
+#include "cfddem/case/stability.hpp"
 
 namespace cfddem {
 

@@ -13,7 +13,7 @@
 #include <utility>
 #include <vector>
 
-#include "cfddem/ranks.hpp"
+#include "cfddem/processes/ranks.hpp"
 
 namespace cfddem::dem {
 

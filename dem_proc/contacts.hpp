@@ -4,9 +4,9 @@
 #include <map>
 #include <string>
 
-#include "cfddem/case.hpp"
-#include "cfddem/observables.hpp"
-#include "cfddem/segment.hpp"
+#include "cfddem/case/case.hpp"
+#include "cfddem/wire/observables.hpp"
+#include "cfddem/wire/segment.hpp"
 
 namespace LAMMPS_NS { class LAMMPS; }
 

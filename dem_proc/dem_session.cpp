@@ -20,8 +20,8 @@
 #include <cstring>
 #include <fstream>
 
-#include "cfddem/geometry.hpp"
-#include "cfddem/ranks.hpp"
+#include "cfddem/case/geometry.hpp"
+#include "cfddem/processes/ranks.hpp"
 #include "contacts.hpp"
 #include "liggghts_script.hpp"
 

@@ -6,10 +6,10 @@
 #include <optional>
 #include <string>
 
-#include "cfddem/case.hpp"
-#include "cfddem/observables.hpp"
-#include "cfddem/protocol.hpp"
-#include "cfddem/segment.hpp"
+#include "cfddem/case/case.hpp"
+#include "cfddem/wire/observables.hpp"
+#include "cfddem/wire/protocol.hpp"
+#include "cfddem/wire/segment.hpp"
 #include "liggghts_script.hpp"
 
 namespace LAMMPS_NS { class LAMMPS; }

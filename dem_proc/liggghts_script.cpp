@@ -9,7 +9,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
-#include "cfddem/neighbour_bins.hpp"
+#include "cfddem/case/neighbour_bins.hpp"
 #include "contacts.hpp"
 #include "packing.hpp"
 

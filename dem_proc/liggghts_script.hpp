@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "cfddem/case.hpp"
+#include "cfddem/case/case.hpp"
 
 namespace cfddem::dem {
 

@@ -6,8 +6,8 @@
 #include <memory>
 #include <stdexcept>
 
-#include "cfddem/child.hpp"
-#include "cfddem/ranks.hpp"
+#include "cfddem/processes/child.hpp"
+#include "cfddem/processes/ranks.hpp"
 #include "dem_session.hpp"
 
 int main(int argc, char** argv) {

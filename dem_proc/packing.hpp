@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "cfddem/case.hpp"
+#include "cfddem/case/case.hpp"
 
 namespace cfddem::dem {
 

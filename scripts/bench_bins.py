@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""LIGGGHTS's neighbour bins: dem_proc's choice (cfddem/neighbour_bins.hpp) against
+"""LIGGGHTS's neighbour bins: dem_proc's choice (cfddem/case/neighbour_bins.hpp) against
 LIGGGHTS's own (half the neighbour cut-off over the whole box, `dem.bin_size` set to it),
 side by side in one run, alternating, `--repeats` each, on
 - one 100 um grain settling in a 1 x 1 x 6 cm column (cases/validation/fine_settling.yaml);

@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "cfddem/observables.hpp"
+#include "cfddem/wire/observables.hpp"
 #include "particle_coupling.hpp"
 
 namespace cfddem::cfd {

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "cfddem/case.hpp"
-#include "cfddem/observables.hpp"
+#include "cfddem/case/case.hpp"
+#include "cfddem/wire/observables.hpp"
 
 namespace cfddem::cfd {
 

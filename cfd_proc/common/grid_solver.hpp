@@ -9,7 +9,7 @@
 #include <functional>
 #include <vector>
 
-#include "cfddem/segment.hpp"
+#include "cfddem/wire/segment.hpp"
 #include "fluid_solver.hpp"
 #include "particle_coupling.hpp"
 

@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "cfddem/geometry.hpp"
+#include "cfddem/case/geometry.hpp"
 
 namespace cfddem::cfd {
 

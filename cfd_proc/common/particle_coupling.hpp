@@ -7,9 +7,9 @@
 #include <memory>
 #include <vector>
 
-#include "cfddem/case.hpp"
-#include "cfddem/drag.hpp"
-#include "cfddem/segment.hpp"
+#include "cfddem/case/case.hpp"
+#include "cfddem/models/drag.hpp"
+#include "cfddem/wire/segment.hpp"
 #include "particle_map.hpp"
 
 namespace cfddem::cfd {

@@ -1,6 +1,6 @@
 #include "particle_map.hpp"
 
-#include "cfddem/geometry.hpp"
+#include "cfddem/case/geometry.hpp"
 
 #include <algorithm>
 #include <cmath>

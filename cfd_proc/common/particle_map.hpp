@@ -12,8 +12,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "cfddem/case.hpp"
-#include "cfddem/protocol.hpp"
+#include "cfddem/case/case.hpp"
+#include "cfddem/wire/protocol.hpp"
 
 namespace cfddem::cfd {
 

@@ -4,8 +4,8 @@
 
 #include <map>
 
-#include "cfddem/child.hpp"
-#include "cfddem/observables.hpp"
+#include "cfddem/processes/child.hpp"
+#include "cfddem/wire/observables.hpp"
 
 namespace cfddem::cfd {
 

@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "fluid_solver.hpp"
-#include "cfddem/segment.hpp"
+#include "cfddem/wire/segment.hpp"
 
 namespace cfddem::cfd {
 

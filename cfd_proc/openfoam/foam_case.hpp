@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "cfddem/case.hpp"
+#include "cfddem/case/case.hpp"
 
 namespace cfddem::cfd {
 

@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "cfddem/ranks.hpp"
+#include "cfddem/processes/ranks.hpp"
 #include "field_report.hpp"
 #include "foam_case.hpp"
 #include "state_file.hpp"

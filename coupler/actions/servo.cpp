@@ -1,6 +1,6 @@
 // Servo walls: each of the stage's servo walls is moved by its own controller so that
 // the grains' stress on it approaches the target (stage key `servo`).
-#include "cfddem/servo.hpp"
+#include "cfddem/models/servo.hpp"
 
 #include <fmt/format.h>
 

@@ -10,7 +10,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "cfddem/stage_sections.hpp"
+#include "cfddem/case/stage_sections.hpp"
 #include "results.hpp"
 #include "stage_action.hpp"
 

@@ -8,7 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "cfddem/stage_sections.hpp"
+#include "cfddem/case/stage_sections.hpp"
 #include "stage_action.hpp"
 
 namespace cfddem {

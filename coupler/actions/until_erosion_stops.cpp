@@ -10,7 +10,7 @@
 #include <algorithm>
 #include <deque>
 
-#include "cfddem/stage_sections.hpp"
+#include "cfddem/case/stage_sections.hpp"
 #include "stage_action.hpp"
 
 namespace cfddem {

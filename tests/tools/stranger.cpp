@@ -9,7 +9,7 @@
 #include <chrono>
 #include <zmq.hpp>
 
-#include "cfddem/curve.hpp"
+#include "cfddem/wire/curve.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"a peer without the run's keys"};

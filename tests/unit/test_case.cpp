@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "cfddem/case.hpp"
+#include "cfddem/case/case.hpp"
 #include "expect_error.hpp"
 
 namespace fs = std::filesystem;

@@ -8,7 +8,7 @@
 #include <unistd.h>
 #include <zmq.hpp>
 
-#include "cfddem/channel.hpp"
+#include "cfddem/wire/channel.hpp"
 #include "expect_error.hpp"
 
 using namespace std::chrono_literals;

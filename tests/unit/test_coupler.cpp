@@ -11,10 +11,10 @@
 #include <fstream>
 #include <map>
 
-#include "cfddem/case.hpp"
-#include "cfddem/neighbour_bins.hpp"
-#include "cfddem/stability.hpp"
-#include "cfddem/stage_sections.hpp"
+#include "cfddem/case/case.hpp"
+#include "cfddem/case/neighbour_bins.hpp"
+#include "cfddem/case/stability.hpp"
+#include "cfddem/case/stage_sections.hpp"
 #include "cost_estimate.hpp"
 #include "results.hpp"
 #include "run_folder.hpp"

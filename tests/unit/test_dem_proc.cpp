@@ -12,9 +12,9 @@
 #include <unistd.h>
 #include <zmq.hpp>
 
-#include "cfddem/case.hpp"
-#include "cfddem/channel.hpp"
-#include "cfddem/segment.hpp"
+#include "cfddem/case/case.hpp"
+#include "cfddem/wire/channel.hpp"
+#include "cfddem/wire/segment.hpp"
 #include "child_process.hpp"
 #include "expect_error.hpp"
 

@@ -4,9 +4,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "cfddem/case.hpp"
-#include "cfddem/drag.hpp"
-#include "cfddem/stability.hpp"
+#include "cfddem/case/case.hpp"
+#include "cfddem/models/drag.hpp"
+#include "cfddem/case/stability.hpp"
 #include "expect_error.hpp"
 
 using cfddem::DragQuery;

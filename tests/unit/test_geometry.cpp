@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "cfddem/geometry.hpp"
+#include "cfddem/case/geometry.hpp"
 
 using cfddem::sphere_fraction_between;
 using cfddem::sphere_fraction_inside;

@@ -7,7 +7,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "cfddem/segment.hpp"
+#include "cfddem/wire/segment.hpp"
 
 using cfddem::Segment;
 

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "cfddem/servo.hpp"
+#include "cfddem/models/servo.hpp"
 
 namespace {
 

@@ -10,8 +10,8 @@
 
 #include <arpa/inet.h>
 
-#include "cfddem/fluid_solvers.hpp"
-#include "cfddem/geometry.hpp"
+#include "cfddem/models/fluid_solvers.hpp"
+#include "cfddem/case/geometry.hpp"
 
 namespace cfddem {
 

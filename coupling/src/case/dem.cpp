@@ -6,8 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include "cfddem/geometry.hpp"
-#include "cfddem/stability.hpp"
+#include "cfddem/case/geometry.hpp"
+#include "cfddem/case/stability.hpp"
 
 namespace cfddem {
 

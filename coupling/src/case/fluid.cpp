@@ -6,8 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include "cfddem/drag.hpp"
-#include "cfddem/fluid_solvers.hpp"
+#include "cfddem/models/drag.hpp"
+#include "cfddem/models/fluid_solvers.hpp"
 
 namespace cfddem {
 

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "cfddem/case.hpp"
-#include "cfddem/case_reader.hpp"
+#include "cfddem/case/case.hpp"
+#include "cfddem/case/case_reader.hpp"
 
 namespace cfddem {
 

@@ -8,9 +8,9 @@
 #include <cmath>
 #include <cctype>
 
-#include "cfddem/servo.hpp"
-#include "cfddem/stability.hpp"
-#include "cfddem/stage_sections.hpp"
+#include "cfddem/models/servo.hpp"
+#include "cfddem/case/stability.hpp"
+#include "cfddem/case/stage_sections.hpp"
 
 namespace cfddem {
 
