@@ -24,11 +24,14 @@ Specimens that completed before are kept; interrupted or failed ones are taken u
 with `cfddem resume` from their newest checkpoint (delete a specimen's folder to run it
 afresh, e.g. after changing its settings). SIGINT or SIGTERM stops every run under way
 after its current interval, each with a checkpoint: the same command goes on from there.
-When every specimen has run, DIR gets `cfddem analyse`'s figures (erosion ratio against
-time and against hydraulic gradient per fines content, contacts, void ratios, shear
-curves, peak friction angle against void ratio) and table3.md, and campaign.csv: a row per
-specimen with its status, wall time, erosion ratio, permeability, void ratios and friction
-angles. Exit 0 when every specimen completed, 1 otherwise, 2 on bad input.
+When every specimen has run, each application's analysis (cfddem.applications; the
+suffusion programme's is `cfddem analyse`: erosion ratio against time and against
+hydraulic gradient per fines content, contacts, void ratios, shear curves, peak friction
+angle against void ratio, table3.md) writes its figures into DIR, and campaign.csv gets a
+row per specimen with its status, wall time and the columns the analyses gave it (the
+suffusion programme's: erosion ratio, permeability, void ratios and friction angles),
+then DIR/report/index.html links every specimen's report. Exit 0 when every specimen
+completed, 1 otherwise, 2 on bad input.
 
 --slurm writes DIR/campaign.slurm (a job array, one task per specimen, each task this
 command with --task K, which runs that specimen alone) and DIR/analysis.slurm (the
@@ -36,7 +39,6 @@ figures and table once the array is done) instead of running anything, and print
 to submit them."""
 import argparse
 import csv
-import json
 import math
 import pathlib
 import shlex
@@ -47,9 +49,11 @@ from concurrent.futures import ThreadPoolExecutor
 import yaml
 
 import cfddem
-import cfddem_analyse as analysis
+import cfddem.applications as applications
 import cfddem_report as report
 import cfddem_runs as runs
+
+applications.load()
 
 
 def fail(message):
@@ -113,37 +117,20 @@ def check_all(case, specimens):
             fail(f"specimen {s['name']}: {error}")
 
 
-def table(out, specimens, statuses, specs):
-    """campaign.csv: one row per specimen, its status and headline results."""
-    by_name = {s["name"]: s for s in specs or []}
+def table(out, specimens, statuses, columns):
+    """campaign.csv: one row per specimen, its status and wall time, then the columns the
+    applications' analyses gave it (cfddem.applications)."""
     rows = []
     for specimen, status in zip(specimens, statuses):
         folder = out / specimen["name"]
         row = {"specimen": specimen["name"], "status": status}
-        try:
-            row["wall_time"] = json.loads((folder / "summary.json").read_text()).get("wall_time")
-        except (OSError, ValueError):
-            pass
-        spec = by_name.get(specimen["name"])
-        if spec:
-            row["fines_content"] = spec["fines_content"]
-            row["hydraulic_gradient"] = spec["hydraulic_gradient"]
-            row["initial_void_ratio"] = spec["initial_void_ratio"]
-            row["void_ratio_after_erosion"] = spec["void_ratio_after_erosion"]
-            seepage = spec.get("seepage", {})
-            row["final_erosion_ratio"] = seepage.get("final_erosion_ratio")
-            row["final_permeability_cm_per_s"] = seepage.get("final_permeability_cm_per_s")
-            for pressure, shear in spec["shear"].items():
-                row[f"peak_friction_angle_{pressure}"] = shear["summary"].get("peak_friction_angle")
-                row[f"residual_friction_angle_{pressure}"] = shear["summary"].get("residual_friction_angle")
-            for kind in ("peak", "residual"):
-                if f"{kind}_envelope" in spec:
-                    row[f"{kind}_envelope_friction_angle"] = spec[f"{kind}_envelope"]["phi"]
-                    row[f"{kind}_envelope_cohesion"] = spec[f"{kind}_envelope"]["c"]
+        if cfddem.is_run(folder):
+            row["wall_time"] = cfddem.Run(folder).summary.get("wall_time")
+        row.update(columns.get(specimen["name"], {}))
         rows.append({k: ("" if isinstance(v, float) and math.isnan(v) else v) for k, v in row.items()})
-    columns = list(dict.fromkeys(k for row in rows for k in row))
+    names = list(dict.fromkeys(k for row in rows for k in row))
     with open(out / "campaign.csv", "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=columns)
+        writer = csv.DictWriter(f, fieldnames=names)
         writer.writeheader()
         writer.writerows(rows)
 
@@ -173,13 +160,13 @@ def slurm_scripts(programme, out, count, options):
 
 
 def finish(out, specimens, statuses):
-    specs = analysis.analyse(out)
-    table(out, specimens, statuses, specs)
+    columns = applications.analyse_campaign(out)
+    table(out, specimens, statuses, columns)
     if report.wanted() and cfddem.is_campaign(out):
         print(f"campaign: report {report.campaign_report(cfddem.Campaign(out))}")
     done = statuses.count("completed")
     print(f"campaign: {done} of {len(specimens)} specimens completed; "
-          + (f"figures, table3.md and campaign.csv in {out}" if specs else f"campaign.csv in {out}, nothing to plot"))
+          + (f"figures, tables and campaign.csv in {out}" if columns else f"campaign.csv in {out}, nothing to plot"))
     return 0 if done == len(specimens) else 1
 
 

@@ -7,12 +7,13 @@ a reference run, and what each costs against how far it lands from the reference
         --vary fluid.force_treatment=explicit,implicit --jobs 2 [--out DIR] [--reference NAME]
 
 The reference is the variant that took the longest (the most expensive settings), or the
-one named by --reference (a variant's name, as in the CSV). Observables, by what the run
-has: a seepage stage's erosion-ratio curve (largest and final difference), final
-permeability and void-ratio change; a shear stage's q - axial strain curve (largest
-difference relative to the reference's peak) and peak and residual friction angles; and
-the mean vertical particle velocity over the last fifth of the last stage (the settling
-scene's terminal velocity). Writes into DIR (default runs/sweep-<case name>): one run
+one named by --reference (a variant's name, as in the CSV). Observables are what the
+applications register (cfddem.applications; the suffusion programme's: a seepage stage's
+erosion-ratio curve, largest and final difference, final permeability and void-ratio
+change; a shear stage's q - axial strain curve, largest difference relative to the
+reference's peak, and peak and residual friction angles), then the engine's own: the mean
+vertical particle velocity over the last fifth of the last stage (the settling scene's
+terminal velocity). Writes into DIR (default runs/sweep-<case name>): one run
 folder per variant, sweep.csv (a row per variant: the varied values, status, wall time,
 each observable and its difference from the reference) and sweep.png (wall time against
 the headline difference, a point per variant, a line per combination of the other keys,
@@ -36,11 +37,14 @@ import matplotlib
 import numpy as np
 
 import cfddem
+import cfddem.applications as applications
 import cfddem_runs as runs
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
 
+# The applications' observers first: the first difference they give is the headline.
+applications.load()
 
 
 def fail(message):
@@ -85,30 +89,19 @@ def run_variant(case, out, values, extra, start):
     return folder
 
 
-def observe(folder):
-    """The run's observables: scalars, and curves as (x, y) to compare on the reference's x."""
-    run = cfddem.Run(folder)
-    scalars, curves = {}, {}
-    for stage in run.stages_with("seepage"):
-        series = stage.series
-        t = series.index.to_numpy()
-        curves["erosion_ratio"] = (t - t[0], series["erosion.ratio"].to_numpy())
-        final = stage.summary["final"]
-        scalars["final_erosion_ratio"] = final["erosion.ratio"]
-        scalars["final_permeability_cm_per_s"] = final["seepage.permeability_cm_per_s"]
-        scalars["void_ratio_change"] = final["specimen.void_ratio"] - series["specimen.void_ratio"].iloc[0]
-    for label in run.labels:
-        stage = run.stage(label)
-        if stage.triaxial:
-            scalars[f"{label}.peak_friction_angle"] = stage.triaxial["peak_friction_angle"]
-            scalars[f"{label}.residual_friction_angle"] = stage.triaxial["residual_friction_angle"]
-            series = stage.series
-            curves[f"{label}.q"] = (series["triaxial.axial_strain"].to_numpy(),
-                                    series["triaxial.deviatoric_stress"].to_numpy())
+@applications.observer
+def settling(run, seen):
+    """The engine's own: the grains' mean vertical velocity over the last stage's last
+    fifth (the settling scene's terminal velocity)."""
     last = run.stage(run.labels[-1]).summary["mean_last_fifth"] if run.labels else {}
     if "particles.mean_velocity.z" in last:
-        scalars["mean_vertical_velocity"] = last["particles.mean_velocity.z"]
-    return run.summary, scalars, curves
+        seen.scalars["mean_vertical_velocity"] = (last["particles.mean_velocity.z"], "relative")
+
+
+def observe(folder):
+    """The run's summary and what the observers see of it (cfddem.applications.Observed)."""
+    run = cfddem.Run(folder)
+    return run.summary, applications.observe(run)
 
 
 def curve_difference(curve, reference):
@@ -122,25 +115,27 @@ def curve_difference(curve, reference):
 
 
 def compare(obs, ref):
-    """Differences from the reference; the headline one first."""
-    _, scalars, curves = obs
-    _, ref_scalars, ref_curves = ref
+    """Differences from the reference: curves compared absolutely first (the headline is
+    the first), then scalars, then curves relative to their peak."""
+    seen, expected = obs[1], ref[1]
     out = {}
-    if "erosion_ratio" in curves and "erosion_ratio" in ref_curves:
-        out["erosion_ratio.max_difference"], out["erosion_ratio.final_difference"] = curve_difference(
-            curves["erosion_ratio"], ref_curves["erosion_ratio"])
-    for key, value in scalars.items():
-        if key not in ref_scalars:
+    curves = [(k, v) for k, v in seen.curves.items() if k in expected.curves]
+    for key, (x, y, how) in curves:
+        if how == "absolute":
+            out[f"{key}.max_difference"], out[f"{key}.final_difference"] = curve_difference(
+                (x, y), expected.curves[key][:2])
+    for key, (value, how) in seen.scalars.items():
+        if key not in expected.scalars:
             continue
-        r = ref_scalars[key]
-        if key.endswith("friction_angle") or key == "void_ratio_change":
-            out[f"{key}.difference"] = abs(value - r)  # degrees, or void ratio
+        r = expected.scalars[key][0]
+        if how == "absolute":
+            out[f"{key}.difference"] = abs(value - r)
         else:
             out[f"{key}.relative_difference"] = abs(value - r) / abs(r) if r else math.nan
-    for key, curve in curves.items():
-        if key.endswith(".q") and key in ref_curves:
-            peak = np.abs(ref_curves[key][1]).max()
-            out[f"{key}.max_relative_difference"] = curve_difference(curve, ref_curves[key])[0] / peak
+    for key, (x, y, how) in curves:
+        if how == "relative_to_peak":
+            rx, ry = expected.curves[key][:2]
+            out[f"{key}.max_relative_difference"] = curve_difference((x, y), (rx, ry))[0] / np.abs(ry).max()
     return out
 
 
@@ -231,7 +226,7 @@ def main():
     headline = None
     for row in rows:
         if row["variant"] in observed:
-            row.update({k: v for k, v in observed[row["variant"]][1].items()})
+            row.update({k: value for k, (value, _) in observed[row["variant"]][1].scalars.items()})
             differences = compare(observed[row["variant"]], observed[reference])
             headline = headline or next(iter(differences), None)
             row.update(differences)

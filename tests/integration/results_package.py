@@ -113,6 +113,23 @@ checks.true("its table has a row per run, each completed",
 column = "peak_friction_angle." + tri.index[0]
 checks.true("and the strong run's friction angles in it", math.isclose(table.loc["strong", column],
                                                                        tri["peak_friction_angle"].iloc[0]))
+# The worked example of an application in docs/architecture.md, as written there, loaded
+# as the engine's tools load one: its observer and its campaign analysis are called.
+import re  # noqa: E402
+import cfddem.applications as applications  # noqa: E402
+with open(os.path.join(args.root, "docs", "architecture.md")) as f:
+    example = re.search(r"```python\n(.*?)```", f.read().split("## An application beside suffusion/")[1], re.S).group(1)
+with open(os.path.join(args.work, "cfddem_app_fluidised_bed.py"), "w") as f:
+    f.write(example)
+applications.load(args.work)
+seen = applications.observe(run)
+height = run.stage(run.labels[-1]).column("particles.mean_z").iloc[-1]
+checks.true("the architecture page's example application is loaded and observes a run",
+            seen.scalars.get("bed_height") == (height, "relative"), f"({seen.scalars})")
+columns = applications.analyse_campaign(programme)
+checks.true("and its campaign analysis gives every completed run its column",
+            set(columns) == {n for n, r in campaign.runs.items() if r.status == "completed"}
+            and columns["strong"]["bed_height"] == height, f"({sorted(columns)})")
 try:
     cfddem.open(args.work)
     checks.true("a folder that holds no run is refused", False)
