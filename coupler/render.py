@@ -1,18 +1,20 @@
 #!/usr/bin/python3
 """Pictures of a run from its snapshots, without a display (`cfddem render RUN_FOLDER`).
 
-Reads the run's snapshots (through the cfddem package) and writes into RUN_FOLDER/pictures/:
-  specimen_before_seepage.png   the grains coloured by group, as seepage starts
-  specimen_after_seepage.png    the same when it ends
-  strong_contacts_after_seepage.png  the strong-contact network (normal force above the
-                                mean) when seepage ends, line width by normal force,
+Reads the run's snapshots (through the cfddem package) and writes into RUN_FOLDER/pictures/
+pictures around the stage an application names (cfddem.applications.picture_window; the
+suffusion programme's is its seepage, WORD = seepage):
+  specimen_before_WORD.png      the grains coloured by group, as the stage starts
+  specimen_after_WORD.png       the same when it ends
+  strong_contacts_after_WORD.png  the strong-contact network (normal force above the
+                                mean) when it ends, line width by normal force,
                                 colour by class (coarse-coarse, coarse-fine, ...)
-  fluid_during_seepage.png      porosity and pressure on the vertical cut through the
-                                fluid grid's middle, halfway through seepage
+  fluid_during_WORD.png         porosity and pressure on the vertical cut through the
+                                fluid grid's middle, halfway through it
   fines_profile.png             the fines' mass fraction and the void ratio layer by layer
-                                along z as seepage starts, halfway and as it ends: where
+                                along z as it starts, halfway and as it ends: where
                                 the fines went (out, or down into a clogged layer)
-A run without a seepage stage gets the same pictures of its first and last snapshots
+A run without such a stage gets the same pictures of its first and last snapshots
 (named ..._start, ..._end, fluid_<stage>.png). Uses matplotlib (Agg), which the
 project's packages already bring: no ParaView or X server is needed."""
 import pathlib
@@ -26,6 +28,9 @@ import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
 from mpl_toolkits.mplot3d.art3d import Line3DCollection  # noqa: E402
 
 import cfddem  # noqa: E402
+import cfddem.applications as applications  # noqa: E402
+
+applications.load()
 
 SIZE = (6.4, 6.4)  # inches
 DPI = 100          # so every picture is 640 x 640 pixels
@@ -42,14 +47,18 @@ def snapshots(run):
     return sorted((snap for label in run.labels for snap in run.stage(label).snapshots), key=lambda s: s.timeline)
 
 
-def seepage_window(run, snaps):
-    """The snapshot before seepage starts and the seepage stage's own snapshots."""
-    names = [s.label for s in run.stages_with("seepage")]
-    inside = [i for i, s in enumerate(snaps) if s.stage.label in names]
+def window(run, snaps):
+    """The snapshot before the applications' picture window opens, its stage's own
+    snapshots and the window's word (applications.picture_window), or None."""
+    found = applications.window_of(run)
+    if not found:
+        return None
+    stage, word = found
+    inside = [i for i, s in enumerate(snaps) if s.stage.label == stage.label]
     if not inside:
         return None
     before = snaps[inside[0] - 1] if inside[0] > 0 else snaps[inside[0]]
-    return before, [snaps[i] for i in inside]
+    return before, [snaps[i] for i in inside], word
 
 
 def box_limits(ax, positions, radius):
@@ -159,15 +168,15 @@ def whole_rows(profile):
 
 
 def fines_profile(run, path):
-    """The layers as seepage starts, halfway and at its end (or the run's first and last
-    rows without a seepage stage)."""
-    seepage = run.stages_with("seepage")
-    if seepage:
-        profile = layer_profile(seepage[0], run.case)
+    """The layers as the picture window's stage starts, halfway and at its end (or the
+    run's first and last rows without one)."""
+    found = applications.window_of(run)
+    if found:
+        profile = layer_profile(found[0], run.case)
         whole = whole_rows(profile) if profile is not None else []
         if not len(whole):
             return False
-        rows, title = [whole[0], whole[len(whole) // 2], whole[-1]], seepage[0].label
+        rows, title = [whole[0], whole[len(whole) // 2], whole[-1]], found[0].label
         moments = [profile] * 3
     else:
         first, last = (layer_profile(run.stage(label), run.case) for label in (run.labels[0], run.labels[-1]))
@@ -204,11 +213,11 @@ def render(folder):
     snaps = snapshots(run)
     if not snaps:
         fail(f"{run.results} has no snapshots (written by runs since snapshots exist)")
-    window = seepage_window(run, snaps)
-    if window:
-        (first, seepage), tag = window, "seepage"
-        last, with_fluid = seepage[-1], [s for s in seepage if s.has_fluid]
-        names = ("specimen_before_seepage", "specimen_after_seepage", "strong_contacts_after_seepage")
+    opened = window(run, snaps)
+    if opened:
+        first, inside, tag = opened
+        last, with_fluid = inside[-1], [s for s in inside if s.has_fluid]
+        names = (f"specimen_before_{tag}", f"specimen_after_{tag}", f"strong_contacts_after_{tag}")
     else:
         first, last, tag = snaps[0], snaps[-1], None
         with_fluid = [s for s in snaps if s.has_fluid]

@@ -3,7 +3,8 @@
 permeability, the void ratio's change in seepage; each shear's friction angles and
 q - axial strain curve), and what `cfddem campaign` does when its specimens have run
 (`cfddem analyse`'s figures and tables, and each specimen's headline results in
-campaign.csv). Installed beside the tools as cfddem_app_suffusion.py."""
+campaign.csv), and the stage `cfddem render` draws a run around (its seepage).
+Installed beside the tools as cfddem_app_suffusion.py."""
 import cfddem.applications as applications
 import cfddem_analyse as analysis
 
@@ -31,6 +32,12 @@ def shear(run, seen):
             series = stage.series
             seen.curves[f"{label}.q"] = (series["triaxial.axial_strain"].to_numpy(),
                                          series["triaxial.deviatoric_stress"].to_numpy(), "relative_to_peak")
+
+
+@applications.picture_window
+def seepage(run):
+    stages = run.stages_with("seepage")
+    return (stages[0], "seepage") if stages else None
 
 
 @applications.campaign_analysis

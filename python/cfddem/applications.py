@@ -5,7 +5,10 @@ Python tools, registered from its own module:
   (run, seen) that adds scalars and curves to `seen` (an Observed);
 - campaign analyses: what `cfddem campaign` does once its runs are done, each a function
   of the campaign's folder that writes its figures there and gives each specimen's
-  columns for campaign.csv ({specimen: {column: value}}).
+  columns for campaign.csv ({specimen: {column: value}});
+- picture windows: the stage `cfddem render` draws a run around (the specimen before it
+  and after it, the fluid halfway through, its layers), each a function of a run that
+  gives (that stage, a word for the pictures' names) or None.
 
 The tools load every module named cfddem_app_*.py in their own folder (an application's
 CMakeLists.txt copies its module there): the engine's tools name none of an
@@ -17,6 +20,7 @@ from dataclasses import dataclass, field
 
 OBSERVERS = []
 CAMPAIGN_ANALYSES = []
+PICTURE_WINDOWS = []
 
 
 @dataclass
@@ -39,6 +43,18 @@ def campaign_analysis(function):
     """Registers function(folder) -> {specimen: {column: value}} (usable as a decorator)."""
     CAMPAIGN_ANALYSES.append(function)
     return function
+
+
+def picture_window(function):
+    """Registers function(run) -> (cfddem.Stage, word) or None (usable as a decorator)."""
+    PICTURE_WINDOWS.append(function)
+    return function
+
+
+def window_of(run):
+    """The first registered picture window that `run` has, or None (its first and last
+    snapshots are drawn then)."""
+    return next((w for w in (f(run) for f in PICTURE_WINDOWS) if w), None)
 
 
 def load(folder=None):
