@@ -21,7 +21,7 @@ void check_programme_order(const Case& c) {
     if (s.has("loading") && !consolidated)
       fail(c, s, "an earlier stage that consolidates the specimen (a servo on all six walls) before it is sheared",
            "none");
-    if (s.seepage && sheared)
+    if (s.has("seepage") && sheared)
       fail(c, s, "seepage before shearing (a sheared specimen is not eroded in this programme)", "seepage after it");
     consolidated = consolidated || servo_on_all_walls(s);
     sheared = sheared || s.has("loading");

@@ -15,11 +15,12 @@ void begin_stage(FluidSolver& solver, const Case& c, const protocol::Request& r)
   if (r.stage < 0 || r.stage >= static_cast<int>(c.stages.size()))
     throw std::runtime_error(fmt::format("no stage {} in the case", r.stage));
   StageSpec stage = c.stages[r.stage];
+  // The stage's actions make these faces pressure faces at these values (a seepage's
+  // inlet and outlet): this process reads no action sections.
   for (const auto& [name, value] : r.pressures) {
     const auto face = face_from_name(name);
-    if (!face || stage.boundaries[static_cast<int>(*face)].kind != BoundaryKind::Pressure)
-      throw std::runtime_error(fmt::format("stage {}: '{}' is not a pressure face of the fluid", stage.name, name));
-    stage.boundaries[static_cast<int>(*face)].value = value;
+    if (!face) throw std::runtime_error(fmt::format("stage {}: '{}' is not a face of the fluid", stage.name, name));
+    stage.boundaries[static_cast<int>(*face)] = {BoundaryKind::Pressure, value};
   }
   solver.begin_stage(stage);
 }

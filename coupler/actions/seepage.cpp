@@ -2,7 +2,9 @@
 // the specimen's length between its walls as the stage begins, the outlet 0; the rows
 // get the flow rate and the permeability k = Q / (A i) [cm/s], A the specimen's
 // cross-section, and beside it what Ergun's law gives for the specimen's void ratio and
-// grains at that flow, with the flow's Reynolds number (stage key `seepage`).
+// grains at that flow, with the flow's Reynolds number. Its section, `seepage`:
+// {hydraulic_gradient, flow_direction: down | up}; the fluid's z faces become its inlet
+// and outlet (pressure faces), and a screen open in the stage must be on the outlet.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -39,10 +41,42 @@ ErgunGradient ergun_gradient(double velocity, double porosity, double diameter, 
           1.75 * fluid.density * (1 - n) * velocity * velocity / (n * n * n * diameter) / weight};
 }
 
+struct SeepageSpec {
+  double hydraulic_gradient;  // [-]
+  Face inlet, outlet;
+};
+
+SeepageSpec read_seepage(CaseReader& r, const Case& c, const StageSpec& stage) {
+  if (!stage.fluid) r.fail_here("a stage with fluid (seepage is the fluid's flow)");
+  SeepageSpec s{};
+  s.hydraulic_gradient = r.positive("hydraulic_gradient", "a positive hydraulic gradient [-]");
+  const bool down = r.choice("flow_direction", "down", {"down", "up"}) == "down";
+  s.inlet = down ? Face::ZMax : Face::ZMin;
+  s.outlet = down ? Face::ZMin : Face::ZMax;
+  if (stage.screen && c.dem.screen && c.dem.screen->face != s.outlet)
+    r.fail_beside("screen",
+                  fmt::format("a screen on the seepage outlet {0} (dem.screen.face: {0}), where the fines leave",
+                              face_name(s.outlet)),
+                  fmt::format("dem.screen.face {}", face_name(c.dem.screen->face)));
+  return s;
+}
+
+void pressure_faces(const std::any& value, Boundaries& boundaries) {
+  const auto& s = std::any_cast<const SeepageSpec&>(value);
+  for (Face f : {s.inlet, s.outlet}) boundaries[static_cast<int>(f)] = {BoundaryKind::Pressure, 0};
+}
+
+// The inlet's pressure is set at run time, at most i rho g over the DEM domain's height:
+// the speed it could drive through a clear fluid.
+double driven_speed(const Case& c, const std::any& value) {
+  const auto& s = std::any_cast<const SeepageSpec&>(value);
+  return std::sqrt(2 * s.hydraulic_gradient * norm(c.dem.gravity) * c.dem.domain.size()[face_axis(s.inlet)]);
+}
+
 class Seepage final : public StageAction {
  public:
-  explicit Seepage(const ActionContext& c)
-      : spec_(*c.stage.seepage), dem_(c.c.dem), fluid_(*c.c.fluid), gravity_(norm(c.c.dem.gravity)) {
+  Seepage(const SeepageSpec& spec, const ActionContext& c)
+      : spec_(spec), dem_(c.c.dem), fluid_(*c.c.fluid), gravity_(norm(c.c.dem.gravity)) {
     const int a = face_axis(spec_.inlet);
     const double length = c.start.size[a];
     inlet_pressure_ = spec_.hydraulic_gradient * fluid_.density * gravity_ * length;
@@ -58,6 +92,7 @@ class Seepage final : public StageAction {
 
   void fluid_pressures(std::map<std::string, double>& pressures) const override {
     pressures[face_name(spec_.inlet)] = inlet_pressure_;
+    pressures[face_name(spec_.outlet)] = 0;
   }
 
   void record(const RowInputs& in, Observables& row) override {
@@ -104,7 +139,12 @@ class Seepage final : public StageAction {
 
 // The case reader allows seepage only in a stage with fluid.
 const StageActionRegistration registration{
-    "seepage", [](const ActionContext& c) { return c.stage.seepage ? std::make_unique<Seepage>(c) : nullptr; }};
+    "seepage",
+    [](const ActionContext& c) -> std::unique_ptr<StageAction> {
+      const auto* spec = c.stage.section<SeepageSpec>("seepage");
+      return spec ? std::make_unique<Seepage>(*spec, c) : nullptr;
+    },
+    StageSection{read_seepage, nullptr, pressure_faces, driven_speed}};
 
 }  // namespace
 

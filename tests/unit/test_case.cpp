@@ -197,12 +197,16 @@ TEST(Case, CoarseSkeletonCountIsTheSameForEveryFinesContent) {
 
 TEST(Case, SeepageMakesTheFlowFacesPressureFaces) {
   const auto c = load_case(kQuick, {"stages[2].seepage.flow_direction=up", "dem.screen.face=z_max"});
-  const auto& seepage = *c.stages[2].seepage;
-  EXPECT_EQ(seepage.inlet, cfddem::Face::ZMin);
-  EXPECT_EQ(seepage.outlet, cfddem::Face::ZMax);
   for (auto f : {cfddem::Face::ZMin, cfddem::Face::ZMax})
     EXPECT_EQ(c.stages[2].boundaries[static_cast<int>(f)].kind, cfddem::BoundaryKind::Pressure);
   EXPECT_EQ(c.stages[2].boundaries[static_cast<int>(cfddem::Face::XMin)].kind, cfddem::BoundaryKind::Wall);
+  // The stages without seepage keep the fluid's own faces.
+  EXPECT_EQ(c.stages[0].boundaries[static_cast<int>(cfddem::Face::ZMin)].kind,
+            c.fluid->boundaries[static_cast<int>(cfddem::Face::ZMin)].kind);
+  // Upward flow leaves through z_max: a screen on z_min would hold back what it erodes.
+  expect_error([] { load_case(kQuick, {"stages[2].seepage.flow_direction=up"}); },
+               "stages[2].screen: expected a screen on the seepage outlet z_max (dem.screen.face: z_max), where "
+               "the fines leave, got dem.screen.face z_min");
 }
 
 TEST(Case, PerPressureStagesComeLastAndSkippedStagesAreLeftOut) {

@@ -247,7 +247,10 @@ Case load_case(const std::filesystem::path& path, const std::vector<std::string>
     branches = branches || stage.per_confining_pressure;
     read_action_sections(s, c, stage, sections);
     if (!names.insert(stage.name).second) s.fail("name", "a stage name used once", stage.name);
-    if (stage.fluid && !skip) check_fluid_boundaries(stage.boundaries, file, s.path() + ".boundaries");
+    // A child reads the case the coupler checked; the faces actions make pressure faces
+    // reach it with begin_stage.
+    if (stage.fluid && !skip && sections == ActionSections::Read)
+      check_fluid_boundaries(stage.boundaries, file, s.path() + ".boundaries");
     if (!skip) c.stages.push_back(stage);
   }
   if (c.stages.empty()) top.fail("stages", "at least one stage without skip: true", "none");

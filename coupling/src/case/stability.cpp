@@ -106,10 +106,9 @@ double speed_estimate(const Case& c, const DragLaw& law) {
   for (const auto& g : c.dem.particles)
     u = std::max(u, terminal_velocity(law, g.diameter, g.density, f.density, f.viscosity, norm(c.dem.gravity)));
   for (const auto& s : c.stages) {
-    // A seepage's inlet pressure is set at run time, at most i rho g over the DEM domain's height.
-    if (s.seepage)
-      u = std::max(u, std::sqrt(2 * s.seepage->hydraulic_gradient * norm(c.dem.gravity) *
-                                c.dem.domain.size()[face_axis(s.seepage->inlet)]));
+    // What a stage's actions drive at run time (a seepage's inlet pressure, ...).
+    for (const auto& [key, value] : s.sections)
+      if (const auto& drives = stage_sections().at(key).fluid_speed) u = std::max(u, drives(c, value));
     for (const auto& b : s.boundaries) {
       if (b.kind == BoundaryKind::Velocity) u = std::max(u, std::abs(b.value) / f.porosity_floor);
       if (b.kind == BoundaryKind::Pressure) u = std::max(u, std::sqrt(2 * std::abs(b.value) / f.density));

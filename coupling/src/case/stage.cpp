@@ -48,16 +48,6 @@ ServoSpec read_servo(CaseReader r, bool& per_confining_pressure, bool branching)
   return s;
 }
 
-SeepageSpec read_seepage(CaseReader r) {
-  SeepageSpec s{};
-  s.hydraulic_gradient = r.positive("hydraulic_gradient", "a positive hydraulic gradient [-]");
-  const bool down = r.choice("flow_direction", "down", {"down", "up"}) == "down";
-  s.inlet = down ? Face::ZMax : Face::ZMin;
-  s.outlet = down ? Face::ZMin : Face::ZMax;
-  r.done();
-  return s;
-}
-
 // `timestep` [s] or `rayleigh_fraction` (of the smallest grain's Rayleigh step with this
 // stage's modulus and density scale); given both, they must agree. The case's
 // dem.timestep otherwise.
@@ -165,22 +155,12 @@ StageSpec read_stage(CaseReader& r, const DemSpec& dem, const std::optional<Flui
   } else if (r.has("boundaries")) {
     r.fail("boundaries", "no fluid boundaries (the case has no fluid section)", "some");
   }
-  if (r.has("seepage")) {
-    if (!s.fluid) r.fail("seepage", "a stage with fluid", "a stage without");
-    s.seepage = read_seepage(r.child("seepage"));
-    for (Face f : {s.seepage->inlet, s.seepage->outlet}) s.boundaries[static_cast<int>(f)] = {BoundaryKind::Pressure, 0};
-  }
   s.screen = r.optional<bool>("screen", false, "true or false");
   // Off while a specimen is packed, so that the fines cannot fall through the skeleton.
   s.gravity = r.optional<bool>("gravity", true, "true or false");
   if (r.has("grain_growth")) s.grain_growth = read_grain_growth(r.child("grain_growth"), s.duration);
   s.friction = r.optional<double>("friction", dem.contact.friction, "a non-negative friction coefficient");
   if (!(s.friction >= 0)) r.fail("friction", "a non-negative friction coefficient", fmt::format("{}", s.friction));
-  if (s.screen && s.seepage && dem.screen && dem.screen->face != s.seepage->outlet)
-    r.fail("screen",
-           fmt::format("a screen on the seepage outlet {0} (dem.screen.face: {0}), where the fines leave",
-                       face_name(s.seepage->outlet)),
-           fmt::format("dem.screen.face {}", face_name(dem.screen->face)));
   if (s.screen && !dem.screen) r.fail("screen", "false (dem.screen is not defined)", "true");
   if (s.screen && s.servo &&
       std::find(s.servo->walls.begin(), s.servo->walls.end(), dem.screen->face) != s.servo->walls.end())
@@ -207,6 +187,7 @@ void read_action_sections(CaseReader& r, const Case& c, StageSpec& s, ActionSect
     CaseReader section = r.child(key);
     s.sections[key] = registered_section->read(section, c, s);
     section.done();
+    if (registered_section->fluid_faces) registered_section->fluid_faces(s.sections[key], s.boundaries);
   }
   r.done();
 }

@@ -148,14 +148,6 @@ struct ServoSpec {
   std::map<std::string, double> controller_parameters;  // the controller's own, defaults included
 };
 
-// Seepage through the specimen along z: the fluid's z faces become inlet and outlet
-// (pressure faces); the inlet's pressure above hydrostatic is i rho_f |g| L, with L the
-// specimen's length between its z walls when the stage begins.
-struct SeepageSpec {
-  double hydraulic_gradient;  // [-]
-  Face inlet, outlet;
-};
-
 // The DEM's numerical settings for one stage (stage key `dem`; the case's `dem` values
 // where the stage sets none). dem_proc applies them as the stage begins, to the
 // specimen it continues from.
@@ -202,7 +194,6 @@ struct StageSpec {
   int coupling_interval;     // DEM steps per exchange in this stage (default: the case's)
   Boundaries boundaries;     // the fluid's, with this stage's overrides applied
   std::optional<ServoSpec> servo;
-  std::optional<SeepageSpec> seepage;
   bool screen;               // the DEM's screen face is open
   bool gravity;              // the grains have weight (dem.gravity) in this stage
   std::optional<GrainGrowthSpec> grain_growth;

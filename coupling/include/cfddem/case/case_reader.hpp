@@ -160,6 +160,15 @@ class CaseReader {
     throw CaseError(fmt::format("{}: {}: expected {}, got {}", file_, join(key), expected, got));
   }
 
+  // Fails on `key` beside this section, in the section that holds it: a rule between a
+  // section and its neighbours (a stage action's section and its stage's engine keys).
+  [[noreturn]] void fail_beside(const std::string& key, const std::string& expected, const std::string& got) const {
+    const auto dot = path_.rfind('.');
+    const std::string parent = dot == std::string::npos ? "" : path_.substr(0, dot);
+    throw CaseError(fmt::format("{}: {}{}: expected {}, got {}", file_, parent.empty() ? "" : parent + ".", key,
+                                expected, got));
+  }
+
   [[noreturn]] void fail_here(const std::string& expected) const {
     throw CaseError(fmt::format("{}: {}: expected {}", file_, path_.empty() ? "top level" : path_,
                                 expected));

@@ -24,6 +24,12 @@ struct StageSection {
   std::function<std::any(CaseReader& section, const Case& c, const StageSpec& stage)> read;
   // What `cfddem check` says of the stage because of the section (may be unset).
   std::function<std::vector<Finding>(const Case& c, const StageSpec& stage)> findings;
+  // The fluid's faces the section makes pressure faces in its stage (may be unset): the
+  // case reader applies them before it checks the stage's boundaries; the fluid process,
+  // which reads no sections, takes them from begin_stage's pressures.
+  std::function<void(const std::any& value, Boundaries& boundaries)> fluid_faces;
+  // The fastest fluid speed [m/s] the section may drive, for the Courant estimate (may be unset).
+  std::function<double(const Case& c, const std::any& value)> fluid_speed;
 };
 
 using StageSections = Table<StageSection>;
