@@ -8,6 +8,13 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 # All executables land in one folder so the coupler finds its children beside itself.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# Each application copies its Python module beside the tools at configure time
+# (cfddem_app_*.py, which the tools load): one whose application has left the tree must
+# not stay behind to be loaded.
+file(GLOB stale_applications ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/cfddem_app_*.py)
+if(stale_applications)
+  file(REMOVE ${stale_applications})
+endif()
 
 find_package(MPI REQUIRED COMPONENTS CXX)
 find_package(Boost REQUIRED)
