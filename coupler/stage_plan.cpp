@@ -16,7 +16,7 @@ std::vector<PlannedStage> plan(const Case& c) {
 StageSpec planned_spec(const Case& c, const PlannedStage& planned) {
   StageSpec stage = c.stages[planned.index];
   if (planned.pressure) {
-    stage.servo->target_stress = *planned.pressure;
+    stage.branch_value = *planned.pressure;
     stage.dem = stage_dem_at(stage.dem, c.dem, *planned.pressure);
   }
   return stage;

@@ -23,8 +23,9 @@ struct PlannedStage {
 
 std::vector<PlannedStage> plan(const Case& c);
 
-// The stage's spec as it runs in its branch (the servo's target is the branch's pressure,
-// and a stiffness number makes the branch's own modulus and step).
+// The stage's spec as it runs in its branch: the branch's pressure as its branch_value
+// (the servo's target where it says `confining`), and a stiffness number makes the
+// branch's own modulus and step.
 StageSpec planned_spec(const Case& c, const PlannedStage& planned);
 
 // The first planned stage to run: the one after the last that both completed (its

@@ -12,10 +12,10 @@ namespace {
 
 class ServoWalls final : public StageAction {
  public:
-  explicit ServoWalls(const ServoSpec& spec) : spec_(spec) {
+  ServoWalls(const ServoSpec& spec, double target) : spec_(spec), target_(target) {
     for (std::size_t i = 0; i < spec_.walls.size(); ++i)
-      controllers_.push_back(make_servo(spec_.controller, {spec_.target_stress, spec_.max_wall_speed, spec_.gain},
-                                        spec_.controller_parameters));
+      controllers_.push_back(
+          make_servo(spec_.controller, {target_, spec_.max_wall_speed, spec_.gain}, spec_.controller_parameters));
   }
 
   bool moves_walls() const override { return true; }
@@ -39,7 +39,7 @@ class ServoWalls final : public StageAction {
     for (Face f : spec_.walls) {
       const double stress = in.box.stress(f);
       row[fmt::format("servo.{}.stress", face_name(f))] = stress;
-      row[fmt::format("servo.{}.stress_error", face_name(f))] = (stress - spec_.target_stress) / spec_.target_stress;
+      row[fmt::format("servo.{}.stress_error", face_name(f))] = (stress - target_) / target_;
     }
   }
 
@@ -59,12 +59,15 @@ class ServoWalls final : public StageAction {
 
  private:
   ServoSpec spec_;
+  double target_;  // [Pa]: its own, or the branch's value
   std::vector<std::unique_ptr<ServoController>> controllers_;  // one per spec_.walls entry
 };
 
 const StageActionRegistration registration{
     "servo",
-    [](const ActionContext& c) { return c.stage.servo ? std::make_unique<ServoWalls>(*c.stage.servo) : nullptr; }};
+    [](const ActionContext& c) {
+      return c.stage.servo ? std::make_unique<ServoWalls>(*c.stage.servo, servo_target(c.stage)) : nullptr;
+    }};
 
 }  // namespace
 

@@ -28,7 +28,8 @@ UntilSpec read_until(CaseReader& r, const Case&, const StageSpec& stage) {
 
 class UntilSettled final : public StageAction {
  public:
-  UntilSettled(const UntilSpec& rule, const ServoSpec& servo) : rule_(rule), servo_(servo) {}
+  UntilSettled(const UntilSpec& rule, const ServoSpec& servo, double target)
+      : rule_(rule), servo_(servo), target_(target) {}
 
   bool ends_stage(const RowInputs& now, std::string& why) override {
     const bool calm = largest_error(now.box) <= rule_.stress_tolerance &&
@@ -47,12 +48,13 @@ class UntilSettled final : public StageAction {
   double largest_error(const WallBox& box) const {
     double largest = 0;
     for (Face f : servo_.walls)
-      largest = std::max(largest, std::abs(box.stress(f) - servo_.target_stress) / servo_.target_stress);
+      largest = std::max(largest, std::abs(box.stress(f) - target_) / target_);
     return largest;
   }
 
   UntilSpec rule_;
   ServoSpec servo_;
+  double target_;  // [Pa], the servo's
   SettledSpell spell_;
 };
 
@@ -60,7 +62,7 @@ class UntilSettled final : public StageAction {
 const StageActionRegistration registration{
     "until", [](const ActionContext& c) -> std::unique_ptr<StageAction> {
       const auto* spec = c.stage.section<UntilSpec>("until");
-      return spec ? std::make_unique<UntilSettled>(*spec, *c.stage.servo) : nullptr;
+      return spec ? std::make_unique<UntilSettled>(*spec, *c.stage.servo, servo_target(c.stage)) : nullptr;
     },
     StageSection{read_until, nullptr}};
 

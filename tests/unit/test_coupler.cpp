@@ -105,7 +105,7 @@ TEST(StagePlan, BranchesRunOncePerConfiningPressureFromTheLastSharedStage) {
   EXPECT_TRUE(stages[shared].starts_branch);
   EXPECT_FALSE(stages[shared + 1].starts_branch);
   EXPECT_EQ(stages.back().label, "shear_400kPa");
-  EXPECT_DOUBLE_EQ(planned_spec(c, stages.back()).servo->target_stress, 400e3);
+  EXPECT_DOUBLE_EQ(servo_target(planned_spec(c, stages.back())), 400e3);
   // Every branch starts from the last shared stage's checkpoint; the stages inside one
   // go on from where the DEM is.
   EXPECT_EQ(starts_from(c, stages, shared + per_pressure, 0).value_or(""), c.stages[shared - 1].name);

@@ -142,7 +142,7 @@ struct FluidSpec {
 struct ServoSpec {
   std::string controller;    // servo controller name
   std::vector<Face> walls;   // the servo walls (the others keep their velocity)
-  double target_stress;      // [Pa], compression positive
+  double target_stress;      // [Pa], compression positive; NaN: the branch's value (`confining`)
   double max_wall_speed;     // [m/s]
   double gain;               // fraction of the stress error closed per interval
   std::map<std::string, double> controller_parameters;  // the controller's own, defaults included
@@ -204,6 +204,9 @@ struct StageSpec {
   // Its servo's target is the confining pressure of each branch (case
   // `confining_pressures`): the stage runs once per pressure.
   bool per_confining_pressure;
+  // In a planned stage of a branch, that branch's value of the planned list [Pa]
+  // (planned_spec sets it; the actions read it, the servo as its target).
+  std::optional<double> branch_value;
   // The stage's own sections beyond these keys, each read by the stage action that
   // registered it (cfddem/case/stage_sections.hpp), {key: its value}. A process that reads the
   // coupler's resolved case only for its own keys keeps the keys with empty values.
@@ -217,6 +220,11 @@ struct StageSpec {
     return it == sections.end() ? nullptr : std::any_cast<T>(&it->second);
   }
 };
+
+// The stress a stage's servo holds: its own target, or in a branch the branch's value.
+inline double servo_target(const StageSpec& s) {
+  return std::isnan(s.servo->target_stress) ? s.branch_value.value_or(NAN) : s.servo->target_stress;
+}
 
 struct SupervisionSpec {
   double reply_timeout;      // [s] a child that does not answer within this ends the run
