@@ -235,8 +235,7 @@ def render(folder):
         written.append(path)
     if fines_profile(run, out / "fines_profile.png"):
         written.append(out / "fines_profile.png")
-    for path in written:
-        print(path)
+    return written
 
 
 def main():
@@ -246,7 +245,8 @@ def main():
     for needed in ("results.h5", "case.yaml"):
         if not (folder / needed).is_file():
             fail(f"{folder}: no {needed} here; expected a run folder of `cfddem run`")
-    render(folder)
+    for path in render(folder):
+        print(path)
 
 
 if __name__ == "__main__":

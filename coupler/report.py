@@ -15,9 +15,7 @@ figures and tables."""
 import html
 import math
 import os
-import pathlib
 import shutil
-import subprocess
 import sys
 
 import matplotlib
@@ -27,6 +25,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
 
 import cfddem  # noqa: E402
+import cfddem_render as render  # noqa: E402  (beside this script, as the other subcommands)
 
 STYLE = """
 body { font-family: sans-serif; margin: 2em auto; max-width: 75em; color: #222; }
@@ -217,8 +216,7 @@ PICTURE_ORDER = ("specimen", "strong_contacts", "fluid", "fines_profile")  # the
 def pictures(run):
     """The run's pictures, drawn first when it has snapshots and none yet."""
     if not run.pictures() and any(s.snapshots for s in map(run.stage, run.labels)):
-        subprocess.run([sys.executable, str(pathlib.Path(__file__).with_name("cfddem_render.py")), str(run.folder)],
-                       check=False, capture_output=True)
+        render.render(run.folder)
     rank = lambda p: next((k for k, start in enumerate(PICTURE_ORDER) if p.stem.startswith(start)), len(PICTURE_ORDER))  # noqa: E731
     return sorted(run.pictures(), key=lambda p: (rank(p), "after" in p.stem, p.stem))
 

@@ -90,6 +90,23 @@ struct StageActionRegistration {
                           std::optional<StageSection> section = std::nullopt);
 };
 
+// An action made from its own section's value (of type Spec), in the stages that have
+// the section: `make(spec, context)` gives the action.
+template <class Spec>
+struct SectionActionRegistration {
+  template <class Make>
+  SectionActionRegistration(const std::string& name, StageSection section, Make make)
+      : registration(
+            name,
+            [name, make](const ActionContext& c) -> std::unique_ptr<StageAction> {
+              const Spec* spec = c.stage.section<Spec>(name);
+              if (!spec) return nullptr;
+              return make(*spec, c);
+            },
+            std::move(section)) {}
+  StageActionRegistration registration;
+};
+
 // The actions of one stage, in name order, called together.
 class StageActionList {
  public:

@@ -139,12 +139,9 @@ class AxialLoading final : public StageAction {
   double start_length_, start_volume_;
 };
 
-const StageActionRegistration registration{
-    "loading", [](const ActionContext& c) -> std::unique_ptr<StageAction> {
-      const auto* spec = c.stage.section<LoadingSpec>("loading");
-      return spec ? std::make_unique<AxialLoading>(*spec, c.start) : nullptr;
-    },
-    StageSection{read_loading, loading_findings}};
+const SectionActionRegistration<LoadingSpec> registration{
+    "loading", {read_loading, loading_findings},
+    [](const LoadingSpec& spec, const ActionContext& c) { return std::make_unique<AxialLoading>(spec, c.start); }};
 
 }  // namespace
 

@@ -138,13 +138,9 @@ class Seepage final : public StageAction {
 };
 
 // The case reader allows seepage only in a stage with fluid.
-const StageActionRegistration registration{
-    "seepage",
-    [](const ActionContext& c) -> std::unique_ptr<StageAction> {
-      const auto* spec = c.stage.section<SeepageSpec>("seepage");
-      return spec ? std::make_unique<Seepage>(*spec, c) : nullptr;
-    },
-    StageSection{read_seepage, nullptr, pressure_faces, driven_speed}};
+const SectionActionRegistration<SeepageSpec> registration{
+    "seepage", {read_seepage, nullptr, pressure_faces, driven_speed},
+    [](const SeepageSpec& spec, const ActionContext& c) { return std::make_unique<Seepage>(spec, c); }};
 
 }  // namespace
 

@@ -128,12 +128,10 @@ class TargetVoidRatio final : public StageAction {
   SettledSpell spell_;
 };
 
-const StageActionRegistration registration{
-    "target_void_ratio", [](const ActionContext& c) -> std::unique_ptr<StageAction> {
-      const auto* spec = c.stage.section<TargetVoidRatioSpec>("target_void_ratio");
-      return spec ? std::make_unique<TargetVoidRatio>(*spec, c.stage.name) : nullptr;
-    },
-    StageSection{read_target, nullptr}};
+const SectionActionRegistration<TargetVoidRatioSpec> registration{
+    "target_void_ratio", {read_target, nullptr}, [](const TargetVoidRatioSpec& spec, const ActionContext& c) {
+      return std::make_unique<TargetVoidRatio>(spec, c.stage.name);
+    }};
 
 }  // namespace
 

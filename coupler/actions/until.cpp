@@ -59,12 +59,10 @@ class UntilSettled final : public StageAction {
 };
 
 // Its section is read only beside a servo, whose walls it watches.
-const StageActionRegistration registration{
-    "until", [](const ActionContext& c) -> std::unique_ptr<StageAction> {
-      const auto* spec = c.stage.section<UntilSpec>("until");
-      return spec ? std::make_unique<UntilSettled>(*spec, *c.stage.servo, servo_target(c.stage)) : nullptr;
-    },
-    StageSection{read_until, nullptr}};
+const SectionActionRegistration<UntilSpec> registration{
+    "until", {read_until, nullptr}, [](const UntilSpec& spec, const ActionContext& c) {
+      return std::make_unique<UntilSettled>(spec, *c.stage.servo, servo_target(c.stage));
+    }};
 
 }  // namespace
 

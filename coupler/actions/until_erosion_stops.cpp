@@ -83,12 +83,9 @@ class ErosionEnd final : public StageAction {
   bool eroding_ = false;        // faster than the rate over a window of this stage
 };
 
-const StageActionRegistration registration{
-    "until_erosion_stops", [](const ActionContext& c) -> std::unique_ptr<StageAction> {
-      const auto* spec = c.stage.section<ErosionEndSpec>("until_erosion_stops");
-      return spec ? std::make_unique<ErosionEnd>(*spec, c.c.dem) : nullptr;
-    },
-    StageSection{read_erosion_end, nullptr}};
+const SectionActionRegistration<ErosionEndSpec> registration{
+    "until_erosion_stops", {read_erosion_end, nullptr},
+    [](const ErosionEndSpec& spec, const ActionContext& c) { return std::make_unique<ErosionEnd>(spec, c.c.dem); }};
 
 }  // namespace
 

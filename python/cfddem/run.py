@@ -78,7 +78,7 @@ class Stage:
         with read_h5(self.run.results) as h5:
             group = h5.get(f"stages/{self.label}/snapshots")
             names = sorted(group) if group is not None else []
-            return [Snapshot(self, name, dict(group[name].attrs)) for name in names]
+            return [Snapshot(self, name, group[name]) for name in names]
 
     @property
     def triaxial(self):

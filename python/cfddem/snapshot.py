@@ -15,12 +15,12 @@ def cell_centres(fluid, axis):
 class Snapshot:
     """`time` is the stage's clock [s], `timeline` the run's (stages one after another)."""
 
-    def __init__(self, stage, name, attrs):
+    def __init__(self, stage, name, group):
+        """`group` is the snapshot's HDF5 group, open while the stage lists its snapshots."""
         self.stage, self.name = stage, name
-        self.time, self.timeline = float(attrs["time"]), float(attrs["timeline"])
+        self.time, self.timeline = float(group.attrs["time"]), float(group.attrs["timeline"])
+        self.has_fluid = "fluid" in group
         self._path = f"stages/{stage.label}/snapshots/{name}"
-        with read_h5(stage.run.results) as h5:
-            self.has_fluid = "fluid" in h5[self._path]
 
     def __repr__(self):
         return f"<cfddem.Snapshot {self.stage.label} {self.name} t = {self.time:.4g} s>"
