@@ -182,26 +182,10 @@ CoupledRun::Stage CoupledRun::begin_stage(const StageSpec& spec, int index, cons
   // The first row is the state the stage starts from.
   peers_.call(peers_.dem, protocol::Request::read_contacts());
   append_row(stage, start);
-  if (spec.screen) warn_if_segregated(stage);
   if (snapshots_.none_yet()) snapshots_.write(segment_, spec.fluid);
   stage.cursor.next_snapshot = stage.snapshot_every;
   stage.cursor.next_progress = stage.total / 10;
   return stage;
-}
-
-// An erosion stage that starts from layers of fines, not from a mixture, measures how a
-// layer drains: said before it runs, and in its summary.
-void CoupledRun::warn_if_segregated(Stage& stage) {
-  const auto deviation = results_.column("specimen.fines_deviation");
-  if (deviation.empty() || !(deviation.back() > kSegregatedDeviation)) return;
-  std::vector<std::string> layers;
-  for (int i = 0; i < case_.dem.measurement_layers; ++i)
-    layers.push_back(fmt::format("{:.3f}", results_.column(fmt::format("specimen.layer.{}.fines_fraction", i)).back()));
-  stage.warnings.push_back(fmt::format(
-      "the specimen is segregated: a layer holds {:.0f} % more or fewer fines than the mean layer (bound {:.0f} %); "
-      "fines mass fraction per layer, bottom first: {}; its erosion is that of layers, not of a mixture",
-      100 * deviation.back(), 100 * kSegregatedDeviation, fmt::join(layers, ", ")));
-  log_->warn("stage {}: {}", stage.label, stage.warnings.back());
 }
 
 // A damaged results file was taken up in a copy of what could be read: what it lost goes
@@ -251,7 +235,7 @@ bool CoupledRun::run_interval(Stage& stage) {
   const auto dem = peers_.dem_state();
   const WallBox box = wall_box(dem);  // the walls as this interval left them
   std::string why;
-  const bool settled = stage.actions.ends_stage({box, dem, nullptr}, stage.ended_by, why);
+  const bool settled = stage.actions.ends_stage({box, dem, nullptr, &segment_}, stage.ended_by, why);
   std::optional<observables::FluidState> fluid;
   if (stage.spec.fluid) {
     peers_.call(peers_.fluid, protocol::Request::advance(steps, steps * stage.spec.dem.timestep));
@@ -328,11 +312,11 @@ void CoupledRun::append_row(Stage& stage, const WallBox& box) {
   row["time"] = segment_.header().dem_time;
   row["wall_time"] = wall_seconds_since(started_);
   record_specimen(box, segment_, case_.dem, row);
-  record_layers(box, segment_, case_.dem, row);
+  record_layers(measure_layers(box, segment_, case_.dem), row);
   const auto dem = peers_.dem_state();
   std::optional<observables::FluidState> fluid;
   if (stage.spec.fluid) fluid = peers_.fluid_state();
-  stage.actions.record({box, dem, fluid ? &*fluid : nullptr}, row);
+  stage.actions.record({box, dem, fluid ? &*fluid : nullptr, &segment_}, row);
   watchdog_.check_row(row, stage.spec, segment_.header().dem_time);
   disk_.require_room();
   results_.append(row);

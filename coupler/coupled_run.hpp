@@ -44,7 +44,6 @@ class CoupledRun {
   Stage begin_stage(const StageSpec& spec, int index, const std::string& label, const nlohmann::json* resume);
   void take_up(Stage& stage, const nlohmann::json& resume);
   void report_damage(const std::vector<PlannedStage>& stages, std::size_t first, json& summaries);
-  void warn_if_segregated(Stage& stage);
   bool run_interval(Stage& stage);
   void output(Stage& stage, const WallBox& box, bool settled);
   void report_progress(Stage& stage);

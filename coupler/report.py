@@ -6,7 +6,8 @@ system, nothing is fetched). `cfddem run` and `cfddem resume` write it when the 
 
 A run's report: its status and any error, the stability and accuracy findings of
 `cfddem check`, each stage's cost expected before the run against what it took, a table
-of the stages, the triaxial figures, every warning the stages and the coupler's log
+of the stages, the tables the applications add (the suffusion programme's triaxial
+figures; cfddem.applications.report_table), every warning the stages and the coupler's log
 raised, the pictures (`cfddem render`, drawn here when the run has snapshots and no
 pictures yet), the application's figures and tables in the folder (`cfddem analyse`),
 each stage's own figure and its last row, and the resolved case.
@@ -25,7 +26,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
 
 import cfddem  # noqa: E402
+import cfddem.applications as applications  # noqa: E402
 import cfddem_render as render  # noqa: E402  (beside this script, as the other subcommands)
+
+applications.load()
 
 STYLE = """
 body { font-family: sans-serif; margin: 2em auto; max-width: 75em; color: #222; }
@@ -210,7 +214,7 @@ def warnings_section(run):
     return "<ul>" + "".join(f"<li><code>{html.escape(i)}</code></li>" for i in items) + "</ul>"
 
 
-PICTURE_ORDER = ("specimen", "strong_contacts", "fluid", "fines_profile")  # the grains, then what is in them
+PICTURE_ORDER = ("specimen", "strong_contacts", "fluid")  # the grains, then what is in them, then the applications'
 
 
 def pictures(run):
@@ -256,8 +260,8 @@ def run_report(run):
         ("cost", "Cost per stage", cost_section(run)),
         ("stages", "Stages", frame_table(stages, "label") if not stages.empty else "<p>no stage finished</p>"),
     ]
-    if not run.triaxial.empty:
-        sections.append(("triaxial", "Triaxial figures", frame_table(run.triaxial, "label")))
+    for k, (title, frame, index_name) in enumerate(applications.tables_of(run)):
+        sections.append((f"application-{k}", title, frame_table(frame, index_name)))
     sections.append(("warnings", "Warnings", warnings_section(run)))
     shown = "".join(figure(out, p, p.stem.replace("_", " ")) for p in pictures(run))
     sections.append(("pictures", "Pictures", shown or "<p>none (the run wrote no snapshots)</p>"))

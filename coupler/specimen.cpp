@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <stdexcept>
 
 #include "cfddem/case/geometry.hpp"
@@ -24,13 +23,6 @@ Box shrunk(const Box& b, double inset) {
   Box s = b;
   for (int a = 0; a < 3; ++a) s.min[a] += inset, s.max[a] -= inset;
   return s;
-}
-
-// DemSpec::is_fine for every particle group, once per row rather than per grain.
-std::vector<bool> fines_groups(const DemSpec& dem) {
-  std::vector<bool> fine;
-  for (std::size_t g = 0; g < dem.particles.size(); ++g) fine.push_back(dem.is_fine(g));
-  return fine;
 }
 
 }  // namespace
@@ -71,37 +63,44 @@ void record_particles(const Segment& segment, Observables& row) {
 void record_specimen(const WallBox& box, const Segment& segment, const DemSpec& dem, Observables& row) {
   const auto& s = segment.slots();
   const Box inner = shrunk(box.bounds, dem.measurement_inset);
-  const auto fine = fines_groups(dem);
-  double solid = 0, solid_inner = 0, fines_mass = 0;
+  double solid = 0, solid_inner = 0;
   for (std::uint64_t k = 0; k < segment.capacity(); ++k) {
     if (!s.alive[k]) continue;
     const Vec3 c{s.position[3 * k], s.position[3 * k + 1], s.position[3 * k + 2]};
     const double r = s.radius[k], volume = sphere_volume(r);
-    const double inside = sphere_fraction_inside(c, r, box.bounds);
-    solid += volume * inside;
+    solid += volume * sphere_fraction_inside(c, r, box.bounds);
     solid_inner += volume * sphere_fraction_inside(c, r, inner);
-    const auto group = static_cast<std::size_t>(s.type[k] - 1);
-    if (fine.at(group)) fines_mass += dem.particles[group].density * volume * inside;
   }
   if (solid > 0) row["specimen.void_ratio"] = box.volume() / solid - 1;
   if (solid_inner > 0) row["specimen.void_ratio_measured"] = inner.volume() / solid_inner - 1;
-  if (dem.screen) row["erosion.fines_in_specimen_mass"] = fines_mass;
   for (int a = 0; a < 3; ++a) row[fmt::format("specimen.stress.{}", "xyz"[a])] = box.axis_stress(a);
 }
 
-void record_layers(const WallBox& box, const Segment& segment, const DemSpec& dem, Observables& row) {
+double mass_inside(const WallBox& box, const Segment& segment, const DemSpec& dem, const std::vector<bool>& groups) {
   const auto& s = segment.slots();
-  // Across the whole section, so that a layer holds as many fines as it can (with a
-  // lateral inset too the quick specimen's layers held 64, 25 % counting noise), and
+  double mass = 0;
+  for (std::uint64_t k = 0; k < segment.capacity(); ++k) {
+    const auto group = static_cast<std::size_t>(s.type[k] - 1);
+    if (!s.alive[k] || !groups.at(group)) continue;
+    const Vec3 c{s.position[3 * k], s.position[3 * k + 1], s.position[3 * k + 2]};
+    mass += dem.particles[group].density * sphere_volume(s.radius[k]) * sphere_fraction_inside(c, s.radius[k], box.bounds);
+  }
+  return mass;
+}
+
+Layers measure_layers(const WallBox& box, const Segment& segment, const DemSpec& dem) {
+  const auto& s = segment.slots();
+  // Across the whole section, so that a layer holds as many grains as it can (with a
+  // lateral inset too the quick specimen's layers held 64 fines, 25 % counting noise), and
   // inset along z only, away from the looser packing against the end walls.
   Box inner = box.bounds;
   inner.min[2] += dem.measurement_inset;
   inner.max[2] -= dem.measurement_inset;
   const int n = dem.measurement_layers;
   const double bottom = inner.min[2], height = (inner.max[2] - inner.min[2]) / n;
-  if (!(height > 0)) return;
-  const auto fine = fines_groups(dem);
-  std::vector<double> solid(n, 0), mass(n, 0), fines_mass(n, 0);
+  if (!(height > 0)) return {};
+  Layers layers{inner.volume() / n, std::vector<double>(n, 0),
+                std::vector<std::vector<double>>(n, std::vector<double>(dem.particles.size(), 0))};
   for (std::uint64_t k = 0; k < segment.capacity(); ++k) {
     if (!s.alive[k]) continue;
     const Vec3 c{s.position[3 * k], s.position[3 * k + 1], s.position[3 * k + 2]};
@@ -115,21 +114,16 @@ void record_layers(const WallBox& box, const Segment& segment, const DemSpec& de
       layer.min[2] = bottom + i * height;
       layer.max[2] = layer.min[2] + height;
       const double v = volume * sphere_fraction_inside(c, r, layer);
-      solid[i] += v;
-      mass[i] += density * v;
-      if (fine[group]) fines_mass[i] += density * v;
+      layers.solid[i] += v;
+      layers.group_mass[i][group] += density * v;
     }
   }
-  const double layer_volume = inner.volume() / n;
-  const double mean_fines = std::accumulate(fines_mass.begin(), fines_mass.end(), 0.0) / n;
-  double deviation = 0;
-  for (int i = 0; i < n; ++i) {
-    const std::string layer = fmt::format("specimen.layer.{}.", i);
-    row[layer + "fines_fraction"] = mass[i] > 0 ? fines_mass[i] / mass[i] : 0.0;
-    if (solid[i] > 0) row[layer + "void_ratio"] = layer_volume / solid[i] - 1;
-    if (mean_fines > 0) deviation = std::max(deviation, std::abs(fines_mass[i] / mean_fines - 1));
-  }
-  if (mean_fines > 0) row["specimen.fines_deviation"] = deviation;
+  return layers;
+}
+
+void record_layers(const Layers& layers, Observables& row) {
+  for (std::size_t i = 0; i < layers.solid.size(); ++i)
+    if (layers.solid[i] > 0) row[fmt::format("specimen.layer.{}.void_ratio", i)] = layers.volume / layers.solid[i] - 1;
 }
 
 }  // namespace cfddem

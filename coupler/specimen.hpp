@@ -1,11 +1,12 @@
 // The specimen as its six walls and the particles in shared memory see it: size, wall
-// stresses, void ratio, the fines still inside.
+// stresses, void ratio, and layer by layer along z the solid and each group's mass.
 #pragma once
 
 #include <array>
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "cfddem/case/case.hpp"
 #include "cfddem/wire/observables.hpp"
@@ -39,23 +40,24 @@ void record_particles(const Segment& segment, Observables& row);
 
 // What the particles in shared memory say about the specimen inside the walls:
 // specimen.void_ratio (whole wall box), specimen.void_ratio_measured (the box shrunk
-// by dem.measurement_inset), the mean stress per axis, and with a screen the fines
-// still inside the walls (erosion.fines_in_specimen_mass).
+// by dem.measurement_inset) and the mean stress per axis.
 void record_specimen(const WallBox& box, const Segment& segment, const DemSpec& dem, Observables& row);
 
 // The specimen in dem.measurement_layers equal layers along z between its end walls less
 // dem.measurement_inset at each (away from the looser packing against them), bottom
-// first: specimen.layer.<i>.fines_fraction (the fines' share of the layer's solid mass)
-// and .void_ratio; and specimen.fines_deviation, the largest relative deviation of a
-// layer's fines mass from the mean layer's, the figure of how mixed the specimen is
-// (0: every layer holds as many fines). The fines' mass, not their mass fraction, makes
-// the figure: in a specimen a few coarse grains wide one coarse grain more or less in a
-// layer moves its mass fraction by a tenth, and says nothing of where the fines went.
-void record_layers(const WallBox& box, const Segment& segment, const DemSpec& dem, Observables& row);
+// first, across the whole section: each layer's solid volume and each group's mass in it
+// (none where the walls are closer than twice the inset).
+struct Layers {
+  double volume;                               // of a layer [m3]
+  std::vector<double> solid;                   // [m3]
+  std::vector<std::vector<double>> group_mass; // [layer][group] [kg]
+};
+Layers measure_layers(const WallBox& box, const Segment& segment, const DemSpec& dem);
 
-// Above this fines deviation a specimen counts as segregated. The quick specimen's five
-// layers hold about 140 fines each, whose counting noise is about 8 % (its random
-// placement alone gives 0.10-0.13); a layer of fines at the bottom is several times the mean.
-inline constexpr double kSegregatedDeviation = 0.25;
+// Each layer's void ratio: specimen.layer.<i>.void_ratio.
+void record_layers(const Layers& layers, Observables& row);
+
+// The mass of every grain of the given groups (by index) inside the wall box [kg].
+double mass_inside(const WallBox& box, const Segment& segment, const DemSpec& dem, const std::vector<bool>& groups);
 
 }  // namespace cfddem

@@ -1,6 +1,6 @@
 // A stage action: one feature of a stage on the coupler's side (servo walls, strain
-// loading, the `until` rule, seepage, erosion records), each in its own file under
-// actions/ that registers it. The stage loop calls the actions of the stage and knows
+// loading, the `until` rule; an application's own, as suffusion/actions/ holds), each in
+// its own file that registers it. The stage loop calls the actions of the stage and knows
 // none of them: each says what the fluid must be told as the stage begins, moves its
 // walls every interval, may end the stage, adds its own columns to the rows and entries
 // to the stage's summary, and keeps its own state in a checkpoint inside the stage.
@@ -35,11 +35,13 @@ struct ActionContext {
 };
 
 // What a row is made from, after an interval: the walls, the DEM's and (in a stage with
-// fluid, else nullptr) the fluid's state.
+// fluid, else nullptr) the fluid's state, and the particles in shared memory (nullptr
+// only for an action tried alone, without processes).
 struct RowInputs {
   const WallBox& box;
   const observables::DemState& dem;
   const observables::FluidState* fluid;
+  const Segment* segment = nullptr;
 };
 
 class StageAction {

@@ -10,14 +10,15 @@ add_executable(unit_tests
   unit/test_servo.cpp
   unit/test_geometry.cpp
 )
-# The case reader with the stage actions that read their own stage sections.
-target_link_libraries(unit_tests PRIVATE cfddem_driver cfd_common GTest::gtest_main)
+# The case reader with the stage actions that read their own stage sections (the
+# engine's and suffusion's).
+target_link_libraries(unit_tests PRIVATE cfddem_driver cfddem_suffusion cfd_common GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE CFDDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(unit_tests)
 
 # The coupler's own logic, without processes.
 add_executable(coupler_tests unit/test_coupler.cpp)
-target_link_libraries(coupler_tests PRIVATE cfddem_driver GTest::gtest_main)
+target_link_libraries(coupler_tests PRIVATE cfddem_driver cfddem_suffusion GTest::gtest_main)
 target_compile_definitions(coupler_tests PRIVATE CFDDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(coupler_tests)
 

@@ -7,8 +7,12 @@ Python tools, registered from its own module:
   of the campaign's folder that writes its figures there and gives each specimen's
   columns for campaign.csv ({specimen: {column: value}});
 - picture windows: the stage `cfddem render` draws a run around (the specimen before it
-  and after it, the fluid halfway through, its layers), each a function of a run that
-  gives (that stage, a word for the pictures' names) or None.
+  and after it, the fluid halfway through), each a function of a run that gives (that
+  stage, a word for the pictures' names) or None;
+- pictures: an application's own, drawn by `cfddem render` after the engine's, each a
+  function (run, folder) that draws into the folder and gives the paths it wrote;
+- report tables: what `cfddem report` shows of a run beside its stages, each a function
+  of a run that gives (title, DataFrame, the name of its index) or None.
 
 The tools load every module named cfddem_app_*.py in their own folder (an application's
 CMakeLists.txt copies its module there): the engine's tools name none of an
@@ -21,6 +25,8 @@ from dataclasses import dataclass, field
 OBSERVERS = []
 CAMPAIGN_ANALYSES = []
 PICTURE_WINDOWS = []
+PICTURES = []
+REPORT_TABLES = []
 
 
 @dataclass
@@ -33,22 +39,19 @@ class Observed:
     curves: dict = field(default_factory=dict)
 
 
-def observer(function):
-    """Registers function(run, seen) as an observer (usable as a decorator)."""
-    OBSERVERS.append(function)
-    return function
+def _registration(table):
+    """A decorator that appends the function it is given to `table` and gives it back."""
+    def register(function):
+        table.append(function)
+        return function
+    return register
 
 
-def campaign_analysis(function):
-    """Registers function(folder) -> {specimen: {column: value}} (usable as a decorator)."""
-    CAMPAIGN_ANALYSES.append(function)
-    return function
-
-
-def picture_window(function):
-    """Registers function(run) -> (cfddem.Stage, word) or None (usable as a decorator)."""
-    PICTURE_WINDOWS.append(function)
-    return function
+observer = _registration(OBSERVERS)                  # function(run, seen)
+campaign_analysis = _registration(CAMPAIGN_ANALYSES)  # function(folder) -> {specimen: {column: value}}
+picture_window = _registration(PICTURE_WINDOWS)       # function(run) -> (cfddem.Stage, word) or None
+picture = _registration(PICTURES)                     # function(run, folder) -> [paths written]
+report_table = _registration(REPORT_TABLES)           # function(run) -> (title, DataFrame, index name) or None
 
 
 def window_of(run):
@@ -82,3 +85,13 @@ def analyse_campaign(folder):
         for specimen, values in (function(folder) or {}).items():
             columns.setdefault(specimen, {}).update(values)
     return columns
+
+
+def draw_pictures(run, folder):
+    """Every registered application picture of `run`, into `folder`: the paths written."""
+    return [path for function in PICTURES for path in function(run, folder)]
+
+
+def tables_of(run):
+    """Every registered report table that `run` has: [(title, DataFrame, index name)]."""
+    return [t for t in (function(run) for function in REPORT_TABLES) if t]

@@ -624,7 +624,7 @@ TEST(TriaxialSummary, PeakResidualAndDilationFromTheRows) {
     StageSpec shear{};
     add_section(shear, c, "loading", "{axis: z, strain_rate: 0.1}");
     nlohmann::ordered_json stage_summary;
-    action("loading", c, shear, wall_box(cube(0.1, 1e5)))->summarise(results, stage_summary);
+    action("triaxial", c, shear, wall_box(cube(0.1, 1e5)))->summarise(results, stage_summary);
     const auto summary = stage_summary.at("triaxial");
     EXPECT_NEAR(summary.at("peak_deviatoric_stress").get<double>(), 300, 1e-9);
     EXPECT_NEAR(summary.at("axial_strain_at_peak").get<double>(), 0.03, 1e-12);

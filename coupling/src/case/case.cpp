@@ -57,11 +57,6 @@ Box DemSpec::simulation_box() const {
   return box;
 }
 
-bool DemSpec::is_fine(std::size_t group) const {
-  const auto& g = particles.at(group);
-  return screen ? !screen->holds_group(g.name) : g.diameter < largest_diameter();
-}
-
 double DemSpec::solid_volume() const {
   double v = 0;
   for (const auto& g : particles) v += (g.count + static_cast<double>(g.positions.size())) * sphere_volume(g.diameter / 2);

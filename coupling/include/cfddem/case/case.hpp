@@ -68,7 +68,7 @@ inline bool face_is_max(Face f) { return static_cast<int>(f) % 2 == 1; }
 
 // A face that can open into a screen: it holds the listed particle groups and lets
 // the others through; those that pass beyond it by `removal_distance` are removed and
-// counted (the eroded fines). Stages open it with `screen: true`.
+// counted. Stages open it with `screen: true`.
 struct ScreenSpec {
   Face face;
   std::vector<std::string> holds;   // particle group names
@@ -92,12 +92,9 @@ struct DemSpec {
   // Void ratio is also measured in the wall box shrunk by this on every side, away
   // from the looser packing against the walls.
   double measurement_inset;  // [m]
-  // The specimen is also measured in this many equal layers along z, the flow's axis,
-  // between its end walls less measurement_inset: each layer's fines and void ratio.
+  // The specimen is also measured in this many equal layers along z between its end
+  // walls less measurement_inset: each layer's void ratio, and what actions measure in it.
   int measurement_layers;
-  // The fines: the groups the screen lets through, or without a screen every group
-  // smaller than the largest.
-  bool is_fine(std::size_t group) const;
   // Edge of LIGGGHTS's neighbour bins [m]; 0: dem_proc's choice (cfddem/case/neighbour_bins.hpp).
   double bin_size;
   std::uint64_t capacity() const;  // shared-memory slots needed

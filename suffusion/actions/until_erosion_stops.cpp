@@ -11,6 +11,7 @@
 #include <deque>
 
 #include "cfddem/case/stage_sections.hpp"
+#include "../fines.hpp"
 #include "stage_action.hpp"
 
 namespace cfddem {
@@ -36,10 +37,7 @@ ErosionEndSpec read_erosion_end(CaseReader& r, const Case& c, const StageSpec& s
 
 class ErosionEnd final : public StageAction {
  public:
-  ErosionEnd(const ErosionEndSpec& spec, const DemSpec& dem) : spec_(spec) {
-    for (const auto& g : dem.particles)
-      if (!dem.screen->holds_group(g.name)) fines_.push_back(g.name);
-  }
+  ErosionEnd(const ErosionEndSpec& spec, const DemSpec& dem) : spec_(spec), fines_(suffusion::fines_group_names(dem)) {}
 
   bool ends_stage(const RowInputs& now, std::string& why) override {
     double eroded = 0, initial = 0;

@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "../fines.hpp"
 #include "stage_action.hpp"
 
 namespace cfddem {
@@ -20,10 +21,7 @@ double time_of(const Observables& row) {
 
 class ErosionRecord final : public StageAction {
  public:
-  explicit ErosionRecord(const DemSpec& dem) {
-    for (const auto& g : dem.particles)
-      if (!dem.screen->holds_group(g.name)) fines_.push_back(g.name);
-  }
+  explicit ErosionRecord(const DemSpec& dem) : fines_(suffusion::fines_group_names(dem)) {}
 
   void record(const RowInputs& in, Observables& row) override {
     if (fines_.empty()) return;
