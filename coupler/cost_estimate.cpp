@@ -128,7 +128,7 @@ std::string stage_settings(const Case& c, const PlannedStage& planned) {
   stage.SetStyle(YAML::EmitterStyle::Flow);
   YAML::Emitter out;
   out << stage;
-  const std::string branch = planned.pressure ? fmt::format("|{:g} Pa", *planned.pressure) : "";
+  const std::string branch = planned.branch_value ? fmt::format("|{:g} Pa", *planned.branch_value) : "";
   return c.stages[planned.index].name + "|" + out.c_str() + branch;
 }
 

@@ -49,11 +49,11 @@ std::filesystem::path default_rates_path();
 
 // What decides how long a planned stage runs, as one line: its resolved settings without
 // its name, duration, skip, output, coupling interval and DEM settings (a converged step
-// does not change how long a rule takes to fire), and its branch's pressure. Equal for
+// does not change how long a rule takes to fire), and its branch's value. Equal for
 // the same stage of cases that differ in size or numerics only.
 std::string stage_settings(const Case& c, const PlannedStage& planned);
 
-// One stage as the run plans it: a stage run once per confining pressure, once per branch.
+// One stage as the run plans it: a stage run once per branch, once in each.
 struct StageCost {
   std::string stage;          // its label, e.g. shear_100kPa
   double steps;               // DEM steps over its whole duration

@@ -114,7 +114,8 @@ json CoupledRun::execute(json done) {
     summary["cost"] = measured_cost(case_, spec, summary);
     // What a reader needs to place the stage without parsing its label.
     summary["stage"] = case_.stages[stages[i].index].name;
-    if (stages[i].pressure) summary["confining_pressure"] = *stages[i].pressure;
+    // The branch's value, under the planned list's name.
+    if (stages[i].branch_value) summary["confining_pressure"] = *stages[i].branch_value;
     // Each stage ends with a checkpoint of the DEM: branches start from one, and a run
     // can be taken up again from it; it supersedes any checkpoint inside the stage.
     disk_.require_room();

@@ -8,16 +8,16 @@ std::vector<PlannedStage> plan(const Case& c) {
   std::vector<PlannedStage> out;
   const auto branch = static_cast<int>(c.branch_point()), count = static_cast<int>(c.stages.size());
   for (int i = 0; i < branch; ++i) out.push_back({i, c.stages[i].name, std::nullopt});
-  for (double p : c.confining_pressures)
+  for (double p : c.branch_values)
     for (int i = branch; i < count; ++i) out.push_back({i, branch_label(c.stages[i].name, p), p, i == branch});
   return out;
 }
 
 StageSpec planned_spec(const Case& c, const PlannedStage& planned) {
   StageSpec stage = c.stages[planned.index];
-  if (planned.pressure) {
-    stage.branch_value = *planned.pressure;
-    stage.dem = stage_dem_at(stage.dem, c.dem, *planned.pressure);
+  if (planned.branch_value) {
+    stage.branch_value = planned.branch_value;
+    stage.dem = stage_dem_at(stage.dem, c.dem, *planned.branch_value);
   }
   return stage;
 }
@@ -37,8 +37,8 @@ std::optional<std::string> starts_from(const Case& c, const std::vector<PlannedS
   return std::nullopt;
 }
 
-std::string branch_label(const std::string& stage, double confining_pressure) {
-  return fmt::format("{}_{:g}kPa", stage, confining_pressure / 1000);
+std::string branch_label(const std::string& stage, double branch_value) {
+  return fmt::format("{}_{:g}kPa", stage, branch_value / 1000);
 }
 
 }  // namespace cfddem

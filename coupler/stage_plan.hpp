@@ -1,5 +1,5 @@
-// The stages in the order they run: the shared ones, then the per-pressure ones once per
-// confining pressure, each branch starting from the last shared stage's checkpoint; and
+// The stages in the order they run: the shared ones, then those run once per branch once
+// per value of the case's planned list, each branch starting from the last shared stage's checkpoint; and
 // where a resumed run takes the plan up again.
 #pragma once
 
@@ -17,15 +17,15 @@ namespace cfddem {
 struct PlannedStage {
   int index;                       // into the case's stages
   std::string label;               // its name in the results
-  std::optional<double> pressure;  // the branch's confining pressure
+  std::optional<double> branch_value;  // the branch's value of the planned list [Pa]
   bool starts_branch = false;
 };
 
 std::vector<PlannedStage> plan(const Case& c);
 
-// The stage's spec as it runs in its branch: the branch's pressure as its branch_value
-// (the servo's target where it says `confining`), and a stiffness number makes the
-// branch's own modulus and step.
+// The stage's spec as it runs in its branch: the branch's value as its branch_value (the
+// servo's target where it says so), and a stiffness number makes the branch's own
+// modulus and step.
 StageSpec planned_spec(const Case& c, const PlannedStage& planned);
 
 // The first planned stage to run: the one after the last that both completed (its
@@ -40,7 +40,7 @@ std::size_t first_to_run(const std::vector<PlannedStage>& stages, const nlohmann
 std::optional<std::string> starts_from(const Case& c, const std::vector<PlannedStage>& stages, std::size_t i,
                                        std::size_t first);
 
-// The label of a per-pressure stage in one branch, e.g. shear_100kPa.
-std::string branch_label(const std::string& stage, double confining_pressure);
+// The label of a stage in one branch, e.g. shear_100kPa (the planned values are stresses).
+std::string branch_label(const std::string& stage, double branch_value);
 
 }  // namespace cfddem

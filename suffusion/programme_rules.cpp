@@ -3,13 +3,17 @@
 // after shearing.
 #include <fmt/format.h>
 
+#include "actions/servo.hpp"
 #include "case_rules.hpp"
 
 namespace cfddem::suffusion {
 
 namespace {
 
-bool servo_on_all_walls(const StageSpec& s) { return s.servo && s.servo->walls.size() == kFaces.size(); }
+bool servo_on_all_walls(const StageSpec& s) {
+  const ServoSpec* servo = servo_of(s);
+  return servo && servo->walls.size() == kFaces.size();
+}
 
 [[noreturn]] void fail(const Case& c, const StageSpec& s, const std::string& expected, const std::string& got) {
   throw CaseError(fmt::format("{}: stage '{}': expected {}, got {}", c.source.string(), s.name, expected, got));

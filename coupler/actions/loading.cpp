@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "cfddem/case/stage_sections.hpp"
+#include "servo.hpp"
 #include "stage_action.hpp"
 
 namespace cfddem {
@@ -18,8 +19,8 @@ LoadingSpec read_loading(CaseReader& r, const Case&, const StageSpec& stage) {
   const auto axis = r.choice("axis", "z", {"x", "y", "z"});
   l.axis = axis[0] - 'x';
   l.strain_rate = r.required<double>("strain_rate", "a strain rate [1/s], compression positive");
-  if (stage.servo)
-    for (Face f : stage.servo->walls)
+  if (const ServoSpec* servo = servo_of(stage))
+    for (Face f : servo->walls)
       if (face_axis(f) == l.axis)
         r.fail("axis", "an axis whose walls are not servo walls", fmt::format("{} (servo wall {})", axis, face_name(f)));
   return l;
@@ -35,27 +36,48 @@ double mass_mean_diameter(const DemSpec& dem) {
   return mass > 0 ? weighted / mass : dem.largest_diameter();
 }
 
+// A loading's friction angle is converged at 0.2 of the Rayleigh step: at 0.3 and 0.4
+// its plateau is 2 deg above 0.2's; consolidation and seepage are converged to 0.6.
+constexpr double kRayleighLoading = 0.25;
+
+// A loading's step, as an accuracy bound.
+Finding loading_step_finding(const StageSpec& s, const DemSpec& dem) {
+  const double ratio = s.dem.timestep / smallest_rayleigh_step(dem, s.dem.youngs_modulus, s.dem.density_scale);
+  return {fmt::format("stage {}: DEM step / Rayleigh step in a loading", s.name), ratio, kRayleighLoading,
+          ratio <= kRayleighLoading,
+          fmt::format("dt_DEM = {:.3g} s{}", s.dem.timestep,
+                      advice(ratio <= kRayleighLoading,
+                             "the friction angle is converged at 0.2; at 0.3 and 0.4 the 5 x 5 x 7.5 specimen's "
+                             "was 2 deg higher (docs/convergence.md): lower the stage's dem.rayleigh_fraction to 0.2")),
+          false};
+}
+
 // Shear is quasi-static while the inertial number I = strain rate x d / sqrt(p / rho)
-// stays below 1e-3; judged at the largest grain and the lowest confining stress, with the
-// stage's scaled density (a scaled mass raises I as its square root).
-std::vector<Finding> loading_findings(const Case& c, const StageSpec& s) {
-  if (!s.servo) return {};
+// stays below 1e-3; judged at the largest grain and the lowest stress the servo holds
+// (the smallest branch value), with the stage's scaled density (a scaled mass raises I as
+// its square root).
+Finding inertial_finding(const Case& c, const StageSpec& s, const ServoSpec& servo) {
   const auto& loading = *s.section<LoadingSpec>("loading");
   double density = 0;
   for (const auto& g : c.dem.particles) density = std::max(density, g.density);
   density *= s.dem.density_scale;
-  const double stress = s.per_confining_pressure
-                            ? *std::min_element(c.confining_pressures.begin(), c.confining_pressures.end())
-                            : s.servo->target_stress;
+  const double stress =
+      s.per_branch ? *std::min_element(c.branch_values.begin(), c.branch_values.end()) : servo.target_stress;
   const auto inertial_number = [&](double d) { return std::abs(loading.strain_rate) * d / std::sqrt(stress / density); };
   const double inertial = inertial_number(c.dem.largest_diameter()), mean_diameter = mass_mean_diameter(c.dem);
-  return {{fmt::format("stage {}: inertial number", s.name), inertial, 1e-3, inertial < 1e-3,
-           fmt::format("strain rate {:g} /s, largest grain {:g} m, confining {:g} Pa{}; {:.3g} at the mean grain "
+  return {fmt::format("stage {}: inertial number", s.name), inertial, 1e-3, inertial < 1e-3,
+           fmt::format("strain rate {:g} /s, largest grain {:g} m, held at {:g} Pa{}; {:.3g} at the mean grain "
                        "({:.3g} m by mass){}",
                        loading.strain_rate, c.dem.largest_diameter(), stress,
                        s.dem.density_scale == 1 ? "" : fmt::format(", density x {:g}", s.dem.density_scale),
                        inertial_number(mean_diameter), mean_diameter,
-                       advice(inertial < kNearLimit * 1e-3, "quasi-static below 1e-3: lower loading.strain_rate"))}};
+                       advice(inertial < kNearLimit * 1e-3, "quasi-static below 1e-3: lower loading.strain_rate"))};
+}
+
+std::vector<Finding> loading_findings(const Case& c, const StageSpec& s) {
+  std::vector<Finding> out{loading_step_finding(s, c.dem)};
+  if (const ServoSpec* servo = servo_of(s)) out.push_back(inertial_finding(c, s, *servo));
+  return out;
 }
 
 class AxialLoading final : public StageAction {
@@ -84,7 +106,7 @@ class AxialLoading final : public StageAction {
 };
 
 const SectionActionRegistration<LoadingSpec> registration{
-    "loading", {read_loading, loading_findings},
+    "loading", {read_loading, loading_findings, nullptr, nullptr, nullptr, {"servo"}},
     [](const LoadingSpec& spec, const ActionContext&) { return std::make_unique<AxialLoading>(spec); }};
 
 }  // namespace

@@ -1,14 +1,78 @@
 // Servo walls: each of the stage's servo walls is moved by its own controller so that
-// the grains' stress on it approaches the target (stage key `servo`).
-#include "cfddem/models/servo.hpp"
+// the grains' stress on it approaches the target (stage key `servo`). A target of
+// `confining` is the branch's value: the stage runs once per value of the case's planned
+// list (`confining_pressures`).
+#include "servo.hpp"
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+
+#include "cfddem/case/stage_sections.hpp"
+#include "cfddem/models/servo.hpp"
 #include "stage_action.hpp"
 
 namespace cfddem {
 
 namespace {
+
+// A stress, or `confining` where the case plans branches (or the stage is checked for
+// its keys only): NaN, the branch's value.
+double read_target(CaseReader& r, const Case& c, const StageSpec& stage) {
+  const bool branching = !c.branch_values.empty() || stage.skipped;
+  const char* expected = branching ? "a positive stress [Pa] or 'confining'"
+                                   : "a positive stress [Pa] (or 'confining', with top-level confining_pressures)";
+  const bool per_branch =
+      r.has("target_stress") && r.raw("target_stress").IsScalar() && r.raw("target_stress").Scalar() == "confining";
+  if (per_branch && !branching) r.fail("target_stress", expected, "'confining' without confining_pressures");
+  return per_branch ? NAN : r.positive("target_stress", expected);
+}
+
+ServoSpec read_servo(CaseReader& r, const Case& c, const StageSpec& stage) {
+  ServoSpec s{};
+  // A controller is made once to judge its parameters, with placeholder settings (the
+  // stage's own are read below).
+  const auto controller = read_named_model(r, "controller", "name", "adaptive", servo_names(), [](const NamedModel& m) {
+    std::map<std::string, double> used;
+    make_servo(m.name, {1, 1, 0.5}, m.parameters, &used);
+    return used;
+  });
+  s.controller = controller.name;
+  s.controller_parameters = controller.parameters;
+  s.walls = r.faces("walls", face_names());
+  s.target_stress = read_target(r, c, stage);
+  s.max_wall_speed = r.positive("max_wall_speed", "a positive speed [m/s]");
+  s.gain = r.optional<double>("gain", 0.5, "a number in (0, 1]");
+  if (!(s.gain > 0 && s.gain <= 1)) r.fail("gain", "a number in (0, 1]", fmt::format("{}", s.gain));
+  if (stage.screen && c.dem.screen && holds_wall(s, c.dem.screen->face))
+    r.fail_beside("screen", "a screen face that is not a servo wall", face_name(c.dem.screen->face));
+  return s;
+}
+
+// The stiffness number kappa = (E / p)^(2/3) of a stage holding a stress p: the contacts'
+// overlap relative to the grain is about kappa^-1. Below 1,000 the grains' compliance,
+// not their arrangement, shapes the stress-strain curve. Taken at the highest stress, in
+// the stages whose stress-strain response is a result: those run once per branch and
+// those that load the specimen (not a preparation that only packs it).
+std::vector<Finding> stiffness_findings(const Case& c, const StageSpec& s) {
+  if (!(s.per_branch || s.has("loading"))) return {};
+  constexpr double kLimit = 1000;
+  const double stress = s.per_branch ? *std::max_element(c.branch_values.begin(), c.branch_values.end())
+                                     : servo_of(s)->target_stress;
+  // A stiffness number given as the limit makes it to rounding.
+  const double kappa =
+      s.dem.stiffness_number > 0 ? s.dem.stiffness_number : std::pow(s.dem.youngs_modulus / stress, 2.0 / 3.0);
+  const char* raise = s.dem.stiffness_number > 0
+                          ? "rigid grains need 1,000 or more: raise the stage's dem.stiffness_number where "
+                            "strength is the result"
+                          : "rigid grains need 1,000 or more: raise the stage's dem.youngs_modulus (and lower "
+                            "its time step with it) where strength is the result";
+  return {{fmt::format("stage {}: stiffness number (E/p)^(2/3)", s.name), kappa, kLimit, kappa >= kLimit,
+           fmt::format("E = {:.3g} Pa at {:.3g} Pa{}", s.dem.youngs_modulus, stress,
+                       advice(kappa >= kLimit / kNearLimit, raise)),
+           false}};
+}
 
 class ServoWalls final : public StageAction {
  public:
@@ -63,11 +127,11 @@ class ServoWalls final : public StageAction {
   std::vector<std::unique_ptr<ServoController>> controllers_;  // one per spec_.walls entry
 };
 
-const StageActionRegistration registration{
+const SectionActionRegistration<ServoSpec> registration{
     "servo",
-    [](const ActionContext& c) {
-      return c.stage.servo ? std::make_unique<ServoWalls>(*c.stage.servo, servo_target(c.stage)) : nullptr;
-    }};
+    {read_servo, stiffness_findings, nullptr, nullptr,
+     [](const std::any& value) { return std::isnan(std::any_cast<const ServoSpec&>(value).target_stress); }},
+    [](const ServoSpec& spec, const ActionContext& c) { return std::make_unique<ServoWalls>(spec, servo_target(c.stage)); }};
 
 }  // namespace
 

@@ -12,6 +12,7 @@
 
 #include "cfddem/case/stage_sections.hpp"
 #include "results.hpp"
+#include "servo.hpp"
 #include "stage_action.hpp"
 
 namespace cfddem {
@@ -26,16 +27,13 @@ struct TargetVoidRatioSpec {
 };
 
 std::vector<Face> read_walls(CaseReader& r, const StageSpec& stage) {
-  std::vector<Face> walls;
-  const auto all = face_names();
-  for (const auto& name : r.optional<std::vector<std::string>>("walls", {"z_max"}, "a list of wall names")) {
-    const auto face = face_from_name(name);
-    if (!face) r.fail("walls", fmt::format("wall names from {}", fmt::join(all, ", ")), name);
-    if (face_axis(*face) != face_axis(walls.empty() ? *face : walls.front()))
-      r.fail("walls", "walls on one axis (the box closes along it)", fmt::format("{} after {}", name, face_name(walls.front())));
-    if (stage.servo && std::count(stage.servo->walls.begin(), stage.servo->walls.end(), *face))
-      r.fail("walls", "walls the stage's servo does not move", name);
-    walls.push_back(*face);
+  const std::vector<Face> walls = r.faces("walls", {"z_max"});
+  const ServoSpec* servo = servo_of(stage);
+  for (Face face : walls) {
+    if (face_axis(face) != face_axis(walls.front()))
+      r.fail("walls", "walls on one axis (the box closes along it)",
+             fmt::format("{} after {}", face_name(face), face_name(walls.front())));
+    if (servo && holds_wall(*servo, face)) r.fail("walls", "walls the stage's servo does not move", face_name(face));
   }
   return walls;
 }
@@ -129,7 +127,7 @@ class TargetVoidRatio final : public StageAction {
 };
 
 const SectionActionRegistration<TargetVoidRatioSpec> registration{
-    "target_void_ratio", {read_target, nullptr}, [](const TargetVoidRatioSpec& spec, const ActionContext& c) {
+    "target_void_ratio", {read_target, nullptr, nullptr, nullptr, nullptr, {"servo"}}, [](const TargetVoidRatioSpec& spec, const ActionContext& c) {
       return std::make_unique<TargetVoidRatio>(spec, c.stage.name);
     }};
 

@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "cfddem/case/stage_sections.hpp"
+#include "servo.hpp"
 #include "stage_action.hpp"
 
 namespace cfddem {
@@ -21,7 +22,7 @@ struct UntilSpec {
 };
 
 UntilSpec read_until(CaseReader& r, const Case&, const StageSpec& stage) {
-  if (!stage.servo) r.fail_here("a stage with a servo (the rule watches the servo walls)");
+  if (!servo_of(stage)) r.fail_here("a stage with a servo (the rule watches the servo walls)");
   return {r.positive("stress_tolerance", 0.01, "a positive relative tolerance"),
           r.positive("kinetic_energy_ratio", 1e-5, "a positive ratio")};
 }
@@ -60,8 +61,8 @@ class UntilSettled final : public StageAction {
 
 // Its section is read only beside a servo, whose walls it watches.
 const SectionActionRegistration<UntilSpec> registration{
-    "until", {read_until, nullptr}, [](const UntilSpec& spec, const ActionContext& c) {
-      return std::make_unique<UntilSettled>(spec, *c.stage.servo, servo_target(c.stage));
+    "until", {read_until, nullptr, nullptr, nullptr, nullptr, {"servo"}}, [](const UntilSpec& spec, const ActionContext& c) {
+      return std::make_unique<UntilSettled>(spec, *servo_of(c.stage), servo_target(c.stage));
     }};
 
 }  // namespace

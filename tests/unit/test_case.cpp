@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "actions/servo.hpp"
 #include "cfddem/case/case.hpp"
 #include "expect_error.hpp"
 
@@ -107,13 +108,13 @@ TEST(Case, SeveralFluidRanksOnlyForADecomposableSolverOverSharedMemory) {
 // parameter the controller used, defaults included, in the shortest form that reads back.
 TEST(Case, AServoControllerTakesItsOwnParameters) {
   const auto c = cfddem::load_case(kQuick, {"stages[3].servo.controller={name: adaptive, smoothing: 0.5}"});
-  EXPECT_EQ(c.stages[3].servo->controller, "adaptive");
-  EXPECT_EQ(c.stages[3].servo->controller_parameters.size(), 3u);
-  EXPECT_DOUBLE_EQ(c.stages[3].servo->controller_parameters.at("smoothing"), 0.5);
+  EXPECT_EQ(cfddem::servo_of(c.stages[3])->controller, "adaptive");
+  EXPECT_EQ(cfddem::servo_of(c.stages[3])->controller_parameters.size(), 3u);
+  EXPECT_DOUBLE_EQ(cfddem::servo_of(c.stages[3])->controller_parameters.at("smoothing"), 0.5);
   EXPECT_NE(c.resolved_yaml.find("controller: {name: adaptive, smoothing: 0.5, integral_share: 1, learning_error: 0.05}"),
             std::string::npos)
       << c.resolved_yaml;
-  EXPECT_EQ(cfddem::load_case(kQuick, {}).stages[3].servo->controller_parameters.at("smoothing"), 0.3);
+  EXPECT_EQ(cfddem::servo_of(cfddem::load_case(kQuick, {}).stages[3])->controller_parameters.at("smoothing"), 0.3);
   const auto e = error_of(kQuick, {"stages[3].servo.controller={name: adaptive, gain: 0.5}"});
   EXPECT_NE(e.find("servo controller adaptive has no parameter 'gain'"), std::string::npos) << e;
 }
@@ -212,8 +213,8 @@ TEST(Case, SeepageMakesTheFlowFacesPressureFaces) {
 TEST(Case, PerPressureStagesComeLastAndSkippedStagesAreLeftOut) {
   const auto c = load_case(kQuick, {"confining_pressures=[100000, 200000]"});
   EXPECT_EQ(c.branch_point(), 3u);
-  EXPECT_TRUE(c.stages[4].per_confining_pressure);
-  EXPECT_TRUE(std::isnan(c.stages[3].servo->target_stress));
+  EXPECT_TRUE(c.stages[4].per_branch);
+  EXPECT_TRUE(std::isnan(cfddem::servo_of(c.stages[3])->target_stress));
   const auto intact = load_case(kQuick, {"stages[2].skip=true"});
   ASSERT_EQ(intact.stages.size(), 4u);
   EXPECT_EQ(intact.stages[2].name, "consolidate");

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <map>
 
+#include "actions/servo.hpp"
 #include "cfddem/case/case.hpp"
 #include "cfddem/case/neighbour_bins.hpp"
 #include "cfddem/case/stability.hpp"
@@ -80,7 +81,7 @@ void add_section(StageSpec& stage, const Case& c, const std::string& key, const 
 StageSpec servo_stage(const Case& c, double target, const std::string& until) {
   StageSpec s{};
   s.name = "consolidate";
-  s.servo = ServoSpec{"adaptive", {kFaces.begin(), kFaces.end()}, target, 0.1, 0.5};
+  s.sections["servo"] = ServoSpec{"adaptive", {kFaces.begin(), kFaces.end()}, target, 0.1, 0.5};
   add_section(s, c, "until", until);
   return s;
 }
@@ -100,7 +101,7 @@ TEST(StagePlan, BranchesRunOncePerConfiningPressureFromTheLastSharedStage) {
   const Case c = load_case(kQuick);
   const auto stages = plan(c);
   const std::size_t shared = c.branch_point(), per_pressure = c.stages.size() - shared;
-  ASSERT_EQ(stages.size(), shared + per_pressure * c.confining_pressures.size());
+  ASSERT_EQ(stages.size(), shared + per_pressure * c.branch_values.size());
   EXPECT_EQ(stages[shared].label, "consolidate_100kPa");
   EXPECT_TRUE(stages[shared].starts_branch);
   EXPECT_FALSE(stages[shared + 1].starts_branch);

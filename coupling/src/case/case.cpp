@@ -121,7 +121,7 @@ void apply_override(YAML::Node root, const std::string& text, const std::string&
 }  // namespace
 
 std::size_t Case::branch_point() const {
-  const auto it = std::find_if(stages.begin(), stages.end(), [](const StageSpec& s) { return s.per_confining_pressure; });
+  const auto it = std::find_if(stages.begin(), stages.end(), [](const StageSpec& s) { return s.per_branch; });
   return static_cast<std::size_t>(it - stages.begin());
 }
 
@@ -228,29 +228,34 @@ Case load_case(const std::filesystem::path& path, const std::vector<std::string>
                    fmt::format("ranks: {}", c.fluid_process.ranks));
   processes.done();
   if (top.has("confining_pressures")) {
-    c.confining_pressures = top.required<std::vector<double>>("confining_pressures", "a list of positive stresses [Pa]");
-    if (std::any_of(c.confining_pressures.begin(), c.confining_pressures.end(), [](double p) { return !(p > 0); }))
+    c.branch_values = top.required<std::vector<double>>("confining_pressures", "a list of positive stresses [Pa]");
+    if (std::any_of(c.branch_values.begin(), c.branch_values.end(), [](double p) { return !(p > 0); }))
       top.fail("confining_pressures", "a list of positive stresses [Pa]",
-               fmt::format("[{}]", fmt::join(c.confining_pressures, ", ")));
+               fmt::format("[{}]", fmt::join(c.branch_values, ", ")));
   }
   std::set<std::string> names;
-  bool branches = false;  // a stage per confining pressure, skipped or not
+  bool branches = false;  // a stage run once per branch, skipped or not
   for (auto& s : top.list("stages")) {
-    // `skip: true` leaves a stage out (e.g. seepage, for the specimen before erosion).
+    // `skip: true` leaves a stage out (e.g. one that runs later from this one's checkpoint).
     const bool skip = s.optional<bool>("skip", false, "true or false");
-    StageSpec stage = read_stage(s, c.dem, c.fluid, c.coupling_interval, c.confining_pressures, skip);
-    branches = branches || stage.per_confining_pressure;
+    StageSpec stage = read_stage(s, c.dem, c.fluid, c.coupling_interval, c.branch_values);
+    stage.skipped = skip;
     read_action_sections(s, c, stage, sections);
+    branches = branches || stage.per_branch;
     if (!names.insert(stage.name).second) s.fail("name", "a stage name used once", stage.name);
-    // A child reads the case the coupler checked; the faces actions make pressure faces
-    // reach it with begin_stage.
+    // A child reads the case the coupler checked: it reads no sections, so it does not
+    // know which stages branch, and the faces actions make pressure faces reach it with
+    // begin_stage.
+    if (sections == ActionSections::Read && stage.dem.stiffness_number > 0 && !stage.per_branch)
+      fail_stiffness_without_branches(s.child("dem"));
     if (stage.fluid && !skip && sections == ActionSections::Read)
       check_fluid_boundaries(stage.boundaries, file, s.path() + ".boundaries");
     if (!skip) c.stages.push_back(stage);
   }
   if (c.stages.empty()) top.fail("stages", "at least one stage without skip: true", "none");
-  if (!c.confining_pressures.empty() && !branches)
-    top.fail("confining_pressures", "a stage with servo target_stress: confining to use them", "none");
+  if (sections == ActionSections::Read && !c.branch_values.empty() && !branches)
+    top.fail("confining_pressures", "a stage with servo target_stress: confining to use them",
+             "none");
   for (std::size_t i = 1; i < c.stages.size(); ++i)
     if (c.stages[i].grain_growth)
       top.fail(fmt::format("stage '{}'", c.stages[i].name),

@@ -47,10 +47,6 @@ namespace {
 // at 0.75-0.8 within its first interval on the quick one; consolidations held to 0.8.
 constexpr double kRayleighStability = 0.5;
 constexpr double kRayleighAdvised = 0.4;  // converged in seepage and consolidation
-// A loading's friction angle is converged at 0.2 of the Rayleigh step: at 0.3 and 0.4
-// its plateau is 2 deg above 0.2's; consolidation and seepage are converged to 0.6.
-constexpr double kRayleighLoading = 0.25;
-
 // `size_scale`: the grains' size against their diameters (a growth starts below 1); the
 // Rayleigh step goes with the radius.
 Finding rayleigh_finding(const std::string& where, double timestep, double youngs_modulus, double density_scale,
@@ -69,18 +65,6 @@ Finding rayleigh_finding(const std::string& where, double timestep, double young
                                          keys)))};
 }
 
-// A loading's step, as an accuracy bound.
-Finding loading_step_finding(const StageSpec& s, const DemSpec& dem) {
-  const double ratio = s.dem.timestep / smallest_rayleigh_step(dem, s.dem.youngs_modulus, s.dem.density_scale);
-  return {fmt::format("stage {}: DEM step / Rayleigh step in a loading", s.name), ratio, kRayleighLoading,
-          ratio <= kRayleighLoading,
-          fmt::format("dt_DEM = {:.3g} s{}", s.dem.timestep,
-                      advice(ratio <= kRayleighLoading,
-                             "the friction angle is converged at 0.2; at 0.3 and 0.4 the 5 x 5 x 7.5 specimen's "
-                             "was 2 deg higher (docs/convergence.md): lower the stage's dem.rayleigh_fraction to 0.2")),
-          false};
-}
-
 // The case's own settings, and each stage that sets its own.
 std::vector<Finding> rayleigh_findings(const Case& c) {
   const DemSpec& dem = c.dem;
@@ -93,7 +77,6 @@ std::vector<Finding> rayleigh_findings(const Case& c) {
       out.push_back(rayleigh_finding(fmt::format("stage {}: ", s.name), s.dem.timestep, s.dem.youngs_modulus,
                                      s.dem.density_scale, dem,
                                      "lower the stage's dem.timestep or dem.rayleigh_fraction", size));
-    if (s.has("loading")) out.push_back(loading_step_finding(s, dem));
   }
   return out;
 }
@@ -181,35 +164,6 @@ Finding bins_finding(const Case& c) {
                       advice(per_particle <= kNearLimit * limit, "raise dem.bin_size, or leave it out for dem_proc's choice"))};
 }
 
-// The stiffness number kappa = (E / p)^(2/3) of a stage holding a stress p: the contacts'
-// overlap relative to the grain is about kappa^-1. Below 1,000 the grains' compliance,
-// not their arrangement, shapes the stress-strain curve. Taken at the highest stress, in
-// the stages whose stress-strain response is a result: those at the confining pressures
-// and those that load the specimen (not a preparation that only packs it).
-std::vector<Finding> stiffness_findings(const Case& c) {
-  std::vector<Finding> out;
-  constexpr double kLimit = 1000;
-  for (const auto& s : c.stages) {
-    if (!s.servo || !(s.per_confining_pressure || s.has("loading"))) continue;
-    const double stress = s.per_confining_pressure
-                              ? *std::max_element(c.confining_pressures.begin(), c.confining_pressures.end())
-                              : s.servo->target_stress;
-    // A stiffness number given as the limit makes it to rounding.
-    const double kappa = s.dem.stiffness_number > 0 ? s.dem.stiffness_number
-                                                    : std::pow(s.dem.youngs_modulus / stress, 2.0 / 3.0);
-    const char* raise = s.dem.stiffness_number > 0
-                            ? "rigid grains need 1,000 or more: raise the stage's dem.stiffness_number where "
-                              "strength is the result"
-                            : "rigid grains need 1,000 or more: raise the stage's dem.youngs_modulus (and lower "
-                              "its time step with it) where strength is the result";
-    out.push_back({fmt::format("stage {}: stiffness number (E/p)^(2/3)", s.name), kappa, kLimit, kappa >= kLimit,
-                   fmt::format("E = {:.3g} Pa at {:.3g} Pa{}", s.dem.youngs_modulus, stress,
-                               advice(kappa >= kLimit / kNearLimit, raise)),
-                   false});
-  }
-  return out;
-}
-
 // What each stage's action sections say (the inertial number of a strain loading, ...).
 std::vector<Finding> section_findings(const Case& c) {
   std::vector<Finding> out;
@@ -228,7 +182,6 @@ std::vector<Finding> stability_report(const Case& c) {
   std::vector<Finding> findings = rayleigh_findings(c);
   findings.push_back(bins_finding(c));
   for (auto& f : section_findings(c)) findings.push_back(f);
-  for (auto& f : stiffness_findings(c)) findings.push_back(f);
   if (c.fluid) {
     auto more = fluid_findings(c);
     findings.insert(findings.end(), more.begin(), more.end());

@@ -8,45 +8,12 @@
 #include <cmath>
 #include <cctype>
 
-#include "cfddem/models/servo.hpp"
 #include "cfddem/case/stability.hpp"
 #include "cfddem/case/stage_sections.hpp"
 
 namespace cfddem {
 
 namespace {
-
-// `target_stress: confining` marks a stage that runs once per confining pressure.
-ServoSpec read_servo(CaseReader r, bool& per_confining_pressure, bool branching) {
-  ServoSpec s{};
-  // A controller is made once to judge its parameters, with placeholder settings (the
-  // stage's own are read below).
-  const auto controller = read_named_model(r, "controller", "name", "adaptive", servo_names(), [](const NamedModel& m) {
-    std::map<std::string, double> used;
-    make_servo(m.name, {1, 1, 0.5}, m.parameters, &used);
-    return used;
-  });
-  s.controller = controller.name;
-  s.controller_parameters = controller.parameters;
-  const auto all = face_names();
-  for (const auto& name : r.optional<std::vector<std::string>>("walls", all, "a list of wall names")) {
-    const auto face = face_from_name(name);
-    if (!face) r.fail("walls", fmt::format("wall names from {}", fmt::join(all, ", ")), name);
-    s.walls.push_back(*face);
-  }
-  const char* expected = branching ? "a positive stress [Pa] or 'confining'"
-                                   : "a positive stress [Pa] (or 'confining', with top-level confining_pressures)";
-  per_confining_pressure = r.has("target_stress") && r.raw("target_stress").IsScalar() &&
-                           r.raw("target_stress").Scalar() == "confining";
-  if (per_confining_pressure && !branching)
-    r.fail("target_stress", expected, "'confining' without confining_pressures");
-  s.target_stress = per_confining_pressure ? NAN : r.positive("target_stress", expected);
-  s.max_wall_speed = r.positive("max_wall_speed", "a positive speed [m/s]");
-  s.gain = r.optional<double>("gain", 0.5, "a number in (0, 1]");
-  if (!(s.gain > 0 && s.gain <= 1)) r.fail("gain", "a number in (0, 1]", fmt::format("{}", s.gain));
-  r.done();
-  return s;
-}
 
 // `timestep` [s] or `rayleigh_fraction` (of the smallest grain's Rayleigh step with this
 // stage's modulus and density scale); given both, they must agree. The case's
@@ -65,20 +32,28 @@ double read_stage_timestep(CaseReader& r, const DemSpec& dem, StageDemSpec& s) {
   return r.positive("timestep", step, "a positive number [s]");
 }
 
-// `stiffness_number` in place of youngs_modulus: each branch's modulus from its own
-// confining pressure, and with it its step, so neither is one number to write down.
-void read_stiffness_number(CaseReader& r, const DemSpec& dem, StageDemSpec& s, double highest_pressure) {
-  s.stiffness_number = r.positive("stiffness_number", "a positive stiffness number (E/p)^(2/3)");
-  if (!(highest_pressure > 0))
-    r.fail("stiffness_number", "a stage run once per confining pressure (servo target_stress: confining)",
+}  // namespace
+
+void fail_stiffness_without_branches(const CaseReader& dem) {
+  dem.fail("stiffness_number", "a stage run once per confining pressure (servo target_stress: confining)",
            "a stage without");
+}
+
+namespace {
+
+// `stiffness_number` in place of youngs_modulus: each branch's modulus from its own value
+// (a stress), and with it its step, so neither is one number to write down. (That the
+// stage runs once per branch is checked once its sections are read: load_case.)
+void read_stiffness_number(CaseReader& r, const DemSpec& dem, StageDemSpec& s, double highest_value) {
+  s.stiffness_number = r.positive("stiffness_number", "a positive stiffness number (E/p)^(2/3)");
+  if (!(highest_value > 0)) fail_stiffness_without_branches(r);
   for (const char* fixed : {"youngs_modulus", "timestep"})
     if (r.has(fixed))
       r.fail(fixed, "no value beside stiffness_number (each branch takes its own modulus and step)",
              YAML::Dump(r.raw(fixed)));
   s.rayleigh_fraction = r.positive("rayleigh_fraction", "a positive fraction of the Rayleigh step, "
                                    "which a stiffness number needs");
-  s = stage_dem_at(s, dem, highest_pressure);
+  s = stage_dem_at(s, dem, highest_value);
 }
 
 // The stage's duration bounds its growth: the grains must reach full size inside it.
@@ -96,9 +71,9 @@ GrainGrowthSpec read_grain_growth(CaseReader r, double stage_duration) {
 
 // A stage's own DEM settings, the case's where it sets none. A scaled density makes
 // fines settle and follow the fluid slower (their drag relaxation time grows with it),
-// so with fluid it is taken only when the stage says so. `highest_pressure` [Pa]: the
-// highest confining pressure of a stage run once per pressure, 0 for any other.
-StageDemSpec read_stage_dem(CaseReader r, const DemSpec& dem, bool with_fluid, double highest_pressure) {
+// so with fluid it is taken only when the stage says so. `highest_value` [Pa]: the planned
+// list's largest value, 0 without one.
+StageDemSpec read_stage_dem(CaseReader r, const DemSpec& dem, bool with_fluid, double highest_value) {
   StageDemSpec s{};
   s.density_scale = r.positive("density_scale", 1.0, "a positive factor on the grains' inertia");
   const bool scaled_with_fluid = r.optional<bool>("density_scale_with_fluid", false, "true or false");
@@ -108,7 +83,7 @@ StageDemSpec read_stage_dem(CaseReader r, const DemSpec& dem, bool with_fluid, d
            "set density_scale_with_fluid: true to take it anyway)",
            fmt::format("{}", s.density_scale));
   if (r.has("stiffness_number")) {
-    read_stiffness_number(r, dem, s, highest_pressure);
+    read_stiffness_number(r, dem, s, highest_value);
   } else {
     s.youngs_modulus = r.positive("youngs_modulus", dem.contact.youngs_modulus, "a positive modulus [Pa]");
     s.timestep = read_stage_timestep(r, dem, s);
@@ -119,10 +94,8 @@ StageDemSpec read_stage_dem(CaseReader r, const DemSpec& dem, bool with_fluid, d
 
 }  // namespace
 
-// The engine's own keys of a stage. A `skipped` one is checked for its keys, not for
-// what only a stage that runs needs (its confining pressures).
 StageSpec read_stage(CaseReader& r, const DemSpec& dem, const std::optional<FluidSpec>& fluid, int case_interval,
-                     const std::vector<double>& confining_pressures, bool skipped) {
+                     const std::vector<double>& branch_values) {
   StageSpec s{};
   // It names files and HDF5 groups, and goes into paths LIGGGHTS takes.
   const char* name_rule = "a stage name of letters, digits, '_', '-' and '.'";
@@ -138,12 +111,9 @@ StageSpec read_stage(CaseReader& r, const DemSpec& dem, const std::optional<Flui
     r.fail("coupling_interval", "a positive whole number of DEM steps", fmt::format("{}", s.coupling_interval));
   s.fluid = r.optional<bool>("fluid", fluid.has_value(), "true or false");
   if (s.fluid && !fluid) r.fail("fluid", "false (the case has no fluid section)", "true");
-  if (r.has("servo"))
-    s.servo = read_servo(r.child("servo"), s.per_confining_pressure, !confining_pressures.empty() || skipped);
-  const double highest_pressure = s.per_confining_pressure && !confining_pressures.empty()
-                                      ? *std::max_element(confining_pressures.begin(), confining_pressures.end())
-                                      : 0.0;
-  s.dem = read_stage_dem(r.child_or_empty("dem"), dem, s.fluid, highest_pressure);
+  const double highest_value =
+      branch_values.empty() ? 0.0 : *std::max_element(branch_values.begin(), branch_values.end());
+  s.dem = read_stage_dem(r.child_or_empty("dem"), dem, s.fluid, highest_value);
   const double exchange_time = s.coupling_interval * s.dem.timestep;
   s.integrate = r.optional<bool>("integrate", true, "true or false");
   s.output_interval = r.positive("output_interval", std::max(exchange_time, s.duration / 200),
@@ -162,32 +132,42 @@ StageSpec read_stage(CaseReader& r, const DemSpec& dem, const std::optional<Flui
   s.friction = r.optional<double>("friction", dem.contact.friction, "a non-negative friction coefficient");
   if (!(s.friction >= 0)) r.fail("friction", "a non-negative friction coefficient", fmt::format("{}", s.friction));
   if (s.screen && !dem.screen) r.fail("screen", "false (dem.screen is not defined)", "true");
-  if (s.screen && s.servo &&
-      std::find(s.servo->walls.begin(), s.servo->walls.end(), dem.screen->face) != s.servo->walls.end())
-    r.fail("screen", "a screen face that is not a servo wall", face_name(dem.screen->face));
   return s;
 }
 
+namespace {
+
+// Reads the section (after those it must come after, where the stage has them), once.
+void read_section(CaseReader& r, const Case& c, StageSpec& s, const std::string& key) {
+  if (s.has(key)) return;
+  const auto& registered = stage_sections();
+  const StageSection* section = registered.find(key);
+  if (!section) {
+    auto valid = r.known();
+    for (const auto& name : registered.names()) valid.push_back(name);
+    std::sort(valid.begin(), valid.end());
+    r.unknown(key, valid);
+  }
+  for (const auto& first : section->after)
+    if (r.has(first)) read_section(r, c, s, first);
+  CaseReader reader = r.child(key);
+  const std::any& value = s.sections[key] = section->read(reader, c, s);
+  reader.done();
+  if (section->fluid_faces) section->fluid_faces(value, s.boundaries);
+  if (section->per_branch && section->per_branch(value)) s.per_branch = true;
+}
+
+}  // namespace
+
 // Every stage key the engine did not read belongs to a stage action, which reads it.
 void read_action_sections(CaseReader& r, const Case& c, StageSpec& s, ActionSections mode) {
-  const auto& registered = stage_sections();
   for (const auto& key : r.unread()) {
-    const StageSection* registered_section = registered.find(key);
-    if (mode == ActionSections::Unread) {
-      r.raw(key);
-      s.sections[key];
+    if (mode == ActionSections::Read) {
+      read_section(r, c, s, key);
       continue;
     }
-    if (!registered_section) {
-      auto valid = r.known();
-      for (const auto& name : registered.names()) valid.push_back(name);
-      std::sort(valid.begin(), valid.end());
-      r.unknown(key, valid);
-    }
-    CaseReader section = r.child(key);
-    s.sections[key] = registered_section->read(section, c, s);
-    section.done();
-    if (registered_section->fluid_faces) registered_section->fluid_faces(s.sections[key], s.boundaries);
+    r.raw(key);
+    s.sections[key];
   }
   r.done();
 }
@@ -200,22 +180,21 @@ void check_stage_order(const Case& c, const CaseReader& top) {
   for (std::size_t i = 0; i < c.stages.size(); ++i) {
     const StageSpec& s = c.stages[i];
     const std::string where = fmt::format("stage '{}'", s.name);
-    if (s.per_confining_pressure && i == 0)
+    if (s.per_branch && i == 0)
       top.fail(where, "a shared stage before the per-pressure stages (they branch from its checkpoint)", "none");
-    if (branched && !s.per_confining_pressure)
-      top.fail(where, "per-pressure stages (target_stress: confining) only at the end, together",
-               "a shared stage after them");
-    if (s.per_confining_pressure && s.fluid)
+    if (branched && !s.per_branch)
+      top.fail(where, "per-pressure stages only at the end, together", "a shared stage after them");
+    if (s.per_branch && s.fluid)
       top.fail(where, "fluid: false (the branches restart the DEM only)", "a per-pressure stage with fluid");
-    branched = branched || s.per_confining_pressure;
+    branched = branched || s.per_branch;
   }
 }
 
 
-StageDemSpec stage_dem_at(const StageDemSpec& s, const DemSpec& dem, double confining_pressure) {
+StageDemSpec stage_dem_at(const StageDemSpec& s, const DemSpec& dem, double branch_value) {
   if (!(s.stiffness_number > 0)) return s;
   StageDemSpec at = s;
-  at.youngs_modulus = confining_pressure * std::pow(s.stiffness_number, 1.5);
+  at.youngs_modulus = branch_value * std::pow(s.stiffness_number, 1.5);
   at.timestep = s.rayleigh_fraction * smallest_rayleigh_step(dem, at.youngs_modulus, s.density_scale);
   return at;
 }

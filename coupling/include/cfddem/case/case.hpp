@@ -135,16 +135,6 @@ struct FluidSpec {
   std::uint64_t cell_count() const { return static_cast<std::uint64_t>(cells[0]) * cells[1] * cells[2]; }
 };
 
-// Walls held at a target stress by the coupler's servo during a stage.
-struct ServoSpec {
-  std::string controller;    // servo controller name
-  std::vector<Face> walls;   // the servo walls (the others keep their velocity)
-  double target_stress;      // [Pa], compression positive; NaN: the branch's value (`confining`)
-  double max_wall_speed;     // [m/s]
-  double gain;               // fraction of the stress error closed per interval
-  std::map<std::string, double> controller_parameters;  // the controller's own, defaults included
-};
-
 // The DEM's numerical settings for one stage (stage key `dem`; the case's `dem` values
 // where the stage sets none). dem_proc applies them as the stage begins, to the
 // specimen it continues from.
@@ -154,11 +144,11 @@ struct StageDemSpec {
   // The grains' inertia is this times their mass, their weight is not (gravity acts on
   // the true mass): a quasi-static stage may run at larger steps.
   double density_scale;   // [-]
-  // A stage run once per confining pressure p may set its modulus by the stiffness number
-  // kappa = (E / p)^(2/3) instead, so that every branch's contacts overlap alike; its step
-  // is then rayleigh_fraction of the Rayleigh step at each branch's modulus. 0 where unset;
-  // youngs_modulus and timestep then hold the branch at the highest pressure's (the
-  // stiffest, a safe figure for what does not know the branch).
+  // A stage run once per branch, whose value is the stress p the branch holds, may set its
+  // modulus by the stiffness number kappa = (E / p)^(2/3) instead, so that every branch's
+  // contacts overlap alike; its step is then rayleigh_fraction of the Rayleigh step at each
+  // branch's modulus. 0 where unset; youngs_modulus and timestep then hold the branch at
+  // the largest value's (the stiffest, a safe figure for what does not know the branch).
   double stiffness_number;   // [-]
   double rayleigh_fraction;  // [-], 0 where the step was given in seconds
 };
@@ -173,9 +163,9 @@ struct GrainGrowthSpec {
   double duration;       // [s]
 };
 
-// The stage's DEM settings in the branch at confining pressure p [Pa] (or as they are,
-// where the stage sets no stiffness number).
-StageDemSpec stage_dem_at(const StageDemSpec& s, const DemSpec& dem, double confining_pressure);
+// The stage's DEM settings in the branch of value p [Pa] (or as they are, where the stage
+// sets no stiffness number).
+StageDemSpec stage_dem_at(const StageDemSpec& s, const DemSpec& dem, double branch_value);
 // What dem_proc is sent as a stage begins (protocol::Request::dem_settings), and back
 // (throws naming a missing setting).
 std::map<std::string, double> dem_settings(const StageDemSpec& s);
@@ -190,7 +180,6 @@ struct StageSpec {
   double snapshot_interval;  // simulated time between snapshots for ParaView [s]
   int coupling_interval;     // DEM steps per exchange in this stage (default: the case's)
   Boundaries boundaries;     // the fluid's, with this stage's overrides applied
-  std::optional<ServoSpec> servo;
   bool screen;               // the DEM's screen face is open
   bool gravity;              // the grains have weight (dem.gravity) in this stage
   std::optional<GrainGrowthSpec> grain_growth;
@@ -198,9 +187,12 @@ struct StageSpec {
   // a specimen is packed to a dense state; the contact's friction otherwise.
   double friction;
   StageDemSpec dem;
-  // Its servo's target is the confining pressure of each branch (case
-  // `confining_pressures`): the stage runs once per pressure.
-  bool per_confining_pressure;
+  // The stage runs once per value of the case's planned list (Case::branch_values), as
+  // one of its sections asks (StageSection::per_branch).
+  bool per_branch;
+  // Left out of the run (`skip: true`, or after `--until`): checked for its keys only, not
+  // for what only a stage that runs needs (a planned list to branch over).
+  bool skipped;
   // In a planned stage of a branch, that branch's value of the planned list [Pa]
   // (planned_spec sets it; the actions read it, the servo as its target).
   std::optional<double> branch_value;
@@ -217,11 +209,6 @@ struct StageSpec {
     return it == sections.end() ? nullptr : std::any_cast<T>(&it->second);
   }
 };
-
-// The stress a stage's servo holds: its own target, or in a branch the branch's value.
-inline double servo_target(const StageSpec& s) {
-  return std::isnan(s.servo->target_stress) ? s.branch_value.value_or(NAN) : s.servo->target_stress;
-}
 
 struct SupervisionSpec {
   double reply_timeout;      // [s] a child that does not answer within this ends the run
@@ -252,9 +239,10 @@ struct Case {
   TransportSpec transport;
   ProcessSpec dem_process, fluid_process;
   std::vector<StageSpec> stages;
-  // After the last shared stage the specimen branches: the per-pressure stages run
-  // from its checkpoint once for each of these [Pa].
-  std::vector<double> confining_pressures;
+  // The planned list (top-level key `confining_pressures` [Pa]): after the last shared
+  // stage the specimen branches, and the stages run once per branch run from its
+  // checkpoint once for each of these values.
+  std::vector<double> branch_values;
   std::string resolved_yaml; // the complete case with every default filled in
 
   double exchange_time() const { return coupling_interval * dem.timestep; }

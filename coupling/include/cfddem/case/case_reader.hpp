@@ -1,11 +1,12 @@
 // Reads one section of a case file: walks a YAML map, remembers which keys were read,
 // writes defaults back into the tree (so the resolved case holds them) and reports a bad
 // or unknown key with the file and the full key path. The case reader uses it, and so do
-// the coupler's stage actions for their own stage sections.
+// the stage actions for their own stage sections.
 #pragma once
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -69,6 +70,18 @@ class CaseReader {
   Vec3 vec3(const std::string& key, const Vec3& fallback, const char* expected) {
     if (!node_[key]) node_[key] = std::vector<double>(fallback.begin(), fallback.end());
     return vec3(key, expected);
+  }
+
+  // A list of wall names (x_min, ..., z_max).
+  std::vector<Face> faces(const std::string& key, const std::vector<std::string>& fallback) {
+    const auto all = face_names();
+    std::vector<Face> out;
+    for (const auto& name : optional<std::vector<std::string>>(key, fallback, "a list of wall names")) {
+      const auto face = face_from_name(name);
+      if (!face) fail(key, fmt::format("wall names from {}", fmt::join(all, ", ")), name);
+      out.push_back(*face);
+    }
+    return out;
   }
 
   Box box(const std::string& key) {
@@ -243,5 +256,19 @@ class CaseReader {
   const std::string& file_;
   std::set<std::string> used_;
 };
+
+// A model chosen by name with parameters of its own (a drag law, a servo controller).
+struct NamedModel {
+  std::string name;
+  std::map<std::string, double> parameters;
+};
+// Makes the model from its name and given parameters and gives every parameter it used;
+// throws std::invalid_argument on one it does not have.
+using ModelCheck = std::function<std::map<std::string, double>(const NamedModel&)>;
+// `KEY: NAME`, or `KEY: {NAME_KEY: NAME, PARAMETER: number, ...}`; the resolved case holds
+// every parameter the model used, defaults included.
+NamedModel read_named_model(CaseReader& r, const std::string& key, const std::string& name_key,
+                            const std::string& fallback, const std::vector<std::string>& names,
+                            const ModelCheck& used_by);
 
 }  // namespace cfddem

@@ -1,5 +1,5 @@
-// A stage's own sections beyond the engine's keys (`until`, `loading`, ...): each belongs
-// to a stage action of the coupler, which registers from its own file how the section is
+// A stage's own sections beyond the engine's keys (`servo`, `until`, `loading`, ...): each
+// belongs to a stage action of the coupler or of an application, which registers from its own file how the section is
 // read and what `cfddem check` says about it. The case reader hands every stage key it
 // does not read itself to these; a key nobody registered is an error listing the valid
 // ones.
@@ -30,6 +30,12 @@ struct StageSection {
   std::function<void(const std::any& value, Boundaries& boundaries)> fluid_faces;
   // The fastest fluid speed [m/s] the section may drive, for the Courant estimate (may be unset).
   std::function<double(const Case& c, const std::any& value)> fluid_speed;
+  // Whether the section's value makes its stage run once per value of the case's planned
+  // list (may be unset: it does not).
+  std::function<bool(const std::any& value)> per_branch;
+  // Sections read before this one where the stage has them, so that its reader finds
+  // their values in the stage (a rule that watches the servo's walls).
+  std::vector<std::string> after;
 };
 
 using StageSections = Table<StageSection>;
