@@ -91,7 +91,7 @@ void print_cost(const std::vector<StageCost>& costs, const DemRates& rates, spdl
     particle_steps += s.particle_steps, wall += s.wall_seconds, core_hours += s.core_hours;
     expected_wall += s.expected_wall_seconds, expected_core_hours += s.expected_core_hours;
   }
-  log.info("  total: {:.4g} particle-steps, {}, {:.3g} core-h at most (eroded grains leave); expected {}, {:.3g} core-h",
+  log.info("  total: {:.4g} particle-steps, {}, {:.3g} core-h at most (grains removed beyond a screen leave); expected {}, {:.3g} core-h",
            particle_steps, duration_text(wall), core_hours, duration_text(expected_wall), expected_core_hours);
 }
 
@@ -203,6 +203,21 @@ int execute_run(const Case& c, RunFolder& folder, const json& done, bool resumin
   return status;
 }
 
+}  // namespace
+
+ScriptCommands& script_commands() {
+  static ScriptCommands table("Python subcommand");
+  return table;
+}
+
+namespace {
+const Registration<ScriptCommands> sweep{
+    script_commands(), "sweep",
+    "run a case over combinations of key values and chart cost against accuracy (cfddem sweep --help)"};
+const Registration<ScriptCommands> campaign{script_commands(), "campaign",
+                                            "run every specimen of a programme, resume interrupted ones, then "
+                                            "figures and tables over all (cfddem campaign --help); --slurm writes "
+                                            "a job array instead"};
 }  // namespace
 
 int exec_script(const std::string& name, const std::vector<std::string>& arguments) {

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "cfddem/models/registry.hpp"
+
 namespace cfddem {
 
 struct RunOptions {
@@ -20,9 +22,13 @@ int run_case(const std::filesystem::path& case_path, const RunOptions& options);
 // `cfddem resume RUN_DIR`: continues an interrupted or failed run after the last stage
 // that completed and left its checkpoint, with the folder's resolved case.
 int resume_run(const std::filesystem::path& run_folder);
-// Subcommands written in Python (coupler/<name>.py, suffusion/analyse.py; installed beside cfddem as
-// cfddem_<name>.py): `render` and `sweep`. Replaces this process with the script.
+// Subcommands written in Python, installed beside cfddem as cfddem_<name>.py (`render`,
+// `report`, `sweep`, ...). Replaces this process with the script.
 int exec_script(const std::string& name, const std::vector<std::string>& arguments);
+// The Python subcommands that parse their own arguments, {name: help}: the engine's
+// (sweep, campaign) and those an application registers from its own file.
+using ScriptCommands = Table<std::string>;
+ScriptCommands& script_commands();
 // Prints the case's stability figures and its cost estimate at the DEM rates of
 // `rates` (a rate file; empty: the default one, cost_estimate.hpp).
 int check_case(const std::filesystem::path& case_path, const std::vector<std::string>& overrides,

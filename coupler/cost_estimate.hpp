@@ -57,7 +57,7 @@ std::string stage_settings(const Case& c, const PlannedStage& planned);
 struct StageCost {
   std::string stage;          // its label, e.g. shear_100kPa
   double steps;               // DEM steps over its whole duration
-  double particles;           // at most: every slot the case fills (eroded grains leave)
+  double particles;           // at most: every slot the case fills (grains removed beyond a screen leave)
   double particle_steps;
   double wall_seconds;        // its DEM ranks sharing the work, at the stage's own rate where measured
   double core_hours;          // the DEM's ranks and, with fluid, the fluid's for the wall time

@@ -21,16 +21,10 @@ namespace {
   std::_Exit(status);
 }
 
-// Subcommands written in Python (coupler/<name>.py, suffusion/analyse.py) parse their own arguments.
+// Subcommands written in Python (cfddem::script_commands) parse their own arguments.
 std::vector<CLI::App*> add_script_commands(CLI::App& app) {
-  const std::vector<std::pair<std::string, std::string>> scripts{
-      {"sweep", "run a case over combinations of key values and chart cost against accuracy (cfddem sweep --help)"},
-      {"campaign",
-       "run every specimen of a programme, resume interrupted ones, then figures and tables over all "
-       "(cfddem campaign --help); --slurm writes a job array instead"},
-      {"analyse", "the paper's figures and table3.md from a run folder or a folder of runs"}};
   std::vector<CLI::App*> out;
-  for (const auto& [name, help] : scripts) {
+  for (const auto& [name, help] : cfddem::script_commands().entries()) {
     auto* sub = app.add_subcommand(name, help);
     sub->prefix_command();
     sub->set_help_flag();  // --help is the script's own
@@ -43,7 +37,7 @@ std::vector<CLI::App*> add_script_commands(CLI::App& app) {
 
 int main(int argc, char** argv) {
   cfddem::stop_signals::ignore_broken_pipes();
-  CLI::App app{"cfddem: coupled CFD-DEM simulations of suffusion and triaxial tests"};
+  CLI::App app{"cfddem: coupled CFD-DEM simulations (LIGGGHTS with a native or an OpenFOAM fluid solver)"};
   app.require_subcommand(1);
   std::string case_path;
   cfddem::RunOptions options;

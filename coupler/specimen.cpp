@@ -91,7 +91,7 @@ double mass_inside(const WallBox& box, const Segment& segment, const DemSpec& de
 Layers measure_layers(const WallBox& box, const Segment& segment, const DemSpec& dem) {
   const auto& s = segment.slots();
   // Across the whole section, so that a layer holds as many grains as it can (with a
-  // lateral inset too the quick specimen's layers held 64 fines, 25 % counting noise), and
+  // lateral inset too the quick specimen's layers held 64 small grains each, 25 % counting noise), and
   // inset along z only, away from the looser packing against the end walls.
   Box inner = box.bounds;
   inner.min[2] += dem.measurement_inset;

@@ -1,10 +1,10 @@
 # The suffusion programme of the reference paper as an application of the engine: its
-# stage actions (actions/: seepage, the erosion and fines records, the end of erosion),
-# the order its stages must come in (a rule the coupler checks before a run), its figures
-# and tables (`cfddem analyse`), and what the engine's sweep, campaign, render and report
+# stage actions (actions/: seepage, the erosion and fines records, the end of erosion, the
+# triaxial test's measures), the order its stages must come in (a rule the coupler checks
+# before a run), its figures and tables (`cfddem analyse`, commands.cpp), and what the engine's sweep, campaign, render and report
 # show of it (app.py). Every file in actions/ registers itself, as the engine's do.
 file(GLOB suffusion_actions CONFIGURE_DEPENDS actions/*.cpp)
-add_library(cfddem_suffusion OBJECT programme_rules.cpp fines.cpp ${suffusion_actions})
+add_library(cfddem_suffusion OBJECT programme_rules.cpp commands.cpp fines.cpp ${suffusion_actions})
 target_link_libraries(cfddem_suffusion PUBLIC cfddem_driver)
 target_link_libraries(cfddem PRIVATE cfddem_suffusion)
 

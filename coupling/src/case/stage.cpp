@@ -70,7 +70,7 @@ GrainGrowthSpec read_grain_growth(CaseReader r, double stage_duration) {
 }
 
 // A stage's own DEM settings, the case's where it sets none. A scaled density makes
-// fines settle and follow the fluid slower (their drag relaxation time grows with it),
+// small grains settle and follow the fluid slower (their drag relaxation time grows with it),
 // so with fluid it is taken only when the stage says so. `highest_value` [Pa]: the planned
 // list's largest value, 0 without one.
 StageDemSpec read_stage_dem(CaseReader r, const DemSpec& dem, bool with_fluid, double highest_value) {
@@ -79,7 +79,7 @@ StageDemSpec read_stage_dem(CaseReader r, const DemSpec& dem, bool with_fluid, d
   const bool scaled_with_fluid = r.optional<bool>("density_scale_with_fluid", false, "true or false");
   if (with_fluid && s.density_scale != 1 && !scaled_with_fluid)
     r.fail("density_scale",
-           "1 in a stage with fluid (a scaled mass changes how the fines settle and follow the flow; "
+           "1 in a stage with fluid (a scaled mass changes how the grains settle and follow the flow; "
            "set density_scale_with_fluid: true to take it anyway)",
            fmt::format("{}", s.density_scale));
   if (r.has("stiffness_number")) {
@@ -105,7 +105,7 @@ StageSpec read_stage(CaseReader& r, const DemSpec& dem, const std::optional<Flui
       }))
     r.fail("name", name_rule, fmt::format("'{}'", s.name));
   s.duration = r.positive("duration", "a positive number [s]");
-  // A stage of its own interval: e.g. a sweep of the seepage's interval on one prepared specimen.
+  // A stage of its own interval: e.g. a sweep of one stage's interval on one prepared specimen.
   s.coupling_interval = r.optional<int>("coupling_interval", case_interval, "a positive whole number of DEM steps");
   if (s.coupling_interval <= 0)
     r.fail("coupling_interval", "a positive whole number of DEM steps", fmt::format("{}", s.coupling_interval));
@@ -126,7 +126,7 @@ StageSpec read_stage(CaseReader& r, const DemSpec& dem, const std::optional<Flui
     r.fail("boundaries", "no fluid boundaries (the case has no fluid section)", "some");
   }
   s.screen = r.optional<bool>("screen", false, "true or false");
-  // Off while a specimen is packed, so that the fines cannot fall through the skeleton.
+  // Off while a specimen is packed, so that small grains cannot fall through the large ones.
   s.gravity = r.optional<bool>("gravity", true, "true or false");
   if (r.has("grain_growth")) s.grain_growth = read_grain_growth(r.child("grain_growth"), s.duration);
   s.friction = r.optional<double>("friction", dem.contact.friction, "a non-negative friction coefficient");

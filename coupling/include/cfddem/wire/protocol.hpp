@@ -152,7 +152,7 @@ struct Request {
   double duration = 0;  // [s] the DEM's steps take the stage's step each, the fluid takes the time
   std::string path;
   nlohmann::json walls = nlohmann::json::object();
-  // Pressure faces whose value the coupler sets for this stage (a seepage's inlet).
+  // Pressure faces whose value the coupler sets for this stage (an application's inlet, say).
   std::map<std::string, double> pressures;
   // BeginStage, to dem_proc: the stage's DEM settings as planned, a branch's its own
   // (youngs_modulus [Pa], timestep [s], density_scale; cfddem::dem_settings).
