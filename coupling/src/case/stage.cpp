@@ -145,7 +145,9 @@ void read_section(CaseReader& r, const Case& c, StageSpec& s, const std::string&
   if (!section) {
     auto valid = r.known();
     for (const auto& name : registered.names()) valid.push_back(name);
+    // A section already read is among the reader's known keys too.
     std::sort(valid.begin(), valid.end());
+    valid.erase(std::unique(valid.begin(), valid.end()), valid.end());
     r.unknown(key, valid);
   }
   for (const auto& first : section->after)
