@@ -33,21 +33,18 @@ std::vector<CLI::App*> add_script_commands(CLI::App& app) {
   return out;
 }
 
-}  // namespace
+// `--set key=value`, repeatable, for `run` and `check`.
+void add_overrides(CLI::App* sub, std::vector<std::string>& overrides) {
+  sub->add_option("--set", overrides, "override a case key: key.sub=value (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+}
 
-int main(int argc, char** argv) {
-  cfddem::stop_signals::ignore_broken_pipes();
-  CLI::App app{"cfddem: coupled CFD-DEM simulations (LIGGGHTS with a native or an OpenFOAM fluid solver)"};
-  app.require_subcommand(1);
-  std::string case_path;
-  cfddem::RunOptions options;
-
+CLI::App* add_run_command(CLI::App& app, std::string& case_path, cfddem::RunOptions& options) {
   auto* run = app.add_subcommand("run", "run a case");
   run->add_option("case", case_path, "case file (YAML)")->required();
   run->add_option("--out", options.out, "run folder (default runs/<case name>)");
-  run->add_option("--set", options.overrides, "override a case key: key.sub=value (repeatable)")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  add_overrides(run, options.overrides);
   auto* from = run->add_option("--from", options.from,
                                "start from this run's checkpoint at the end of --stage (the same specimen; "
                                "the case's settings apply from the next stage on)");
@@ -57,31 +54,45 @@ int main(int argc, char** argv) {
   run->add_option("--until", options.until,
                   "run the case's stages up to this one (its name) and skip the later ones, e.g. --from a "
                   "prepared specimen --stage prepare --until seepage");
+  return run;
+}
 
-  std::string run_folder;
-  auto* resume = app.add_subcommand("resume", "continue an interrupted or failed run from its last stage checkpoint");
-  resume->add_option("run_folder", run_folder, "the run's folder")->required();
+struct CheckOptions {
+  std::string rates;
+  bool stage_settings = false;
+};
 
+void add_check_command(CLI::App& app, std::string& case_path, std::vector<std::string>& overrides,
+                       CheckOptions& check_options) {
   auto* check = app.add_subcommand("check", "validate a case and print its stability figures");
   check->add_option("case", case_path, "case file (YAML)")->required();
-  check->add_option("--set", options.overrides, "override a case key: key.sub=value (repeatable)")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  std::string rates;
-  check->add_option("--rates", rates,
+  add_overrides(check, overrides);
+  check->add_option("--rates", check_options.rates,
                     "DEM rate file for the cost estimate (default $CFDDEM_RATES or ~/.local/share/cfddem/rates.json, "
                     "written by scripts/measure_rates.py)");
-  bool stage_settings = false;
-  check->add_flag("--stage-settings", stage_settings,
+  check->add_flag("--stage-settings", check_options.stage_settings,
                   "print instead, as JSON, each planned stage's settings that decide how long it runs, and the "
                   "particles (what the rate file's stage lengths are matched by; scripts/measure_rates.py)");
+}
 
+}  // namespace
+
+int main(int argc, char** argv) {
+  cfddem::stop_signals::ignore_broken_pipes();
+  CLI::App app{"cfddem: coupled CFD-DEM simulations (LIGGGHTS with a native or an OpenFOAM fluid solver)"};
+  app.require_subcommand(1);
+  std::string case_path, run_folder;
+  cfddem::RunOptions options;
+  CheckOptions check_options;
+  auto* run = add_run_command(app, case_path, options);
+  auto* resume = app.add_subcommand("resume", "continue an interrupted or failed run from its last stage checkpoint");
+  resume->add_option("run_folder", run_folder, "the run's folder")->required();
+  add_check_command(app, case_path, options.overrides, check_options);
   auto* render = app.add_subcommand("render", "pictures of a run from its snapshots, into RUN_FOLDER/pictures");
   render->add_option("run_folder", run_folder, "the run's folder")->required();
   auto* report = app.add_subcommand(
       "report", "an HTML report of a run or a campaign into FOLDER/report (index.html; cfddem run writes it too)");
   report->add_option("folder", run_folder, "a run's folder, or a campaign's")->required();
-
   const auto script_commands = add_script_commands(app);
 
   CLI11_PARSE(app, argc, argv);
@@ -94,8 +105,8 @@ int main(int argc, char** argv) {
     if (*report) return cfddem::exec_script("report", {run_folder});
     for (auto* sub : script_commands)
       if (*sub) return cfddem::exec_script(sub->get_name(), sub->remaining());
-    if (stage_settings) return cfddem::print_stage_settings(case_path, options.overrides);
-    return cfddem::check_case(case_path, options.overrides, rates);
+    if (check_options.stage_settings) return cfddem::print_stage_settings(case_path, options.overrides);
+    return cfddem::check_case(case_path, options.overrides, check_options.rates);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

@@ -166,7 +166,7 @@ def chart(rows, keys, headline, reference, path):
     plt.close(fig)
 
 
-def main():
+def parse_arguments():
     parser = argparse.ArgumentParser(prog="cfddem sweep", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("case", type=pathlib.Path)
@@ -187,10 +187,14 @@ def main():
         fail(f"{args.case}: no such case file")
     if bool(args.start_run) != bool(args.stage):
         fail("--from and --stage go together")
-    start = (args.start_run.resolve(), args.stage) if args.start_run else None
+    return args
+
+
+def plan_variants(args, extra):
+    """The variants' {key: value}, each checked before any runs: a typo costs nothing. (A
+    stability limit crossed is no reason to stop: finding where methods fail is what
+    sweeps are for.)"""
     varied = dict(parse_vary(v) for v in args.vary)
-    keys = list(varied)
-    extra = [tuple(s.split("=", 1)) for s in args.set]
     if args.together:
         counts = {k: len(v) for k, v in varied.items()}
         if len(set(counts.values())) != 1:
@@ -198,18 +202,17 @@ def main():
         combos = zip(*varied.values())
     else:
         combos = itertools.product(*varied.values())
-    variants = [dict(zip(keys, combo)) for combo in combos]
-    # Every variant is checked before any runs: a typo costs nothing. (A stability limit
-    # crossed is no reason to stop: finding where methods fail is what sweeps are for.)
+    variants = [dict(zip(varied, combo)) for combo in combos]
     for values in variants:
         error = runs.input_error(args.case, settings(values, extra))
         if error:
             fail(f"variant {variant_name(values)}: {error}")
-    out = args.out or pathlib.Path("runs") / f"sweep-{args.case.stem}"
-    runs.stop_on_signals()
-    with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
-        folders = list(pool.map(lambda v: run_variant(args.case, out, v, extra, start), variants))
+    return list(varied), variants
 
+
+def tabulate(variants, folders, chosen, out):
+    """sweep.csv's rows (each variant's status, observables and differences from the
+    reference), the reference, and the first difference (the chart's headline)."""
     rows, observed = [], {}
     for values, folder in zip(variants, folders):
         name = variant_name(values)
@@ -220,7 +223,7 @@ def main():
             rows[-1]["wall_time"] = observed[name][0]["wall_time"]
     if not observed:
         fail("no variant completed; see the logs in " + str(out))
-    reference = args.reference or max(observed, key=lambda n: observed[n][0]["wall_time"])
+    reference = chosen or max(observed, key=lambda n: observed[n][0]["wall_time"])
     if reference not in observed:
         fail(f"--reference {reference}: no completed variant of that name (variants: {', '.join(observed)})")
     headline = None
@@ -231,6 +234,19 @@ def main():
             headline = headline or next(iter(differences), None)
             row.update(differences)
         row["reference"] = row["variant"] == reference
+    return rows, len(observed), reference, headline
+
+
+def main():
+    args = parse_arguments()
+    start = (args.start_run.resolve(), args.stage) if args.start_run else None
+    extra = [tuple(s.split("=", 1)) for s in args.set]
+    keys, variants = plan_variants(args, extra)
+    out = args.out or pathlib.Path("runs") / f"sweep-{args.case.stem}"
+    runs.stop_on_signals()
+    with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+        folders = list(pool.map(lambda v: run_variant(args.case, out, v, extra, start), variants))
+    rows, completed, reference, headline = tabulate(variants, folders, args.reference, out)
     columns = list(dict.fromkeys(k for row in rows for k in row))
     with open(out / "sweep.csv", "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=columns)
@@ -238,10 +254,9 @@ def main():
         writer.writerows(rows)
     if headline:
         chart(rows, keys[:1] if args.together else keys, headline, reference, out / "sweep.png")
-    print(f"sweep: {len(observed)} of {len(variants)} variants completed; reference {reference}; "
+    print(f"sweep: {completed} of {len(variants)} variants completed; reference {reference}; "
           f"{out / 'sweep.csv'}" + (f", {out / 'sweep.png'} ({headline})" if headline else ""))
-    return 0 if len(observed) == len(variants) else 1
-
+    return 0 if completed == len(variants) else 1
 
 if __name__ == "__main__":
     sys.exit(main())
