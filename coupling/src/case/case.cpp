@@ -195,6 +195,37 @@ std::vector<std::string> skips_after(const std::filesystem::path& path, const st
   return skips;
 }
 
+namespace {
+
+// The stages, each read by the engine and then by the actions that own its sections.
+void read_stages(CaseReader& top, Case& c, ActionSections sections) {
+  std::set<std::string> names;
+  bool branches = false;  // a stage run once per branch, skipped or not
+  for (auto& s : top.list("stages")) {
+    // `skip: true` leaves a stage out (e.g. one that runs later from this one's checkpoint).
+    const bool skip = s.optional<bool>("skip", false, "true or false");
+    StageSpec stage = read_stage(s, c.dem, c.fluid, c.coupling_interval, c.branch_values);
+    stage.skipped = skip;
+    read_action_sections(s, c, stage, sections);
+    branches = branches || stage.per_branch;
+    if (!names.insert(stage.name).second) s.fail("name", "a stage name used once", stage.name);
+    // A child reads the case the coupler checked: it reads no sections, so it does not
+    // know which stages branch, and the faces actions make pressure faces reach it with
+    // begin_stage.
+    if (sections == ActionSections::Read && stage.dem.stiffness_number > 0 && !stage.per_branch)
+      fail_stiffness_without_branches(s.child("dem"));
+    if (stage.fluid && !skip && sections == ActionSections::Read)
+      check_fluid_boundaries(stage.boundaries, c.source.string(), s.path() + ".boundaries");
+    if (!skip) c.stages.push_back(stage);
+  }
+  if (c.stages.empty()) top.fail("stages", "at least one stage without skip: true", "none");
+  if (sections == ActionSections::Read && !c.branch_values.empty() && !branches)
+    top.fail("confining_pressures", "a stage with servo target_stress: confining to use them",
+             "none");
+}
+
+}  // namespace
+
 Case load_case(const std::filesystem::path& path, const std::vector<std::string>& overrides,
                ActionSections sections) {
   const std::string file = path.string();
@@ -233,29 +264,7 @@ Case load_case(const std::filesystem::path& path, const std::vector<std::string>
       top.fail("confining_pressures", "a list of positive stresses [Pa]",
                fmt::format("[{}]", fmt::join(c.branch_values, ", ")));
   }
-  std::set<std::string> names;
-  bool branches = false;  // a stage run once per branch, skipped or not
-  for (auto& s : top.list("stages")) {
-    // `skip: true` leaves a stage out (e.g. one that runs later from this one's checkpoint).
-    const bool skip = s.optional<bool>("skip", false, "true or false");
-    StageSpec stage = read_stage(s, c.dem, c.fluid, c.coupling_interval, c.branch_values);
-    stage.skipped = skip;
-    read_action_sections(s, c, stage, sections);
-    branches = branches || stage.per_branch;
-    if (!names.insert(stage.name).second) s.fail("name", "a stage name used once", stage.name);
-    // A child reads the case the coupler checked: it reads no sections, so it does not
-    // know which stages branch, and the faces actions make pressure faces reach it with
-    // begin_stage.
-    if (sections == ActionSections::Read && stage.dem.stiffness_number > 0 && !stage.per_branch)
-      fail_stiffness_without_branches(s.child("dem"));
-    if (stage.fluid && !skip && sections == ActionSections::Read)
-      check_fluid_boundaries(stage.boundaries, file, s.path() + ".boundaries");
-    if (!skip) c.stages.push_back(stage);
-  }
-  if (c.stages.empty()) top.fail("stages", "at least one stage without skip: true", "none");
-  if (sections == ActionSections::Read && !c.branch_values.empty() && !branches)
-    top.fail("confining_pressures", "a stage with servo target_stress: confining to use them",
-             "none");
+  read_stages(top, c, sections);
   for (std::size_t i = 1; i < c.stages.size(); ++i)
     if (c.stages[i].grain_growth)
       top.fail(fmt::format("stage '{}'", c.stages[i].name),
