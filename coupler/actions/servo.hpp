@@ -2,6 +2,8 @@
 // walls or its target (its own file, servo.cpp, moves the walls).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <string>
 #include <vector>
