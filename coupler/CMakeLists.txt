@@ -7,6 +7,8 @@ add_library(cfddem_driver OBJECT commands.cpp coupled_run.cpp stage_plan.cpp sta
             watchdog.cpp stop_signals.cpp stage_action.cpp case_rules.cpp child_process.cpp results.cpp
             results_salvage.cpp snapshots.cpp run_folder.cpp specimen.cpp live_line.cpp start_from.cpp cost_estimate.cpp ${stage_actions})
 target_include_directories(cfddem_driver PUBLIC .)
+# The Python subcommands import this checkout's results package (exec_script).
+target_compile_definitions(cfddem_driver PRIVATE CFDDEM_PYTHON_DIR="${CMAKE_SOURCE_DIR}/python")
 target_link_libraries(cfddem_driver PUBLIC cfddem_coupling ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
 target_include_directories(cfddem_driver PUBLIC ${HDF5_INCLUDE_DIRS})
 

@@ -226,6 +226,10 @@ int exec_script(const std::string& name, const std::vector<std::string>& argumen
     std::vector<char*> argv{const_cast<char*>(script.c_str())};
     for (const auto& a : arguments) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
+    // The results package of this checkout, whichever checkout the machine's .pth names
+    // (scripts/setup.sh writes it for the last one set up).
+    const char* given = std::getenv("PYTHONPATH");
+    ::setenv("PYTHONPATH", (std::string(CFDDEM_PYTHON_DIR) + (given && *given ? std::string(":") + given : "")).c_str(), 1);
     ::execv(script.c_str(), argv.data());
     std::fprintf(stderr, "error: could not start %s: %s\n", script.c_str(), std::strerror(errno));
   } catch (const CaseError& e) {

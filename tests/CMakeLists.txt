@@ -37,13 +37,15 @@ target_link_libraries(stranger PRIVATE cfddem_coupling)
 # Integration tests: real dem_proc, cfd_native or cfd_openfoam and coupler processes, driven through
 # the cfddem command line and checked against physics in Python (Debian's python3).
 set(CFDDEM_PYTHON /usr/bin/python3)
+# The tests import this checkout's results package, whichever checkout the machine's .pth names.
+set(CHECKOUT_PACKAGE "PYTHONPATH=${CMAKE_SOURCE_DIR}/python")
 function(integration_test name script)
   add_test(NAME ${name}
            COMMAND ${CFDDEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/integration/${script}
                    --cfddem $<TARGET_FILE:cfddem> --root ${CMAKE_SOURCE_DIR}
                    --work ${CMAKE_CURRENT_BINARY_DIR}/runs/${name} ${ARGN})
   # Runs write no HTML report (cfddem report) unless the test is about it.
-  set_tests_properties(${name} PROPERTIES TIMEOUT 300 ENVIRONMENT CFDDEM_REPORT=off)
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300 ENVIRONMENT "CFDDEM_REPORT=off;${CHECKOUT_PACKAGE}")
 endfunction()
 
 integration_test(settling_implicit settling.py --treatment implicit)
@@ -102,7 +104,7 @@ set_tests_properties(slurm PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 set_tests_properties(programme PROPERTIES FIXTURES_SETUP programme_runs)
 set_tests_properties(snapshots results_package report notebook PROPERTIES FIXTURES_REQUIRED programme_runs)
 # The runs of these write their reports, as a user's do: the report test reads the programme's.
-set_tests_properties(programme campaign PROPERTIES ENVIRONMENT CFDDEM_REPORT=on)
+set_tests_properties(programme campaign PROPERTIES ENVIRONMENT "CFDDEM_REPORT=on;${CHECKOUT_PACKAGE}")
 set_tests_properties(report PROPERTIES SKIP_RETURN_CODE 77)
 set_tests_properties(packed_bed packed_bed_openfoam settling_implicit settling_implicit_openfoam
                      PROPERTIES FIXTURES_SETUP solver_runs)
