@@ -3,9 +3,9 @@
 // specimen.fines_deviation, the largest relative deviation of a layer's fines mass from
 // the mean layer's, the figure of how mixed the specimen is (0: every layer holds as many
 // fines); and with a screen the fines still inside the walls
-// (erosion.fines_in_specimen_mass). The fines' mass, not their mass fraction, makes the figure: in a specimen a few
-// coarse grains wide one coarse grain more or less in a layer moves its mass fraction by a
-// tenth, and says nothing of where the fines went. A stage with an open screen that starts
+// (erosion.fines_in_specimen_mass). The fines' mass, not their mass fraction, makes the
+// figure: in a specimen a few coarse grains wide one coarse grain more or less in a layer
+// moves its mass fraction by a tenth, and says nothing of where the fines went. A stage with an open screen that starts
 // from a segregated specimen measures how a layer drains, not a mixture: said as it
 // begins, and in its summary.
 #include <fmt/format.h>
@@ -15,6 +15,7 @@
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
+#include <utility>
 
 #include "../fines.hpp"
 #include "stage_action.hpp"
@@ -31,10 +32,15 @@ constexpr double kSegregatedDeviation = 0.25;
 class FinesProfile final : public StageAction {
  public:
   explicit FinesProfile(const ActionContext& c)
-      : dem_(c.c.dem), fine_(suffusion::fines_groups(c.c.dem)), screen_open_(c.stage.screen), stage_(c.stage.name), log_(c.log) {}
+      : dem_(c.c.dem),
+        fine_(suffusion::fines_groups(c.c.dem)),
+        screen_open_(c.stage.screen),
+        stage_(c.stage.name),
+        log_(c.log) {}
 
   void record(const RowInputs& in, Observables& row) override {
     if (!in.segment) throw std::logic_error("the fines' profile without the particles");
+    const bool first_row = std::exchange(first_row_, false);  // the stage's state as it begins
     if (dem_.screen) row["erosion.fines_in_specimen_mass"] = mass_inside(in.box, *in.segment, dem_, fine_);
     const Layers layers = measure_layers(in.box, *in.segment, dem_);
     const std::size_t n = layers.solid.size();
@@ -52,8 +58,7 @@ class FinesProfile final : public StageAction {
     double deviation = 0;
     for (double m : fines_mass) deviation = std::max(deviation, std::abs(m / mean - 1));
     row["specimen.fines_deviation"] = deviation;
-    if (first_row_ && screen_open_ && deviation > kSegregatedDeviation) warn_segregated(deviation, fraction);
-    first_row_ = false;
+    if (first_row && screen_open_ && deviation > kSegregatedDeviation) warn_segregated(deviation, fraction);
   }
 
   void summarise(const Results&, nlohmann::ordered_json& summary) const override {
