@@ -6,6 +6,7 @@
 # and app/ registers itself, as the engine's do.
 file(GLOB suffusion_actions CONFIGURE_DEPENDS actions/*.cpp)
 add_library(cfddem_suffusion OBJECT programme_rules.cpp commands.cpp fines.cpp ${suffusion_actions})
+target_include_directories(cfddem_suffusion PRIVATE .)
 target_link_libraries(cfddem_suffusion PUBLIC cfddem_driver)
 target_link_libraries(cfddem PRIVATE cfddem_suffusion)
 

@@ -6,7 +6,7 @@
 #include <optional>
 #include <stdexcept>
 
-#include "../fines.hpp"
+#include "fines.hpp"
 #include "stage_action.hpp"
 
 namespace cfddem {

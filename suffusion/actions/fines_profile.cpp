@@ -17,7 +17,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "../fines.hpp"
+#include "fines.hpp"
 #include "stage_action.hpp"
 
 namespace cfddem {

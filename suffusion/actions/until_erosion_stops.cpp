@@ -11,7 +11,7 @@
 #include <deque>
 
 #include "cfddem/case/stage_sections.hpp"
-#include "../fines.hpp"
+#include "fines.hpp"
 #include "stage_action.hpp"
 
 namespace cfddem {
