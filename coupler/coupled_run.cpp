@@ -236,7 +236,7 @@ bool CoupledRun::run_interval(Stage& stage) {
   const auto dem = peers_.dem_state();
   const WallBox box = wall_box(dem);  // the walls as this interval left them
   std::string why;
-  const bool settled = stage.actions.ends_stage({box, dem, nullptr, &segment_}, stage.ended_by, why);
+  const bool settled = stage.actions.ends_stage({box, dem, nullptr}, stage.ended_by, why);
   std::optional<observables::FluidState> fluid;
   if (stage.spec.fluid) {
     peers_.call(peers_.fluid, protocol::Request::advance(steps, steps * stage.spec.dem.timestep));
@@ -313,11 +313,12 @@ void CoupledRun::append_row(Stage& stage, const WallBox& box) {
   row["time"] = segment_.header().dem_time;
   row["wall_time"] = wall_seconds_since(started_);
   record_specimen(box, segment_, case_.dem, row);
-  record_layers(measure_layers(box, segment_, case_.dem), row);
+  const Layers layers = measure_layers(box, segment_, case_.dem);
+  record_layers(layers, row);
   const auto dem = peers_.dem_state();
   std::optional<observables::FluidState> fluid;
   if (stage.spec.fluid) fluid = peers_.fluid_state();
-  stage.actions.record({box, dem, fluid ? &*fluid : nullptr, &segment_}, row);
+  stage.actions.record({box, dem, fluid ? &*fluid : nullptr, &segment_, &layers}, row);
   watchdog_.check_row(row, stage.spec, segment_.header().dem_time);
   disk_.require_room();
   results_.append(row);

@@ -35,13 +35,14 @@ struct ActionContext {
 };
 
 // What a row is made from, after an interval: the walls, the DEM's and (in a stage with
-// fluid, else nullptr) the fluid's state, and the particles in shared memory (nullptr
-// only for an action tried alone, without processes).
+// fluid, else nullptr) the fluid's state; for a row, the particles in shared memory and
+// the layers measured in them (nullptr between rows, and for an action tried alone).
 struct RowInputs {
   const WallBox& box;
   const observables::DemState& dem;
   const observables::FluidState* fluid;
   const Segment* segment = nullptr;
+  const Layers* layers = nullptr;
 };
 
 class StageAction {

@@ -39,10 +39,10 @@ class FinesProfile final : public StageAction {
         log_(c.log) {}
 
   void record(const RowInputs& in, Observables& row) override {
-    if (!in.segment) throw std::logic_error("the fines' profile without the particles");
+    if (!in.segment || !in.layers) throw std::logic_error("the fines' profile without the particles");
     const bool first_row = std::exchange(first_row_, false);  // the stage's state as it begins
     if (dem_.screen) row["erosion.fines_in_specimen_mass"] = mass_inside(in.box, *in.segment, dem_, fine_);
-    const Layers layers = measure_layers(in.box, *in.segment, dem_);
+    const Layers& layers = *in.layers;
     const std::size_t n = layers.solid.size();
     std::vector<double> fraction(n, 0), fines_mass(n, 0);
     for (std::size_t i = 0; i < n; ++i) {
