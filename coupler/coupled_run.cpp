@@ -36,6 +36,20 @@ Clock::duration seconds(double s) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
 }
 
+// The contact coefficients LIGGGHTS held per pair of groups as the stage began
+// ({friction: {"a-b": mu}, rolling_friction: {...}}), from dem_proc's contact.* values.
+json held_contacts(const std::map<std::string, double>& start) {
+  json out = json::object();
+  const std::string prefix = "contact.";
+  for (const auto& [key, value] : start) {
+    if (key.rfind(prefix, 0) != 0) continue;
+    const auto dot = key.find('.', prefix.size());
+    if (dot == std::string::npos) continue;
+    out[key.substr(prefix.size(), dot - prefix.size())][key.substr(dot + 1)] = value;
+  }
+  return out;
+}
+
 // What the stage cost (the expected cost is put beside it, commands.cpp).
 json measured_cost(const Case& c, const StageSpec& spec, const json& summary) {
   const int cores = stage_cores(c, spec);
@@ -299,6 +313,7 @@ json CoupledRun::finish(const Stage& stage) {
   summary["youngs_modulus"] = stage.spec.dem.youngs_modulus;
   summary["timestep"] = stage.spec.dem.timestep;
   summary["ended_by"] = stage.ended_by;
+  summary["contacts"] = held_contacts(stage.cursor.start);
   if (!stage.warnings.empty()) summary["warnings"] = stage.warnings;
   stage.actions.summarise(results_, summary);
   return summary;

@@ -88,17 +88,25 @@ double mass_inside(const WallBox& box, const Segment& segment, const DemSpec& de
   return mass;
 }
 
+// Across the whole section, so that a layer holds as many grains as it can (with a
+// lateral inset too the quick specimen's layers held 64 small grains each, 25 % counting noise), and
+// inset along z only, away from the looser packing against the end walls.
+LayerGrid layer_grid(const WallBox& box, const DemSpec& dem) {
+  const double bottom = box.bounds.min[2] + dem.measurement_inset, top = box.bounds.max[2] - dem.measurement_inset;
+  const int n = dem.measurement_layers;
+  if (!(top > bottom)) return {};
+  return {bottom, (top - bottom) / n, n};
+}
+
 Layers measure_layers(const WallBox& box, const Segment& segment, const DemSpec& dem) {
   const auto& s = segment.slots();
-  // Across the whole section, so that a layer holds as many grains as it can (with a
-  // lateral inset too the quick specimen's layers held 64 small grains each, 25 % counting noise), and
-  // inset along z only, away from the looser packing against the end walls.
+  const LayerGrid grid = layer_grid(box, dem);
+  if (grid.count == 0) return {};
   Box inner = box.bounds;
-  inner.min[2] += dem.measurement_inset;
-  inner.max[2] -= dem.measurement_inset;
-  const int n = dem.measurement_layers;
-  const double bottom = inner.min[2], height = (inner.max[2] - inner.min[2]) / n;
-  if (!(height > 0)) return {};
+  inner.min[2] = grid.bottom;
+  inner.max[2] = grid.bottom + grid.count * grid.height;
+  const int n = grid.count;
+  const double bottom = grid.bottom, height = grid.height;
   Layers layers{inner.volume() / n, std::vector<double>(n, 0),
                 std::vector<std::vector<double>>(n, std::vector<double>(dem.particles.size(), 0))};
   for (std::uint64_t k = 0; k < segment.capacity(); ++k) {

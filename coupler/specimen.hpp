@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <map>
 #include <optional>
 #include <string>
@@ -47,6 +48,20 @@ void record_specimen(const WallBox& box, const Segment& segment, const DemSpec& 
 // dem.measurement_inset at each (away from the looser packing against them), bottom
 // first, across the whole section: each layer's solid volume and each group's mass in it
 // (none where the walls are closer than twice the inset).
+// The layers' planes: `count` layers of `height` from `bottom` along z (none where the
+// walls are closer than twice the inset).
+struct LayerGrid {
+  double bottom = 0, height = 0;
+  int count = 0;
+  // The layer that holds height z, or -1 outside them all.
+  int index(double z) const {
+    if (!(height > 0)) return -1;
+    const int i = static_cast<int>(std::floor((z - bottom) / height));
+    return i >= 0 && i < count ? i : -1;
+  }
+};
+LayerGrid layer_grid(const WallBox& box, const DemSpec& dem);
+
 struct Layers {
   double volume;                               // of a layer [m3]
   std::vector<double> solid;                   // [m3]

@@ -6,6 +6,7 @@
 #include <liggghts/atom.h>
 #include <liggghts/fix_external.h>
 #include <liggghts/fix_mesh.h>
+#include <liggghts/fix_property_global.h>
 #include <liggghts/fix.h>
 #include <liggghts/lammps.h>
 #include <liggghts/library.h>
@@ -93,6 +94,7 @@ void DemSession::set_up(const std::string& restart) {
   growth_rates_.clear();
   growth_ramps_ = full_size(case_.dem);
   friction_ = case_.dem.contact.friction;
+  rolling_friction_ = case_.dem.contact.rolling_friction;
   youngs_modulus_ = case_.dem.contact.youngs_modulus;
   density_scale_ = 1;
   timestep_ = case_.dem.timestep;
@@ -183,9 +185,10 @@ void DemSession::begin_stage(int index, const std::map<std::string, double>& dem
   fluid_forces_ = stage.fluid;
   if (case_.dem.screen && !stage.screen) remove_grains_in_transit();
   if (stage.screen != screen_open_) set_screen(stage.screen);
-  if (stage.friction != friction_) {
-    command(friction_command(case_.dem, stage.friction));
+  if (stage.friction != friction_ || stage.rolling_friction != rolling_friction_) {
+    for (const auto& cmd : pair_coefficient_commands(case_.dem, stage.friction, stage.rolling_friction)) command(cmd);
     friction_ = stage.friction;
+    rolling_friction_ = stage.rolling_friction;
     needs_setup_ = true;
   }
   apply_dem_settings(from_dem_settings(dem_settings));
@@ -501,6 +504,23 @@ Vec3 DemSession::screen_force() const {
   return {force[0], force[1], force[2]};
 }
 
+// What LIGGGHTS's own property fixes hold per pair of groups, read back from them:
+// contact.friction.<a>-<b> and contact.rolling_friction.<a>-<b> (with the rolling model).
+void DemSession::write_pair_coefficients(std::map<std::string, double>& values) const {
+  const auto& groups = case_.dem.particles;
+  auto write = [&](const char* fix_id, const char* name) {
+    const int index = lmp_->modify->find_fix(fix_id);
+    if (index < 0) return;
+    auto* fix = static_cast<LAMMPS_NS::FixPropertyGlobal*>(lmp_->modify->fix[index]);
+    for (std::size_t a = 0; a < groups.size(); ++a)
+      for (std::size_t b = a; b < groups.size(); ++b)
+        values[fmt::format("contact.{}.{}-{}", name, groups[a].name, groups[b].name)] =
+            fix->compute_array(static_cast<int>(a), static_cast<int>(b));
+  };
+  write(kFrictionFix, "friction");
+  if (case_.dem.contact.rolling_model) write(kRollingFrictionFix, "rolling_friction");
+}
+
 // One table of what dem_proc does for each command; every command ends with the
 // observables.
 protocol::Reply DemSession::handle(const protocol::Request& r) {
@@ -508,7 +528,10 @@ protocol::Reply DemSession::handle(const protocol::Request& r) {
   using Handler = void (*)(DemSession&, const protocol::Request&, protocol::Reply&);
   static const std::map<Command, Handler> table{
       {Command::BeginStage,
-       [](DemSession& d, const protocol::Request& r, protocol::Reply&) { d.begin_stage(r.stage, r.dem_settings); }},
+       [](DemSession& d, const protocol::Request& r, protocol::Reply& reply) {
+         d.begin_stage(r.stage, r.dem_settings);
+         d.write_pair_coefficients(reply.values);
+       }},
       {Command::Advance,
        [](DemSession& d, const protocol::Request& r, protocol::Reply&) {
          if (r.steps <= 0) throw std::runtime_error("advance needs a positive number of steps");

@@ -34,6 +34,7 @@ class DemSession {
   // `dem_settings`: the stage's as the coupler planned them (a branch's its own).
   void begin_stage(int index, const std::map<std::string, double>& dem_settings);
   void apply_dem_settings(const StageDemSpec& dem);
+  void write_pair_coefficients(std::map<std::string, double>& values) const;
   void set_gravity(bool on);
   void begin_growth(const StageSpec& stage);
   bool grow_over(std::int64_t steps);
@@ -68,7 +69,7 @@ class DemSession {
   // diameter over the next run.
   std::vector<double> growth_rates_;
   GrowthRamps growth_ramps_;
-  double friction_ = 0;  // between grains now
+  PairCoefficients friction_, rolling_friction_;  // between grains now
   double youngs_modulus_ = 0, density_scale_ = 1, timestep_ = 0;  // LIGGGHTS's now
   // The simulated time at a DEM step, from which it goes on at timestep_ per step.
   struct Clock {

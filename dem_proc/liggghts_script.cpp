@@ -68,10 +68,22 @@ std::string liggghts_path(const std::filesystem::path& path) {
   return relative;
 }
 
-std::string friction_command(const DemSpec& dem, double friction) {
-  const auto n = dem.particles.size();
-  return fmt::format("fix m_mu all property/global coefficientFriction peratomtypepair {} {}", n,
-                     repeated(n * n, friction));
+namespace {
+std::string pair_matrix(const PairCoefficients& table) {
+  std::vector<std::string> v;
+  for (double x : table.values) v.push_back(fmt::format("{:.9g}", x));
+  return fmt::format("{} {}", table.groups, fmt::join(v, " "));
+}
+}  // namespace
+
+std::vector<std::string> pair_coefficient_commands(const DemSpec& dem, const PairCoefficients& friction,
+                                                   const PairCoefficients& rolling_friction) {
+  std::vector<std::string> cmds{
+      fmt::format("fix {} all property/global coefficientFriction peratomtypepair {}", kFrictionFix, pair_matrix(friction))};
+  if (dem.contact.rolling_model)
+    cmds.push_back(fmt::format("fix {} all property/global coefficientRollingFriction peratomtypepair {}",
+                               kRollingFrictionFix, pair_matrix(rolling_friction)));
+  return cmds;
 }
 
 std::vector<std::string> stiffness_commands(const DemSpec& dem, double youngs_modulus) {
@@ -122,15 +134,12 @@ std::vector<std::string> material_commands(const DemSpec& dem) {
   cmds.push_back(fmt::format("fix m_nu all property/global poissonsRatio peratomtype {}", repeated(n, c.poisson_ratio)));
   cmds.push_back(fmt::format("fix m_e all property/global coefficientRestitution peratomtypepair {} {}", n,
                              repeated(n * n, c.restitution)));
-  cmds.push_back(friction_command(dem, c.friction));
-  if (c.rolling_friction > 0)
-    cmds.push_back(fmt::format("fix m_mur all property/global coefficientRollingFriction peratomtypepair {} {}",
-                               n, repeated(n * n, c.rolling_friction)));
+  for (auto& cmd : pair_coefficient_commands(dem, c.friction, c.rolling_friction)) cmds.push_back(cmd);
   return cmds;
 }
 
 std::string contact_model(const DemSpec& dem) {
-  return dem.contact.rolling_friction > 0 ? "model hertz tangential history rolling_friction epsd2"
+  return dem.contact.rolling_model ? "model hertz tangential history rolling_friction epsd2"
                                           : "model hertz tangential history";
 }
 

@@ -17,6 +17,8 @@ inline constexpr const char* kFluidForceFix = "fluid_force";
 inline constexpr const char* kWallFix = "walls";
 inline constexpr const char* kScreenFix = "screen";
 inline constexpr const char* kGravityFix = "gravity";
+inline constexpr const char* kFrictionFix = "m_mu";
+inline constexpr const char* kRollingFrictionFix = "m_mur";
 
 // The LIGGGHTS group of a case's particle group.
 std::string group_id(const std::string& particle_group);
@@ -35,9 +37,11 @@ std::vector<std::string> setup_commands(const DemSpec& dem, const std::filesyste
                                         const std::string& restart = "", bool write_files = true,
                                         double placement_scale = 1);
 
-// (Re)defines the sliding friction of every pair of grain types and of grains with the
-// walls; LIGGGHTS reads it at its next set-up.
-std::string friction_command(const DemSpec& dem, double friction);
+// (Re)defines the sliding friction and (with the rolling model) the rolling resistance of
+// every pair of grain types and of grains with the walls; LIGGGHTS reads them at its next
+// set-up.
+std::vector<std::string> pair_coefficient_commands(const DemSpec& dem, const PairCoefficients& friction,
+                                                   const PairCoefficients& rolling_friction);
 // The contacts' Young's modulus, for every grain and the walls.
 std::vector<std::string> stiffness_commands(const DemSpec& dem, double youngs_modulus);
 // Gravity on the grains' true mass when their inertia is scaled by `density_scale`

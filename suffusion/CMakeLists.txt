@@ -5,9 +5,11 @@
 # engine's sweep, campaign, render and report show of it (app/). Every file in actions/
 # and app/ registers itself, as the engine's do.
 file(GLOB suffusion_actions CONFIGURE_DEPENDS actions/*.cpp)
-add_library(cfddem_suffusion OBJECT programme_rules.cpp commands.cpp fines.cpp ${suffusion_actions})
-target_include_directories(cfddem_suffusion PRIVATE .)
-target_link_libraries(cfddem_suffusion PUBLIC cfddem_driver)
+# The skeleton's throats (constrictions.cpp) take CGAL's Delaunay tetrahedralisation.
+find_package(CGAL REQUIRED)
+add_library(cfddem_suffusion OBJECT programme_rules.cpp commands.cpp fines.cpp constrictions.cpp ${suffusion_actions})
+target_include_directories(cfddem_suffusion PUBLIC .)
+target_link_libraries(cfddem_suffusion PUBLIC cfddem_driver CGAL::CGAL)
 target_link_libraries(cfddem PRIVATE cfddem_suffusion)
 
 configure_file(analyse.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/cfddem_analyse.py COPYONLY

@@ -9,6 +9,7 @@ add_executable(unit_tests
   unit/test_particle_map.cpp
   unit/test_servo.cpp
   unit/test_geometry.cpp
+  unit/test_constrictions.cpp
 )
 # The case reader with the stage actions that read their own stage sections (the
 # engine's and suffusion's).

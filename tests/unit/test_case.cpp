@@ -279,3 +279,43 @@ TEST(Case, GrainsGrowInTheFirstStageOnlyAndWithinItsDuration) {
             std::string::npos);
   EXPECT_NE(error_of(kQuick, {"stages[0].gravity=sometimes"}).find("stages[0].gravity"), std::string::npos);
 }
+
+// Friction and rolling resistance per pair of groups: one number for every pair or each
+// pair named once (either way round), per stage too; the resolved case names every pair
+// and reads back the same; a stage's rolling resistance turns the rolling model on for
+// the whole run.
+TEST(Case, ContactsTakeACoefficientPerPairOfGroups) {
+  const auto c = load_case(kQuick, {"dem.contact.friction={coarse-coarse: 0.5, fine-coarse: 0.3, fine-fine: 0.1}",
+                                    "stages[2].rolling_friction={coarse-coarse: 0.05, coarse-fine: 0, fine-fine: 0}"});
+  EXPECT_EQ(c.dem.contact.friction.at(0, 1), 0.3);
+  EXPECT_EQ(c.dem.contact.friction.at(1, 0), 0.3);
+  EXPECT_EQ(c.dem.contact.friction.at(1, 1), 0.1);
+  EXPECT_EQ(c.stages[0].friction.at(1, 1), 0.0);  // the generate stage's own 0, for every pair
+  EXPECT_EQ(c.stages[1].friction, c.dem.contact.friction);
+  EXPECT_EQ(c.stages[2].rolling_friction.at(0, 1), 0.0);
+  EXPECT_EQ(c.stages[3].rolling_friction.at(0, 1), 0.05);
+  EXPECT_NE(c.resolved_yaml.find("coarse-fine: 0.3"), std::string::npos) << c.resolved_yaml;
+  const auto again = load_case(write_temp("pairs.yaml", c.resolved_yaml));
+  EXPECT_EQ(again.dem.contact.friction, c.dem.contact.friction);
+  EXPECT_EQ(again.stages[2].rolling_friction, c.stages[2].rolling_friction);
+
+  EXPECT_FALSE(load_case(kSettling).dem.contact.rolling_model);
+  EXPECT_TRUE(load_case(kSettling, {"stages[0].rolling_friction=0.1"}).dem.contact.rolling_model);
+}
+
+TEST(Case, APairTableNamesEveryPairOfItsGroupsOnce) {
+  auto e = error_of(kQuick, {"dem.contact.friction={coarse-coarse: 0.5, coarse-fine: 0.3}"});
+  EXPECT_NE(e.find("dem.contact.friction.fine-fine: expected a non-negative number, or one for each pair of particle "
+                   "groups (coarse-coarse, coarse-fine, fine-fine), got nothing"),
+            std::string::npos)
+      << e;
+  e = error_of(kQuick, {"stages[1].friction={coarse-coarse: 0.5, coarse-sand: 0.3, fine-fine: 0.1}"});
+  EXPECT_NE(e.find("stages[1].friction.coarse-sand: expected a pair of particle groups"), std::string::npos) << e;
+  e = error_of(kQuick, {"dem.contact.rolling_friction={coarse-coarse: 0.5, coarse-fine: 0.3, fine-coarse: 0.2, fine-fine: 0}"});
+  EXPECT_NE(e.find("dem.contact.rolling_friction.fine-coarse: expected each pair once"), std::string::npos) << e;
+  e = error_of(kQuick, {"dem.contact.friction={coarse-coarse: 0.5, coarse-fine: -0.3, fine-fine: 0.1}"});
+  EXPECT_NE(e.find("dem.contact.friction: expected a non-negative number"), std::string::npos) << e;
+  EXPECT_NE(e.find("-0.3 for coarse-fine"), std::string::npos) << e;
+  e = error_of(kQuick, {"stages[0].friction=slippery"});
+  EXPECT_NE(e.find("stages[0].friction"), std::string::npos) << e;
+}

@@ -38,7 +38,7 @@ class DemProc : public ::testing::Test {
     const auto c = cfddem::load_case(fs::path(CFDDEM_SOURCE_DIR) / "cases/validation/settling.yaml", overrides());
     std::ofstream(dir_ / "case.yaml") << c.resolved_yaml;
     segment_name_ = fmt::format("cfddem-test-dem-{}", ::getpid());
-    segment_ = std::make_unique<cfddem::Segment>(cfddem::Segment::create(segment_name_, 1));
+    segment_ = std::make_unique<cfddem::Segment>(cfddem::Segment::create(segment_name_, c.segment_slots()));
     const std::string endpoint = "ipc://" + (dir_ / "dem.ipc").string();
     client_ = std::make_unique<cfddem::Client>(ctx_, "dem_proc", endpoint);
     process_ = std::make_unique<cfddem::ChildProcess>(
@@ -314,4 +314,45 @@ TEST_F(DemProcStepOnly, TheIntegratorTakesTheStagesStep) {
   const auto reply = advance(1000, 2e-5);
   EXPECT_NEAR(vz(), -kG * 1000 * 2e-5, 1e-6);
   EXPECT_NEAR(reply.values.at("time"), 0.02, 1e-12);
+}
+
+// Two grains of two groups on the floor, pushed sideways by 1.4 times their weight. The
+// floor is of the first group's material, so each grain meets it with the friction of its
+// own pair. A sphere pushed at its centre rolls without slipping while the friction it
+// needs, 2/7 of the push, is below mu m g, and then moves at 5/7 of F/m; above, it slides
+// at F/m - mu g. Coarse-coarse 0.9: it rolls at 1.0 g; coarse-fine 0.2: the fine slides at
+// 1.2 g; in a stage at 0.9 for every pair the fine rolls too.
+class DemProcPairFriction : public DemProc {
+  std::vector<std::string> overrides() const override {
+    return {"dem.particles=[{name: coarse, diameter: 0.002, density: 2720, positions: [[0.005, 0.015, 0.0011]]},"
+            " {name: fine, diameter: 0.002, density: 2720, positions: [[0.015, 0.015, 0.0011]]}]",
+            "dem.contact.restitution=0.1", "dem.contact.friction={coarse-coarse: 0.9, fine-coarse: 0.2, fine-fine: 0.7}",
+            "stages=[{name: slide, duration: 1.0}, {name: grip, duration: 1.0, friction: 0.9}]"};
+  }
+
+ protected:
+  void push(double fx) {
+    auto& s = segment_->slots();
+    for (int k = 0; k < 2; ++k) s.force_explicit[3 * k] = fx;
+  }
+  double vx(int slot) const { return segment_->slots().velocity[3 * slot]; }
+};
+
+TEST_F(DemProcPairFriction, EachPairSlidesAtItsOwnFriction) {
+  const auto held = begin(0).values;
+  EXPECT_EQ(held.at("contact.friction.coarse-coarse"), 0.9);
+  EXPECT_EQ(held.at("contact.friction.coarse-fine"), 0.2);
+  EXPECT_EQ(held.at("contact.friction.fine-fine"), 0.7);
+  advance(20000);  // at rest on the floor
+  push(1.4 * kMass * kG);
+  const double t = 0.02;
+  advance(std::llround(t / kDt));
+  EXPECT_NEAR(vx(0), 5.0 / 7.0 * 1.4 * kG * t, 0.03 * kG * t) << "the coarse grain rolls";
+  EXPECT_NEAR(vx(1), (1.4 - 0.2) * kG * t, 0.03 * kG * t) << "the fine slides";
+
+  EXPECT_EQ(begin(1).values.at("contact.friction.coarse-fine"), 0.9);
+  advance(1000);  // the fine's slip is gone within 8 ms at 0.9
+  const double before = vx(1);
+  advance(std::llround(t / kDt));
+  EXPECT_NEAR((vx(1) - before) / t, 5.0 / 7.0 * 1.4 * kG, 0.03 * kG) << "the fine rolls";
 }

@@ -206,6 +206,8 @@ void read_stages(CaseReader& top, Case& c, ActionSections sections) {
     const bool skip = s.optional<bool>("skip", false, "true or false");
     StageSpec stage = read_stage(s, c.dem, c.fluid, c.coupling_interval, c.branch_values);
     stage.skipped = skip;
+    // Skipped stages count: a run cut short by --until has the model of the whole case.
+    c.dem.contact.rolling_model = c.dem.contact.rolling_model || stage.rolling_friction.any_positive();
     read_action_sections(s, c, stage, sections);
     branches = branches || stage.per_branch;
     if (!names.insert(stage.name).second) s.fail("name", "a stage name used once", stage.name);

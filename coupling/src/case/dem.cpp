@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <set>
 #include "cfddem/case/geometry.hpp"
 #include "cfddem/case/stability.hpp"
 
@@ -13,7 +15,7 @@ namespace cfddem {
 
 namespace {
 
-ContactSpec read_contact(CaseReader r) {
+ContactSpec read_contact(CaseReader r, const std::vector<ParticleGroup>& groups) {
   ContactSpec c{};
   c.youngs_modulus = r.positive("youngs_modulus", "a positive number [Pa]");
   c.poisson_ratio = r.required<double>("poisson_ratio", "a number in (0, 0.5)");
@@ -23,11 +25,9 @@ ContactSpec read_contact(CaseReader r) {
   c.restitution = r.required<double>("restitution", "a number in (0.05, 1]");
   if (!(c.restitution > 0.05 && c.restitution <= 1))
     r.fail("restitution", "a number in (0.05, 1]", fmt::format("{}", c.restitution));
-  c.friction = r.optional<double>("friction", 0.5, "a non-negative number");
-  c.rolling_friction = r.optional<double>("rolling_friction", 0.0, "a non-negative number");
-  if (c.friction < 0) r.fail("friction", "a non-negative number", fmt::format("{}", c.friction));
-  if (c.rolling_friction < 0)
-    r.fail("rolling_friction", "a non-negative number", fmt::format("{}", c.rolling_friction));
+  c.friction = read_pair_coefficients(r, "friction", PairCoefficients::uniform(groups.size(), 0.5), groups);
+  c.rolling_friction = read_pair_coefficients(r, "rolling_friction", PairCoefficients::uniform(groups.size(), 0), groups);
+  c.rolling_model = c.rolling_friction.any_positive();
   r.done();
   return c;
 }
@@ -130,13 +130,13 @@ DemSpec read_dem(CaseReader r) {
   d.timestep = r.positive("timestep", "a positive number [s]");
   d.domain = r.box("domain");
   d.gravity = r.vec3("gravity", Vec3{0, 0, -9.81}, "three numbers [m/s2]");
-  d.contact = read_contact(r.child("contact"));
   for (auto& g : r.list("particles")) {
     d.particles.push_back(read_group(g, d.domain, d.particles));
     for (std::size_t i = 0; i + 1 < d.particles.size(); ++i)
       if (d.particles[i].name == d.particles.back().name)
         g.fail("name", "a particle group name used once", d.particles.back().name);
   }
+  d.contact = read_contact(r.child("contact"), d.particles);
   d.skin = r.positive("skin", 0.25 * d.smallest_diameter(), "a positive number [m]");
   // Measured on the dense 38,000-grain specimen: 1.7-1.9 times faster sorted; below
   // 10,000 grains the default keeps the order the particles were made in.
@@ -158,6 +158,45 @@ DemSpec read_dem(CaseReader r) {
     r.fail("measurement_layers", "a whole number of layers from 1 to 100", fmt::format("{}", d.measurement_layers));
   r.done();
   return d;
+}
+
+PairCoefficients read_pair_coefficients(CaseReader& r, const std::string& key, const PairCoefficients& fallback,
+                                        const std::vector<ParticleGroup>& groups) {
+  const std::size_t n = groups.size();
+  std::map<std::string, std::pair<std::size_t, std::size_t>> pairs;  // "a-b" and "b-a"
+  std::vector<std::string> names;                                     // "a-b", a listed first
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = a; b < n; ++b) {
+      names.push_back(groups[a].name + "-" + groups[b].name);
+      pairs[names.back()] = pairs[groups[b].name + "-" + groups[a].name] = {a, b};
+    }
+  const std::string expected =
+      fmt::format("a non-negative number, or one for each pair of particle groups ({})", fmt::join(names, ", "));
+  PairCoefficients out = fallback;
+  if (r.has(key) && r.raw(key).IsMap()) {
+    CaseReader table = r.child(key);
+    std::set<std::pair<std::size_t, std::size_t>> given;
+    for (const auto& name : table.unread()) {
+      const auto it = pairs.find(name);
+      if (it == pairs.end()) table.fail(name, fmt::format("a pair of particle groups ({})", fmt::join(names, ", ")), "an unknown pair");
+      if (!given.insert(it->second).second) table.fail(name, "each pair once", "a pair named twice");
+      out.set(it->second.first, it->second.second, table.required<double>(name, "a non-negative number"));
+    }
+    for (std::size_t k = 0, a = 0; a < n; ++a)
+      for (std::size_t b = a; b < n; ++b, ++k)
+        if (!given.count({a, b})) table.fail(names[k], expected, "nothing");
+  } else if (r.has(key)) {
+    out = PairCoefficients::uniform(n, r.required<double>(key, expected.c_str()));
+  }
+  for (std::size_t k = 0, a = 0; a < n; ++a)
+    for (std::size_t b = a; b < n; ++b, ++k)
+      if (!(out.at(a, b) >= 0)) r.fail(key, expected, fmt::format("{} for {}", out.at(a, b), names[k]));
+  // The resolved case names every pair.
+  YAML::Node resolved(YAML::NodeType::Map);
+  for (std::size_t k = 0, a = 0; a < n; ++a)
+    for (std::size_t b = a; b < n; ++b, ++k) resolved[names[k]] = YAML::Load(fmt::format("{}", out.at(a, b)));
+  r.resolve(key, resolved);
+  return out;
 }
 
 }  // namespace cfddem

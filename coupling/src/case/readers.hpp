@@ -12,6 +12,11 @@
 namespace cfddem {
 
 DemSpec read_dem(CaseReader r);
+// A coefficient per pair of particle groups under `key`: one number for every pair, or a
+// map naming each pair once as "a-b" ({coarse-coarse: 0.5, coarse-fine: 0.3, fine-fine:
+// 0.1}); `fallback` where the key is absent. The resolved case holds the map.
+PairCoefficients read_pair_coefficients(CaseReader& r, const std::string& key, const PairCoefficients& fallback,
+                                        const std::vector<ParticleGroup>& groups);
 
 FluidSpec read_fluid(CaseReader r, const DemSpec& dem);
 void read_boundaries(CaseReader r, Boundaries& b);

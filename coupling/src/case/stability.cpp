@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "cfddem/case/geometry.hpp"
 #include "cfddem/case/neighbour_bins.hpp"
@@ -178,8 +179,36 @@ std::vector<Finding> section_findings(const Case& c) {
 
 }  // namespace
 
+// What the contacts are made of, per pair of groups: the case's and each stage's that
+// differs. The figure is the lowest sliding friction; no limit, the table is the point.
+Finding contacts_finding(const std::string& where, const PairCoefficients& friction,
+                         const PairCoefficients& rolling, const DemSpec& dem) {
+  std::vector<std::string> pairs;
+  double lowest = INFINITY;
+  for (std::size_t a = 0; a < dem.particles.size(); ++a)
+    for (std::size_t b = a; b < dem.particles.size(); ++b) {
+      lowest = std::min(lowest, friction.at(a, b));
+      pairs.push_back(fmt::format("{}-{} {:g} / {:g}", dem.particles[a].name, dem.particles[b].name,
+                                  friction.at(a, b), dem.contact.rolling_model ? rolling.at(a, b) : 0.0));
+    }
+  return {where + "contacts (lowest sliding friction)", lowest, INFINITY, true,
+          fmt::format("sliding friction / rolling resistance per pair: {}; the walls are {}'s{}", fmt::join(pairs, ", "),
+                      dem.particles.front().name, dem.contact.rolling_model ? "" : " (no rolling resistance model)"),
+          false};
+}
+
+std::vector<Finding> contact_findings(const Case& c) {
+  const ContactSpec& contact = c.dem.contact;
+  std::vector<Finding> out{contacts_finding("", contact.friction, contact.rolling_friction, c.dem)};
+  for (const auto& s : c.stages)
+    if (s.friction != contact.friction || (contact.rolling_model && s.rolling_friction != contact.rolling_friction))
+      out.push_back(contacts_finding(fmt::format("stage {}: ", s.name), s.friction, s.rolling_friction, c.dem));
+  return out;
+}
+
 std::vector<Finding> stability_report(const Case& c) {
   std::vector<Finding> findings = rayleigh_findings(c);
+  for (auto& f : contact_findings(c)) findings.push_back(f);
   findings.push_back(bins_finding(c));
   for (auto& f : section_findings(c)) findings.push_back(f);
   if (c.fluid) {

@@ -129,8 +129,8 @@ StageSpec read_stage(CaseReader& r, const DemSpec& dem, const std::optional<Flui
   // Off while a specimen is packed, so that small grains cannot fall through the large ones.
   s.gravity = r.optional<bool>("gravity", true, "true or false");
   if (r.has("grain_growth")) s.grain_growth = read_grain_growth(r.child("grain_growth"), s.duration);
-  s.friction = r.optional<double>("friction", dem.contact.friction, "a non-negative friction coefficient");
-  if (!(s.friction >= 0)) r.fail("friction", "a non-negative friction coefficient", fmt::format("{}", s.friction));
+  s.friction = read_pair_coefficients(r, "friction", dem.contact.friction, dem.particles);
+  s.rolling_friction = read_pair_coefficients(r, "rolling_friction", dem.contact.rolling_friction, dem.particles);
   if (s.screen && !dem.screen) r.fail("screen", "false (dem.screen is not defined)", "true");
   return s;
 }

@@ -33,12 +33,35 @@ struct CaseError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A coefficient for each pair of particle groups (by index), the same both ways round,
+// as LIGGGHTS's peratomtypepair matrices take it. The walls are of the first group's
+// material: a grain of group g meets a wall with the pair (first group, g).
+struct PairCoefficients {
+  std::size_t groups = 0;
+  std::vector<double> values;  // groups x groups, row by row
+  static PairCoefficients uniform(std::size_t groups, double value) {
+    return {groups, std::vector<double>(groups * groups, value)};
+  }
+  double at(std::size_t a, std::size_t b) const { return values.at(a * groups + b); }
+  void set(std::size_t a, std::size_t b, double value) { values.at(a * groups + b) = values.at(b * groups + a) = value; }
+  bool any_positive() const {
+    for (double v : values)
+      if (v > 0) return true;
+    return false;
+  }
+  bool operator==(const PairCoefficients& o) const { return groups == o.groups && values == o.values; }
+  bool operator!=(const PairCoefficients& o) const { return !(*this == o); }
+};
+
 struct ContactSpec {
   double youngs_modulus;     // [Pa]
   double poisson_ratio;      // [-]
   double restitution;        // [-]
-  double friction;           // sliding friction coefficient [-]
-  double rolling_friction;   // epsd2 rolling resistance coefficient [-]
+  PairCoefficients friction;          // sliding friction coefficient per pair [-]
+  PairCoefficients rolling_friction;  // epsd2 rolling resistance coefficient per pair [-]
+  // Whether the contacts carry a rolling-resistance torque: some pair has a positive
+  // coefficient in the contact or in a stage (the model is one for the whole run).
+  bool rolling_model = false;
 };
 
 // Particles of one size. Either explicit positions or a number placed at random,
@@ -183,9 +206,10 @@ struct StageSpec {
   bool screen;               // the DEM's screen face is open
   bool gravity;              // the grains have weight (dem.gravity) in this stage
   std::optional<GrainGrowthSpec> grain_growth;
-  // Sliding friction between grains (and with the walls) in this stage, e.g. low while
-  // a specimen is packed to a dense state; the contact's friction otherwise.
-  double friction;
+  // Sliding friction and rolling resistance per pair of groups (and with the walls) in
+  // this stage, e.g. none while a specimen is packed to a dense state; the contact's
+  // otherwise.
+  PairCoefficients friction, rolling_friction;
   StageDemSpec dem;
   // The stage runs once per value of the case's planned list (Case::branch_values), as
   // one of its sections asks (StageSection::per_branch).

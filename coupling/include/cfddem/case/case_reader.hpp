@@ -148,6 +148,12 @@ class CaseReader {
     }
   }
 
+  // Writes `value` as the key's value: the resolved form of what was read.
+  void resolve(const std::string& key, const YAML::Node& value) {
+    node_[key] = value;
+    used_.insert(key);
+  }
+
   // The keys read here so far, and those not read yet, in the file's order.
   std::vector<std::string> known() const { return {used_.begin(), used_.end()}; }
 
