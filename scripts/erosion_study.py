@@ -21,6 +21,11 @@ downward flow until erosion stops (`until_erosion_stops`, rate 0.01 /s over 0.02
                          grains' friction, E 0.025 and 0.045 below what the run's own
                          preparation left (rounded to 0.01; FC 10 % quick: 0.846, so 0.82
                          and 0.80), then flow down at i = 3.2.
+`run --map` runs instead the map of what decides the erosion (docs/erosion.md, "The map"):
+the fines' contacts (the coarse-fine and fine-fine pairs' sliding friction and rolling
+resistance at 0, 0.5 and 1 times the case's) against the gradient (gravity alone, 0.8,
+1.6, 3.2) and the direction (down, up), each until its erosion stops (rate 0.01 /s over
+0.1 s) or --duration: fines<SCALE>_<DIRECTION>_i<GRADIENT>.
 `table` prints one row per run folder (a Markdown table) and writes erosion_study.csv
 beside the first DIR; --figure plots the erosion ratio against time, a panel per
 specimen."""
@@ -45,13 +50,14 @@ LOAD = 1.0e5  # [Pa], the paper's validation test's confining pressure
 DEM = {"youngs_modulus": 3.2e9, "rayleigh_fraction": 0.2}  # the seepage's (cases/quick)
 
 
-def seepage(gradient, direction, servo=None, duration=0.6):
+def seepage(gradient, direction, servo=None, duration=0.6, window=None):
     stage = {"name": "seepage", "duration": duration, "screen": True, "dem": dict(DEM),
              "seepage": {"hydraulic_gradient": gradient, "flow_direction": direction}}
     # Upward, the fines near the screen leave at once and the others only later, against
-    # gravity: the end rule took the pause between for the end (0.1 % eroded in 0.04 s).
-    if direction == "down":
-        stage["until_erosion_stops"] = {"rate": 0.01, "window": 0.02}
+    # gravity: the end rule took the pause between for the end (0.1 % eroded in 0.04 s);
+    # over a window of 0.1 s (window) it waits for them.
+    if direction == "down" or window:
+        stage["until_erosion_stops"] = {"rate": 0.01, "window": window or 0.02}
     if servo:
         stage["servo"] = servo
     return stage
@@ -110,13 +116,41 @@ def set_ups(case, duration, prepared_void_ratio):
     return variants
 
 
+def scaled_fines_pairs(contact, scale):
+    """The contact's friction and rolling resistance with the pairs that hold a fine scaled
+    by `scale` (the case's resolved tables name every pair; the first group is the skeleton)."""
+    out = {}
+    for key in ("friction", "rolling_friction"):
+        table = contact[key]
+        skeleton = next(iter(table)).split("-")[0]
+        out[key] = {pair: (v if pair == f"{skeleton}-{skeleton}" else scale * v) for pair, v in table.items()}
+    return out
+
+
+def map_set_ups(case, duration):
+    """The map's variants: the fines' contacts x gradient x direction, from prepare."""
+    generate, prepare = case["stages"][:2]
+    variants = {}
+    for scale in (0, 0.5, 1):
+        for direction, screen in (("down", "z_min"), ("up", "z_max")):
+            for gradient in (0.001, 0.8, 1.6, 3.2):
+                stage = seepage(gradient, direction, duration=duration, window=0.1)
+                stage.update(scaled_fines_pairs(case["dem"]["contact"], scale))
+                v = copy.deepcopy(case)
+                v["dem"]["screen"]["face"] = screen
+                v["stages"], v["confining_pressures"] = [generate, prepare, stage], []
+                variants[f"fines{scale:g}_{direction}_i{gradient:g}"] = (v, "prepare")
+    return variants
+
+
 def run(args):
     specimen = pathlib.Path(args.specimen).resolve()
     case = yaml.safe_load((specimen / "case.yaml").read_text())
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     prepared = json.loads((specimen / "summary.json").read_text())["stages"]["prepare"]["final"]["specimen.void_ratio"]
-    variants = {n: v for n, v in set_ups(case, args.duration, prepared).items() if not args.only or n in args.only}
+    family = map_set_ups(case, args.duration) if args.map else set_ups(case, args.duration, prepared)
+    variants = {n: v for n, v in family.items() if not args.only or n in args.only}
 
     def one(name):
         folder = out / name
@@ -140,8 +174,18 @@ def seepage_series(folder):
     return cfddem.Run(folder).stage("seepage").arrays()
 
 
+def pair_of_fines(stage, key):
+    """A stage's coefficient between the skeleton and the fines (its table's second pair)."""
+    table = stage.get(key)
+    return list(table.values())[1] if isinstance(table, dict) and len(table) > 1 else table
+
+
 def row(folder):
     s = seepage_series(folder)
+
+    def at(column, index):
+        return s[column][index] if column in s else float("nan")
+
     case = yaml.safe_load((folder / "case.yaml").read_text())
     stages = {st["name"]: st for st in case["stages"]}
     spec = stages["seepage"]
@@ -162,6 +206,12 @@ def row(folder):
         "over_ergun": s["seepage.permeability_over_ergun"][-1],
         "reynolds_number": s["seepage.reynolds_number"][-1],
         "ergun_inertial_share": s["seepage.ergun_inertial_share"][-1],
+        # What holds the fines (runs before these columns give NaN).
+        "interior_erosion_ratio": at("erosion.interior_ratio", -1), "ends_share": at("erosion.ends_share", -1),
+        "still_rising": bool(s["erosion.rate"][-1] >= 0.01),
+        "fines_joined_before": at("throats.fines_joined_share", 0), "fines_joined_end": at("throats.fines_joined_share", -1),
+        "fines_moved_share": at("fines.moved_share", -1), "fines_stress_share_before": at("fines.stress_share", 0),
+        "fines_friction": pair_of_fines(spec, "friction"), "fines_rolling_friction": pair_of_fines(spec, "rolling_friction"),
     }
 
 
@@ -213,6 +263,7 @@ def main():
     r.add_argument("--jobs", type=int, default=2)
     r.add_argument("--only", nargs="*")
     r.add_argument("--duration", type=float, default=0.6, help="the longest seepage [s]")
+    r.add_argument("--map", action="store_true", help="the map's set-ups instead of the paper's")
     t = sub.add_parser("table")
     t.add_argument("dirs", nargs="+")
     t.add_argument("--figure")

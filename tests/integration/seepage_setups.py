@@ -12,7 +12,9 @@ lifts off the bottom and rises to the screen, and the walls hold it there with t
 seepage force less that weight (i / i_c - 1 of it); in every set-up the walls, the screen
 among them, carry what the grains weigh less what the fluid pushes (the grains are at
 rest); the servo holds the top wall at its stress while fines leave; on two ranks the
-rows list as many contacts as on one while grains leave through the screen."""
+rows list as many contacts as on one while grains leave through the screen; the erosion of
+the end slices and of the interior adds up to the screen's tally, and the skeleton's
+narrowest throat is that of three touching coarse grains or wider."""
 from concurrent.futures import ThreadPoolExecutor
 import copy
 import os
@@ -146,6 +148,27 @@ checks.true("down_loaded: within 3 % at every row of the second half", np.abs(to
 contacts = {name: rows[name]["dem.contacts.count"][half].mean() for name in ("down_fixed", "down_two_ranks")}
 checks.near("down_two_ranks: the contacts in the second half's rows as on one rank", contacts["down_two_ranks"],
             contacts["down_fixed"], 0.03)
+# What holds the fines, measured: the slices' erosion, counted per grain by the slots the
+# screen emptied, adds up to the screen's own tally, on one rank and on two; the
+# skeleton's narrowest throat is no narrower than that of three touching coarse grains,
+# (2/sqrt(3) - 1) D, less their overlaps (0.5 % here); a fine that left has moved.
+CLOSE_TRIANGLE = (2 / 3 ** 0.5 - 1) * quick["dem"]["particles"][0]["diameter"]
+for name in ("down_fixed", "down_two_ranks"):
+    s = rows[name]
+    ratio, ends, interior, share = (s[k] for k in ("erosion.ratio", "erosion.ends_ratio", "erosion.interior_ratio",
+                                                   "erosion.ends_share"))
+    both = (ends > 0) & (interior > 0)
+    balance = share[both] * ratio[both] / ends[both] + (1 - share[both]) * ratio[both] / interior[both]
+    checks.true(f"{name}: the end slices' and the interior's erosion add up to the screen's tally in every row "
+                f"(within 1e-6)", both.sum() > 5 and np.abs(balance - 1).max() < 1e-6,
+                f"({both.sum()} rows, largest miss {np.abs(balance - 1).max() if both.any() else float('nan'):.2g})")
+    narrowest = harness.summary(folders[name])["stages"]["seepage"]["throats"]["begin"]["constriction_quantiles"][0]
+    checks.true(f"{name}: the narrowest throat is at least a close triangle's, less 0.5 % for overlaps",
+                narrowest >= 0.995 * CLOSE_TRIANGLE, f"({narrowest * 1e3:.4f} mm against {CLOSE_TRIANGLE * 1e3:.4f} mm)")
+    eroded_share = (s["erosion.eroded_count"][-1] - s["erosion.eroded_count"][0]) / s["dem.count.fine"][0]
+    checks.true(f"{name}: the fines that moved farther than their diameter include those that left",
+                s["fines.moved_share"][-1] >= eroded_share, f"({s['fines.moved_share'][-1]:.3f}, {eroded_share:.3f} left)")
+
 for name, s in rows.items():
     print(f"{name}: erosion ratio {s['erosion.ratio'][-1]:.3f}, void ratio {s['specimen.void_ratio'][0]:.4f} -> "
           f"{s['specimen.void_ratio'][-1]:.4f}, k {s['seepage.permeability_cm_per_s'][-1]:.2f} cm/s "
