@@ -8,8 +8,9 @@ namespace cfddem::cfd {
 GridSolver::GridSolver(const Case& c, Segment& segment)
     : spec_(*c.fluid), grid_(grid_of(*c.fluid)), bc_(c.fluid->boundaries), particles_(c, segment, grid_) {}
 
-void GridSolver::advance(double duration) {
+void GridSolver::advance(double duration, const std::optional<Box>& dem_walls) {
   guarded([&] {
+    particles_.set_walls(dem_walls, bc_);
     particles_.map_particles();
     const std::vector<double> start = porosity_now();
     const std::vector<double> end = particles_.porosity();

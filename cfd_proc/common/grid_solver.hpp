@@ -17,7 +17,7 @@ namespace cfddem::cfd {
 
 class GridSolver : public FluidSolver {
  public:
-  void advance(double duration) final;
+  void advance(double duration, const std::optional<Box>& dem_walls) final;
 
  protected:
   GridSolver(const Case& c, Segment& segment);
@@ -39,6 +39,12 @@ class GridSolver : public FluidSolver {
 
   const FluidSpec& spec_;
   StructuredGrid grid_;
+  // A stage's boundaries and the DEM's walls as it begins (both solvers' begin_stage).
+  void take_stage(const StageSpec& stage, const std::optional<Box>& dem_walls) {
+    bc_ = stage.boundaries;
+    particles_.set_walls(dem_walls, bc_);
+  }
+
   Boundaries bc_;
   ParticleCoupling particles_;
   DragSources drag_;

@@ -22,16 +22,58 @@ ParticleCoupling::ParticleCoupling(const Case& c, Segment& segment, const Struct
                                          segment.header().cell_count, grid.count()));
 }
 
+namespace {
+
+// The share of [low, high] inside [from, to].
+double overlap(double low, double high, double from, double to) {
+  return std::clamp((std::min(high, to) - std::max(low, from)) / (high - low), 0.0, 1.0);
+}
+
+// A cell mostly beyond the walls holds its fluid still: a drag per volume of this many
+// times rho_f / dt_fluid damps its velocity by that factor in every fluid step.
+constexpr double kBlockedDrag = 1e3;
+
+}  // namespace
+
+void ParticleCoupling::set_walls(const std::optional<Box>& walls, const Boundaries& boundaries) {
+  blocked_.clear();
+  if (!walls) return;
+  Box open{{-INFINITY, -INFINITY, -INFINITY}, {INFINITY, INFINITY, INFINITY}};
+  for (Face f : kFaces) {
+    if (boundaries[static_cast<int>(f)].kind != BoundaryKind::Wall) continue;
+    const int a = face_axis(f);
+    (face_is_max(f) ? open.max : open.min)[a] = (face_is_max(f) ? walls->max : walls->min)[a];
+  }
+  blocked_.assign(grid_.count(), 0.0);
+  bool any = false;
+  for (int k = 0; k < grid_.cells[2]; ++k)
+    for (int j = 0; j < grid_.cells[1]; ++j)
+      for (int i = 0; i < grid_.cells[0]; ++i) {
+        const std::array<int, 3> ijk{i, j, k};
+        double inside = 1;
+        for (int a = 0; a < 3; ++a) {
+          const double low = grid_.origin[a] + ijk[a] * grid_.spacing[a];
+          inside *= overlap(low, low + grid_.spacing[a], open.min[a], open.max[a]);
+        }
+        // Walls on the fluid's own faces block nothing (round-off aside).
+        const double b = 1 - inside > 1e-9 ? 1 - inside : 0.0;
+        blocked_[grid_.index(i, j, k)] = b;
+        any = any || b > 0;
+      }
+  if (!any) blocked_.clear();
+}
+
 void ParticleCoupling::map_particles() { map_.build(segment_.slots(), segment_.capacity(), grid_); }
 
 std::vector<double> ParticleCoupling::porosity() {
   std::vector<double> eps = map_.solid_volume(segment_.slots(), grid_.count());
   const double volume = grid_.cell_volume(), most = (1 - spec_.porosity_floor) * volume;
   double solid = 0, clipped = 0;
-  for (double& e : eps) {
+  for (std::size_t c = 0; c < eps.size(); ++c) {
+    double& e = eps[c];
     solid += e;
     clipped += std::max(0.0, e - most);
-    e = std::max(1.0 - e / volume, spec_.porosity_floor);
+    e = std::max(1.0 - e / volume - (blocked_.empty() ? 0.0 : blocked_[c]), spec_.porosity_floor);
   }
   clipped_share_ = solid > 0 ? clipped / solid : 0.0;
   return eps;
@@ -46,7 +88,9 @@ ParticleCoupling::ParticleView ParticleCoupling::view(std::size_t i, const CellF
       v.fluid_velocity[a] += s->fraction * fluid.velocity[s->cell][a];
       v.pressure_gradient[a] += s->fraction * fluid.pressure_gradient[s->cell][a];
     }
-    v.porosity += s->fraction * fluid.porosity[s->cell];
+    // Of the cell's open share: the solid beyond the walls is not the particles'.
+    const double open = blocked_.empty() ? 1.0 : 1.0 - blocked_[s->cell];
+    v.porosity += s->fraction * (open > 0 ? std::min(1.0, fluid.porosity[s->cell] / open) : fluid.porosity[s->cell]);
     weight += s->fraction;
   }
   if (weight <= 0) return {{0, 0, 0}, {0, 0, 0}, 1.0};
@@ -81,6 +125,9 @@ void ParticleCoupling::drag_sources(const CellFields& fluid, DragSources& out) c
       for (int a = 0; a < 3; ++a) out.coefficient_velocity[sh->cell][a] += share * vp[a];
     }
   }
+  const double still = kBlockedDrag * spec_.density / spec_.timestep;
+  for (std::size_t c = 0; c < blocked_.size(); ++c)
+    if (blocked_[c] > 0.5) out.coefficient[c] += still * (blocked_[c] - 0.5) / 0.5;
 }
 
 void ParticleCoupling::publish(const CellFields& fluid, const std::vector<double>& pressure, double time) const {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "cfddem/case/case.hpp"
@@ -32,9 +33,16 @@ class ParticleCoupling {
  public:
   ParticleCoupling(const Case& c, Segment& segment, const StructuredGrid& grid);
 
+  // The DEM's walls (none: no walls): the space beyond those on the faces where the fluid
+  // has a wall boundary is solid to the fluid, so that no water passes beside a specimen
+  // whose side walls moved in. A cell's share beyond them takes no fluid (its porosity
+  // is of the rest), the particles in it see the porosity of its open share, and a cell
+  // mostly beyond them holds its fluid still (a drag of `kBlockedDrag` on the part past half).
+  void set_walls(const std::optional<Box>& walls, const Boundaries& boundaries);
   // Re-maps the particles onto the cells; call after they moved.
   void map_particles();
-  // Porosity of every cell from the mapped particles, never below the case's floor.
+  // Porosity of every cell from the mapped particles and the walls, never below the
+  // case's floor.
   std::vector<double> porosity();
   // The share of the particles' volume the last porosity() lost to the floor: cells much
   // smaller than the particles fill up and clip it, so the fluid sees less solid than there is.
@@ -66,6 +74,7 @@ class ParticleCoupling {
   bool implicit_forces_;
   ParticleMap map_;
   double clipped_share_ = 0;
+  std::vector<double> blocked_;  // per cell, its share beyond the walls (empty: none)
 };
 
 }  // namespace cfddem::cfd

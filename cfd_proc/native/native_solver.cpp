@@ -36,8 +36,8 @@ int NativeSolver::face(int d, const Index3& c) const {
 
 // The particles may have moved while the fluid rested: take their porosity as it is
 // now (no spurious dn/dt) and give them their forces before the first interval.
-void NativeSolver::begin_stage(const StageSpec& stage) {
-  bc_ = stage.boundaries;
+void NativeSolver::begin_stage(const StageSpec& stage, const std::optional<Box>& dem_walls) {
+  take_stage(stage, dem_walls);
   particles_.map_particles();
   porosity_ = particles_.porosity();
   publish();

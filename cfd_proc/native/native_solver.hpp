@@ -22,7 +22,7 @@ namespace cfddem::cfd {
 class NativeSolver final : public GridSolver {
  public:
   NativeSolver(const Case& c, Segment& segment);
-  void begin_stage(const StageSpec& stage) override;
+  void begin_stage(const StageSpec& stage, const std::optional<Box>& dem_walls) override;
   void observe(observables::FluidState& state, observables::FluidProfiles& profiles) const override;
   void save(const std::string& path) const override;
   void load(const std::string& path) override;

@@ -236,8 +236,8 @@ void OpenFoamSolver::set_porosity(const std::vector<double>& eps) {
 
 // The particles may have moved while the fluid rested: take their porosity as it is
 // now (no spurious dn/dt) and give them their forces before the first interval.
-void OpenFoamSolver::begin_stage(const StageSpec& stage) {
-  bc_ = stage.boundaries;
+void OpenFoamSolver::begin_stage(const StageSpec& stage, const std::optional<Box>& dem_walls) {
+  take_stage(stage, dem_walls);
   foam_call([&] {
     particles_.map_particles();
     const auto eps = particles_.porosity();

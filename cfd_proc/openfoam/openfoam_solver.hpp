@@ -25,7 +25,7 @@ class OpenFoamSolver final : public GridSolver {
   // Writes and meshes the OpenFOAM case in `workdir`/openfoam.
   OpenFoamSolver(const Case& c, Segment& segment, const std::string& workdir);
   ~OpenFoamSolver() override;
-  void begin_stage(const StageSpec& stage) override;
+  void begin_stage(const StageSpec& stage, const std::optional<Box>& dem_walls) override;
   void observe(observables::FluidState& state, observables::FluidProfiles& profiles) const override;
   void save(const std::string& path) const override;
   void load(const std::string& path) override;

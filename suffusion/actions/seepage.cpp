@@ -82,12 +82,6 @@ class Seepage final : public StageAction {
     inlet_pressure_ = spec_.hydraulic_gradient * fluid_.density * gravity_ * length;
     c.log.info("  seepage: i = {:g} over L = {:.4g} m: {} at {:.5g} Pa above hydrostatic, {} at 0",
                spec_.hydraulic_gradient, length, face_name(spec_.inlet), inlet_pressure_, face_name(spec_.outlet));
-    const double fluid_section = c.c.fluid->domain.volume() / c.c.fluid->domain.size()[a];
-    if (std::abs(c.start.cross_section(a) / fluid_section - 1) > 0.01)
-      c.log.warn(
-          "  seepage: the specimen's cross-section ({:.4g} m2) differs from the fluid domain's ({:.4g} m2): "
-          "the fluid does not see the DEM walls, so part of the flow bypasses the specimen",
-          c.start.cross_section(a), fluid_section);
   }
 
   void fluid_pressures(std::map<std::string, double>& pressures) const override {

@@ -61,19 +61,22 @@ std::vector<Part> parts_returned(Role role, Command cmd) {
 }
 
 Request Request::begin_stage(int stage, std::map<std::string, double> pressures,
-                             std::map<std::string, double> dem_settings) {
+                             std::map<std::string, double> dem_settings, std::map<std::string, double> wall_planes) {
   Request r = of(Command::BeginStage);
   r.stage = stage;
   r.pressures = std::move(pressures);
   r.dem_settings = std::move(dem_settings);
+  r.wall_planes = std::move(wall_planes);
   return r;
 }
 
-Request Request::advance(std::int64_t steps, double duration, nlohmann::json walls) {
+Request Request::advance(std::int64_t steps, double duration, nlohmann::json walls,
+                         std::map<std::string, double> wall_planes) {
   Request r = of(Command::Advance);
   r.steps = steps;
   r.duration = duration;
   r.walls = std::move(walls);
+  r.wall_planes = std::move(wall_planes);
   return r;
 }
 

@@ -123,10 +123,13 @@ enum class Role { Dem, Fluid };
 
 // Commands the coupler sends (ZeroMQ request/reply; arrays only with the TCP transport).
 enum class Command {
-  BeginStage,     // stage: index into the case's stages; pressures: {face: Pa} for the fluid
+  BeginStage,     // stage: index into the case's stages; pressures: {face: Pa} for the fluid;
+                  // wall_planes (fluid): {face: level [m]} of the DEM's six walls, the
+                  // space beyond those on the fluid's wall faces being solid to it
   ReadContacts,   // returns contact statistics and writes the contacts' arrays
   Advance,        // steps: DEM steps of this interval; duration: its simulated time [s];
-                  // walls (DEM): their velocities from this interval on, when they change
+                  // walls (DEM): their velocities from this interval on, when they change;
+                  // wall_planes (fluid, as with BeginStage): where the DEM's walls are
   ReadState,      // returns observables only
   SetWallMotion,  // walls: {name: [vx, vy, vz]}
   WriteRestart,   // path
@@ -157,11 +160,15 @@ struct Request {
   // BeginStage, to dem_proc: the stage's DEM settings as planned, a branch's its own
   // (youngs_modulus [Pa], timestep [s], density_scale; cfddem::dem_settings).
   std::map<std::string, double> dem_settings;
+  // To the fluid: the DEM's walls as the stage begins and at each interval's end.
+  std::map<std::string, double> wall_planes;
 
   static Request begin_stage(int stage, std::map<std::string, double> pressures = {},
-                             std::map<std::string, double> dem_settings = {});
+                             std::map<std::string, double> dem_settings = {},
+                             std::map<std::string, double> wall_planes = {});
   // The walls' next motion rides on the interval it applies to: one call per interval.
-  static Request advance(std::int64_t steps, double duration, nlohmann::json walls = nlohmann::json::object());
+  static Request advance(std::int64_t steps, double duration, nlohmann::json walls = nlohmann::json::object(),
+                         std::map<std::string, double> wall_planes = {});
   static Request read_state() { return {}; }
   static Request read_contacts() { return of(Command::ReadContacts); }
   static Request set_wall_motion(nlohmann::json walls);
@@ -198,7 +205,8 @@ inline void to_json(nlohmann::json& j, const Request& r) {
        {"path", r.path},
        {"walls", r.walls},
        {"pressures", r.pressures},
-       {"dem_settings", r.dem_settings}};
+       {"dem_settings", r.dem_settings},
+       {"wall_planes", r.wall_planes}};
 }
 inline void from_json(const nlohmann::json& j, Request& r) {
   r.command = command_from_name(j.at("command").get<std::string>());
@@ -209,6 +217,7 @@ inline void from_json(const nlohmann::json& j, Request& r) {
   r.walls = j.value("walls", nlohmann::json::object());
   r.pressures = j.value("pressures", std::map<std::string, double>{});
   r.dem_settings = j.value("dem_settings", std::map<std::string, double>{});
+  r.wall_planes = j.value("wall_planes", std::map<std::string, double>{});
 }
 inline void to_json(nlohmann::json& j, const Reply& r) {
   j = {{"ok", r.ok}, {"error", r.error}, {"values", r.values}, {"profiles", r.profiles}};
