@@ -25,7 +25,14 @@ downward flow until erosion stops (`until_erosion_stops`, rate 0.01 /s over 0.02
 the fines' contacts (the coarse-fine and fine-fine pairs' sliding friction and rolling
 resistance at 0, 0.5 and 1 times the case's) against the gradient (gravity alone, 0.8,
 1.6, 3.2) and the direction (down, up), each until its erosion stops (rate 0.01 /s over
-0.1 s) or --duration: fines<SCALE>_<DIRECTION>_i<GRADIENT>.
+0.1 s) or --duration: fines<SCALE>_<DIRECTION>_i<GRADIENT>; and at 0.5 and 1 times the
+case's, confined: every wall but the screen held at 100 kPa by its servo, first in a
+stage without fluid or gravity, then through the seepage (fines<SCALE>_<DIRECTION>_confined_i<GRADIENT>).
+`run ... --replicas 0.19 0.21` runs each chosen set-up again with its seepage at those
+fractions of the Rayleigh step instead of 0.2: replicas on the same prepared specimen.
+`map DIR --figure FILE.png` prints the map's table (the runs of `run --map` in DIR) and draws
+it, a panel per direction: the erosion ratio (solid) and the interior's (dashed)
+against the gradient, a line per set of the fines' contacts.
 `table` prints one row per run folder (a Markdown table) and writes erosion_study.csv
 beside the first DIR; --figure plots the erosion ratio against time, a panel per
 specimen."""
@@ -33,6 +40,7 @@ import argparse
 import copy
 import csv
 import json
+import os
 import pathlib
 import subprocess
 from concurrent.futures import ThreadPoolExecutor
@@ -45,7 +53,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 import cfddem  # noqa: E402
 
-CFDDEM = pathlib.Path(__file__).resolve().parent.parent / "build" / "bin" / "cfddem"
+# $CFDDEM: a copy of the build's bin/cfddem, so that a rebuild does not pull the
+# binaries from under a long study.
+CFDDEM = pathlib.Path(os.environ.get("CFDDEM", pathlib.Path(__file__).resolve().parent.parent / "build" / "bin" / "cfddem"))
 LOAD = 1.0e5  # [Pa], the paper's validation test's confining pressure
 DEM = {"youngs_modulus": 3.2e9, "rayleigh_fraction": 0.2}  # the seepage's (cases/quick)
 
@@ -63,14 +73,19 @@ def seepage(gradient, direction, servo=None, duration=0.6, window=None):
     return stage
 
 
-def held(wall):
-    return {"controller": "adaptive", "walls": [wall], "target_stress": LOAD, "max_wall_speed": 0.1}
+def held(*walls):
+    return {"controller": "adaptive", "walls": list(walls), "target_stress": LOAD, "max_wall_speed": 0.1}
 
 
-def loading(wall):
+def loading(*walls):
     # Without gravity, as the preparation: a dry stage under gravity lets the fines fall.
-    return {"name": "load", "duration": 0.3, "fluid": False, "gravity": False, "dem": dict(DEM), "servo": held(wall),
+    return {"name": "load", "duration": 0.3, "fluid": False, "gravity": False, "dem": dict(DEM), "servo": held(*walls),
             "until": {"stress_tolerance": 0.01, "kinetic_energy_ratio": 1e-5}}
+
+
+def confining(screen):
+    """Every wall but the screen: an all-round stress in a cell the fluid sees."""
+    return [w for w in ("x_min", "x_max", "y_min", "y_max", "z_min", "z_max") if w != screen]
 
 
 def to_void_ratio(prepare, void_ratio, frictional):
@@ -133,14 +148,29 @@ def map_set_ups(case, duration):
     variants = {}
     for scale in (0, 0.5, 1):
         for direction, screen in (("down", "z_min"), ("up", "z_max")):
-            for gradient in (0.001, 0.8, 1.6, 3.2):
-                stage = seepage(gradient, direction, duration=duration, window=0.1)
-                stage.update(scaled_fines_pairs(case["dem"]["contact"], scale))
-                v = copy.deepcopy(case)
-                v["dem"]["screen"]["face"] = screen
-                v["stages"], v["confining_pressures"] = [generate, prepare, stage], []
-                variants[f"fines{scale:g}_{direction}_i{gradient:g}"] = (v, "prepare")
+            for confined in (False, True):
+                for gradient in (0.001, 0.8, 1.6, 3.2) if not confined else ((0.001, 0.8, 3.2) if scale else ()):
+                    walls = confining(screen)
+                    stage = seepage(gradient, direction, held(*walls) if confined else None, duration, window=0.1)
+                    stage.update(scaled_fines_pairs(case["dem"]["contact"], scale))
+                    v = copy.deepcopy(case)
+                    v["dem"]["screen"]["face"] = screen
+                    stages = [generate, prepare] + ([loading(*walls)] if confined else []) + [stage]
+                    v["stages"], v["confining_pressures"] = stages, []
+                    name = f"fines{scale:g}_{direction}{'_confined' if confined else ''}_i{gradient:g}"
+                    variants[name] = (v, "prepare")
     return variants
+
+
+def replica(variant, fraction):
+    """The variant with its seepage at another fraction of the Rayleigh step: a replica on
+    the same prepared specimen, whose grains follow other paths (the step is not what
+    moves the erosion, docs/convergence.md)."""
+    case, start = copy.deepcopy(variant)
+    for stage in case["stages"]:
+        if stage["name"] == "seepage":
+            stage["dem"] = {"youngs_modulus": stage["dem"]["youngs_modulus"], "rayleigh_fraction": fraction}
+    return case, start
 
 
 def run(args):
@@ -151,6 +181,8 @@ def run(args):
     prepared = json.loads((specimen / "summary.json").read_text())["stages"]["prepare"]["final"]["specimen.void_ratio"]
     family = map_set_ups(case, args.duration) if args.map else set_ups(case, args.duration, prepared)
     variants = {n: v for n, v in family.items() if not args.only or n in args.only}
+    if args.replicas:
+        variants = {f"{n}_r{fraction:g}": replica(v, fraction) for n, v in variants.items() for fraction in args.replicas}
 
     def one(name):
         folder = out / name
@@ -254,6 +286,64 @@ def figure(folders, rows, path):
     fig.savefig(path, dpi=120)
 
 
+def map_rows(directory):
+    """The map's completed runs in `directory`: {name: row}, with the fines' contact scale
+    and whether the cell was confined, from the run's name."""
+    rows = {}
+    for folder in sorted(pathlib.Path(directory).iterdir()):
+        summary = folder / "summary.json"
+        if not (folder.name.startswith("fines") and summary.is_file()
+                and json.loads(summary.read_text()).get("status") == "completed"):
+            continue
+        r = row(folder)
+        r["scale"] = float(folder.name[len("fines"):].split("_")[0])
+        r["confined"] = "_confined_" in folder.name
+        r["replica"] = "_r" in folder.name
+        rows[folder.name] = r
+    return rows
+
+
+def draw_map(args):
+    rows = map_rows(args.dir)
+    if not rows:
+        raise SystemExit(f"no completed map run in {args.dir}")
+    print("| fines' contacts | direction | cell | gradient | run | erosion ratio | interior | ends' share | t90 [s] "
+          "| seepage [s] | still rising | fines moved | void ratio change | k [cm/s] |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for name, r in sorted(rows.items(), key=lambda kv: (kv[1]["scale"], kv[1]["direction"], kv[1]["confined"],
+                                                        kv[1]["hydraulic_gradient"])):
+        gradient = "gravity alone" if r["hydraulic_gradient"] < 0.01 else f"{r['hydraulic_gradient']:g}"
+        k = "" if r["hydraulic_gradient"] < 0.01 else f"{r['permeability_cm_per_s']:.2f}"
+        print(f"| {r['scale']:g} x the case's | {r['direction']} | {'100 kPa all round' if r['confined'] else 'fixed walls'} "
+              f"| {gradient} | {'replica ' + name.rsplit('_r', 1)[1] if r['replica'] else 'at 0.2'} | {r['erosion_ratio']:.3f} | {r['interior_erosion_ratio']:.3f} | {r['ends_share']:.2f} "
+              f"| {r['t90_s']:.2f} | {r['seepage_s']:.2f} | {'yes' if r['still_rising'] else 'no'} "
+              f"| {r['fines_moved_share']:.2f} | {r['void_ratio_change']:+.3f} | {k} |")
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), sharey=True)
+    for ax, direction in zip(axes, ("down", "up")):
+        lines = sorted({(r["scale"], r["confined"]) for r in rows.values() if r["direction"] == direction})
+        for colour, (scale, confined) in zip(plt.rcParams["axes.prop_cycle"].by_key()["color"], lines):
+            # Replicas of a point: their mean, and their range as a bar.
+            points = {}
+            for r in rows.values():
+                if r["direction"] == direction and r["scale"] == scale and r["confined"] == confined:
+                    points.setdefault(r["hydraulic_gradient"], []).append((r["erosion_ratio"], r["interior_erosion_ratio"]))
+            g = sorted(points)
+            x = [v if v > 0.01 else 0 for v in g]
+            label = f"fines' contacts x {scale:g}" + (", 100 kPa all round" if confined else "")
+            for column, style, marker, part in ((0, ":" if confined else "-", "o", "whole"), (1, "--", "x", "interior")):
+                values = [[p[column] for p in points[v]] for v in g]
+                mean = [sum(v) / len(v) for v in values]
+                spread = [[m - min(v) for m, v in zip(mean, values)], [max(v) - m for m, v in zip(mean, values)]]
+                ax.errorbar(x, mean, yerr=spread, fmt=style, marker=marker, color=colour, capsize=3,
+                            alpha=1 if column == 0 else 0.7, label=f"{label} ({part})")
+        ax.set(title=f"flow {direction}", xlabel="hydraulic gradient (0: gravity alone)", ylabel="erosion ratio [-]")
+        ax.set_ylim(0, 1.05)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=6)
+    fig.tight_layout()
+    fig.savefig(args.figure, dpi=120)
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="command", required=True)
@@ -264,11 +354,16 @@ def main():
     r.add_argument("--only", nargs="*")
     r.add_argument("--duration", type=float, default=0.6, help="the longest seepage [s]")
     r.add_argument("--map", action="store_true", help="the map's set-ups instead of the paper's")
+    r.add_argument("--replicas", nargs="*", type=float,
+                   help="replicas of each set-up at these fractions of the Rayleigh step (name_r<FRACTION>)")
+    m = sub.add_parser("map")
+    m.add_argument("dir")
+    m.add_argument("--figure", required=True)
     t = sub.add_parser("table")
     t.add_argument("dirs", nargs="+")
     t.add_argument("--figure")
     args = p.parse_args()
-    run(args) if args.command == "run" else table(args)
+    {"run": run, "map": draw_map, "table": table}[args.command](args)
 
 
 if __name__ == "__main__":

@@ -1,11 +1,12 @@
 // What the coarse skeleton's geometry lets through, in every row of a stage whose screen
 // is open (constrictions.hpp): the constriction sizes of its throats inside the walls
-// (throats.constriction_d10, _d50, _d90 [m]), the share of throats at least as wide as the
-// smallest fine (throats.wider_than_fine_share) and the share of the fines inside the walls
-// whose pore is joined to the outlet through throats at least as wide as themselves
-// (throats.fines_joined_share), each also per layer along z (throats.layer.<i>.*). A fine
-// that is not joined can leave only if the skeleton moves. The stage's summary keeps the
-// constriction size distribution (every 5 %) as the stage began and as it ended.
+// (throats.constriction_d10_diameter, _d50_, _d90_ [m]), the share of throats at least as
+// wide as the smallest fine (throats.wider_than_fine_share) and the share of the fines
+// inside the walls whose pore is joined to the outlet through throats at least as wide
+// as themselves (throats.fines_joined_share), each also per layer along z
+// (throats.layer.<i>.*). A fine that is not joined can leave only if the skeleton moves.
+// The stage's summary keeps the constriction size distribution (every 5 %) as the stage
+// began and as it ended.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -75,7 +76,7 @@ class Throats final : public StageAction {
     }
     std::sort(sizes.begin(), sizes.end());
     row["throats.count"] = static_cast<double>(sizes.size());
-    for (int q : {10, 50, 90}) row[fmt::format("throats.constriction_d{}", q)] = quantile(sizes, q / 100.0);
+    for (int q : {10, 50, 90}) row[fmt::format("throats.constriction_d{}_diameter", q)] = quantile(sizes, q / 100.0);
     row["throats.wider_than_fine_share"] = share(all_wide, static_cast<double>(sizes.size()));
     std::vector<double> joined(grid.count, 0), held(grid.count, 0);
     double all_joined = 0, all_fines = 0;

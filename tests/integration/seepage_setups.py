@@ -1,10 +1,12 @@
 """The seepage set-ups the paper leaves open, on the prepared_specimen fixture's specimen
-(at its soft modulus, 0.1 s of seepage each, five runs two at a time):
+(at its soft modulus, 0.1 s of seepage each, six runs two at a time):
   up_gentle, up_strong: upward flow (`seepage.flow_direction: up`, the screen on the top,
       the outlet) at 0.5 and 2 times Terzaghi's critical gradient, after a stage that
       unloads the walls to 50 Pa so that no wall holds the specimen down;
   down_fixed, down_loaded: downward flow at i = 3.2 between fixed walls, and with the top
       wall held at 10 kPa by its servo during seepage (the load the specimen carries);
+  down_confined: downward flow at i = 3.2 with every wall but the screen held at 50 kPa
+      (an all-round stress, after a stage that loads them);
   down_two_ranks: down_fixed with dem_proc on two MPI ranks.
 Known answers: below the critical gradient i_c = (G_s - 1)(1 - n) the bottom wall still
 carries the specimen, about (1 - i / i_c) of its weight in water; above it the specimen
@@ -14,7 +16,9 @@ among them, carry what the grains weigh less what the fluid pushes (the grains a
 rest); the servo holds the top wall at its stress while fines leave; on two ranks the
 rows list as many contacts as on one while grains leave through the screen; the erosion of
 the end slices and of the interior adds up to the screen's tally, and the skeleton's
-narrowest throat is that of three touching coarse grains or wider."""
+narrowest throat is that of three touching coarse grains; confined all round, the servo
+holds its walls, and with them moved in the grains carry the pressure drop over the
+walls' section (the fluid sees the walls)."""
 from concurrent.futures import ThreadPoolExecutor
 import copy
 import os
@@ -63,6 +67,12 @@ hold_top = {"controller": "adaptive", "walls": ["z_max"], "target_stress": 1e4, 
 cases = {name: write_case(name, [unload, seepage(i, "up")], "z_max") for name, i in GRADIENT_UP.items()}
 cases["down_fixed"] = write_case("down_fixed", [seepage(3.2, "down")])
 cases["down_loaded"] = write_case("down_loaded", [seepage(3.2, "down", servo=hold_top)])
+# All round: every wall but the screen at 50 kPa, first without fluid or gravity, then
+# through the seepage; the side walls move in, and the fluid sees them.
+confine = {"controller": "adaptive", "walls": ["x_min", "x_max", "y_min", "y_max", "z_max"], "target_stress": 5e4,
+           "max_wall_speed": 0.05}
+load_round = {"name": "load", "duration": 0.05, "fluid": False, "gravity": False, "dem": dict(SOFT), "servo": confine}
+cases["down_confined"] = write_case("down_confined", [load_round, seepage(3.2, "down", servo=confine)])
 cases["down_two_ranks"] = cases["down_fixed"]
 
 fixture = (harness.prepared_specimen(args), "prepare")
@@ -143,6 +153,34 @@ checks.near("down_loaded: the servo holds the top wall at 10 kPa while fines lea
             top.mean(), 1e4, 0.01)
 checks.true("down_loaded: within 3 % at every row of the second half", np.abs(top / 1e4 - 1).max() < 0.03,
             f"({np.abs(top / 1e4 - 1).max():.2%})")
+# In the confined cell the servo holds every wall it moves, and the fluid sees the walls:
+# the grains carry the pressure drop over the walls' section, not the fluid's (water
+# passing beside the specimen would leave them the share of the walls' section in the
+# fluid's), as between fixed walls.
+confined = rows["down_confined"]
+half = slice(len(confined["time"]) // 2, None)
+for wall in ("x_min", "y_max", "z_max"):
+    axis = "xyz".index(wall[0])
+    across = [a for a in "xyz" if a != wall[0]]
+    area = np.prod([confined[f"dem.wall_position.{a}_max"] - confined[f"dem.wall_position.{a}_min"] for a in across], axis=0)
+    stress = np.abs(confined[f"dem.wall_force.{wall}.{wall[0]}"]) / area
+    checks.near(f"down_confined: the servo holds {wall} at 50 kPa (mean of the second half) [Pa]", stress[half].mean(),
+                5e4, 0.02)
+fluid_box = quick["fluid"]["domain"]
+fluid_section = np.prod([fluid_box["max"][a] - fluid_box["min"][a] for a in (0, 1)])
+for name in ("down_fixed", "down_confined"):
+    s = rows[name]
+    walls_section = ((s["dem.wall_position.x_max"] - s["dem.wall_position.x_min"])
+                     * (s["dem.wall_position.y_max"] - s["dem.wall_position.y_min"]))
+    last = tail(s)
+    drop = (s["fluid.pressure.z_max"] - s["fluid.pressure.z_min"])[last]
+    push = -(s["particles.fluid_force.z"] - 1000 * 9.81 * s["particles.volume"])[last]
+    ratio = (push / (drop * walls_section[last])).mean()
+    checks.near(f"{name}: the grains carry the pressure drop over the walls' section (walls at "
+                f"{walls_section[-1] / fluid_section:.3f} of the fluid's)", ratio, 1.0, 0.02)
+checks.true("down_confined: its side walls moved in by more than 1 % of the section",
+            rows["down_confined"]["dem.wall_position.x_max"][-1] - rows["down_confined"]["dem.wall_position.x_min"][-1]
+            < 0.995 * (fluid_box["max"][0] - fluid_box["min"][0]))
 # Removing grains drops LAMMPS's ghost grains; the contacts read after it, across the
 # ranks' boundary too, are those one rank finds.
 contacts = {name: rows[name]["dem.contacts.count"][half].mean() for name in ("down_fixed", "down_two_ranks")}
@@ -150,8 +188,8 @@ checks.near("down_two_ranks: the contacts in the second half's rows as on one ra
             contacts["down_fixed"], 0.03)
 # What holds the fines, measured: the slices' erosion, counted per grain by the slots the
 # screen emptied, adds up to the screen's own tally, on one rank and on two; the
-# skeleton's narrowest throat is no narrower than that of three touching coarse grains,
-# (2/sqrt(3) - 1) D, less their overlaps (0.5 % here); a fine that left has moved.
+# skeleton's narrowest throat is that of three touching coarse grains, (2/sqrt(3) - 1) D,
+# less their overlaps (at 2e8 Pa and 10 kPa 0.7 %); a fine that left has moved.
 CLOSE_TRIANGLE = (2 / 3 ** 0.5 - 1) * quick["dem"]["particles"][0]["diameter"]
 for name in ("down_fixed", "down_two_ranks"):
     s = rows[name]
@@ -163,8 +201,10 @@ for name in ("down_fixed", "down_two_ranks"):
                 f"(within 1e-6)", both.sum() > 5 and np.abs(balance - 1).max() < 1e-6,
                 f"({both.sum()} rows, largest miss {np.abs(balance - 1).max() if both.any() else float('nan'):.2g})")
     narrowest = harness.summary(folders[name])["stages"]["seepage"]["throats"]["begin"]["constriction_quantiles"][0]
-    checks.true(f"{name}: the narrowest throat is at least a close triangle's, less 0.5 % for overlaps",
-                narrowest >= 0.995 * CLOSE_TRIANGLE, f"({narrowest * 1e3:.4f} mm against {CLOSE_TRIANGLE * 1e3:.4f} mm)")
+    checks.true(f"{name}: the narrowest throat is a close triangle's, less 2 % for the soft grains' overlaps, "
+                f"and no more than 10 % wider (hundreds of throats: some are nearly close triangles)",
+                0.98 * CLOSE_TRIANGLE <= narrowest <= 1.1 * CLOSE_TRIANGLE,
+                f"({narrowest * 1e3:.4f} mm against {CLOSE_TRIANGLE * 1e3:.4f} mm)")
     eroded_share = (s["erosion.eroded_count"][-1] - s["erosion.eroded_count"][0]) / s["dem.count.fine"][0]
     checks.true(f"{name}: the fines that moved farther than their diameter include those that left",
                 s["fines.moved_share"][-1] >= eroded_share, f"({s['fines.moved_share'][-1]:.3f}, {eroded_share:.3f} left)")
