@@ -25,7 +25,7 @@ downward flow until erosion stops (`until_erosion_stops`, rate 0.01 /s over 0.02
 the fines' contacts (the coarse-fine and fine-fine pairs' sliding friction and rolling
 resistance at 0, 0.5 and 1 times the case's) against the gradient (gravity alone, 0.8,
 1.6, 3.2) and the direction (down, up), each until its erosion stops (rate 0.01 /s over
-0.1 s) or --duration: fines<SCALE>_<DIRECTION>_i<GRADIENT>; and at 0.5 and 1 times the
+0.1 s; upward below i = 1.6 its whole duration) or --duration: fines<SCALE>_<DIRECTION>_i<GRADIENT>; and at 0.5 and 1 times the
 case's, confined: every wall but the screen held at 100 kPa by its servo, first in a
 stage without fluid or gravity, then through the seepage (fines<SCALE>_<DIRECTION>_confined_i<GRADIENT>).
 `run ... --replicas 0.19 0.21` runs each chosen set-up again with its seepage at those
@@ -64,8 +64,8 @@ def seepage(gradient, direction, servo=None, duration=0.6, window=None):
     stage = {"name": "seepage", "duration": duration, "screen": True, "dem": dict(DEM),
              "seepage": {"hydraulic_gradient": gradient, "flow_direction": direction}}
     # Upward, the fines near the screen leave at once and the others only later, against
-    # gravity: the end rule took the pause between for the end (0.1 % eroded in 0.04 s);
-    # over a window of 0.1 s (window) it waits for them.
+    # gravity: the end rule took the pause between for the end (0.1 % eroded in 0.04 s),
+    # so upward flow takes it only where asked (`window`).
     if direction == "down" or window:
         stage["until_erosion_stops"] = {"rate": 0.01, "window": window or 0.02}
     if servo:
@@ -151,7 +151,11 @@ def map_set_ups(case, duration):
             for confined in (False, True):
                 for gradient in (0.001, 0.8, 1.6, 3.2) if not confined else ((0.001, 0.8, 3.2) if scale else ()):
                     walls = confining(screen)
-                    stage = seepage(gradient, direction, held(*walls) if confined else None, duration, window=0.1)
+                    # Upward at low gradients the first fines leave the top at once and the rest
+                    # much later: the end rule took the pause for the end (0.13 s confined at
+                    # i = 0.8); those run their whole duration.
+                    window = 0.1 if direction == "down" or gradient >= 1.6 else None
+                    stage = seepage(gradient, direction, held(*walls) if confined else None, duration, window=window)
                     stage.update(scaled_fines_pairs(case["dem"]["contact"], scale))
                     v = copy.deepcopy(case)
                     v["dem"]["screen"]["face"] = screen
@@ -232,7 +236,7 @@ def row(folder):
         "load_kPa": spec["servo"]["target_stress"] / 1e3 if "servo" in spec else 0,
         "hydraulic_gradient": flow["hydraulic_gradient"],
         "void_ratio_before": s["specimen.void_ratio_measured"][0],
-        "erosion_ratio": final, "t90_s": t90, "seepage_s": t[-1],
+        "erosion_ratio": final, "t90_s": t90, "seepage_s": t[-1], "duration_s": spec["duration"],
         "void_ratio_change": s["specimen.void_ratio_measured"][-1] - s["specimen.void_ratio_measured"][0],
         "permeability_cm_per_s": s["seepage.permeability_cm_per_s"][-1],
         "over_ergun": s["seepage.permeability_over_ergun"][-1],
@@ -303,25 +307,51 @@ def map_rows(directory):
     return rows
 
 
+def map_cell(runs):
+    """One set-up at one gradient: its erosion ratio / interior's, t90 and whether it ran to its
+    cap still eroding; over replicas their mean with the range."""
+    if not runs:
+        return ""
+    whole = [r["erosion_ratio"] for r in runs]
+    interior = [r["interior_erosion_ratio"] for r in runs]
+    text = f"{sum(whole) / len(whole):.3f} / {sum(interior) / len(interior):.3f}"
+    if len(runs) > 1:
+        text += f" ({len(runs)} runs, {min(whole):.3f}-{max(whole):.3f})"
+    first = runs[0]
+    if first["erosion_ratio"] > 0.005:
+        capped = first["seepage_s"] >= 0.99 * first["duration_s"] and first["t90_s"] > 0.8 * first["seepage_s"]
+        text += f", t90 {first['t90_s']:.2f} s{' (cap)' if capped else ''}"
+    return text
+
+
 def draw_map(args):
     rows = map_rows(args.dir)
     if not rows:
         raise SystemExit(f"no completed map run in {args.dir}")
-    print("| fines' contacts | direction | cell | gradient | run | erosion ratio | interior | ends' share | t90 [s] "
-          "| seepage [s] | still rising | fines moved | void ratio change | k [cm/s] |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
-    for name, r in sorted(rows.items(), key=lambda kv: (kv[1]["scale"], kv[1]["direction"], kv[1]["confined"],
-                                                        kv[1]["hydraulic_gradient"])):
-        gradient = "gravity alone" if r["hydraulic_gradient"] < 0.01 else f"{r['hydraulic_gradient']:g}"
-        k = "" if r["hydraulic_gradient"] < 0.01 else f"{r['permeability_cm_per_s']:.2f}"
-        print(f"| {r['scale']:g} x the case's | {r['direction']} | {'100 kPa all round' if r['confined'] else 'fixed walls'} "
-              f"| {gradient} | {'replica ' + name.rsplit('_r', 1)[1] if r['replica'] else 'at 0.2'} | {r['erosion_ratio']:.3f} | {r['interior_erosion_ratio']:.3f} | {r['ends_share']:.2f} "
-              f"| {r['t90_s']:.2f} | {r['seepage_s']:.2f} | {'yes' if r['still_rising'] else 'no'} "
-              f"| {r['fines_moved_share']:.2f} | {r['void_ratio_change']:+.3f} | {k} |")
+    # Every run's row in map.csv beside the runs; a cell per set-up and gradient here.
+    with open(pathlib.Path(args.dir) / "map.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=["name"] + list(next(iter(rows.values()))))
+        w.writeheader()
+        w.writerows({"name": n, **r} for n, r in rows.items())
+    print("Erosion ratio / interior erosion ratio, and t90 (\"cap\": still eroding when the run's duration ended, "
+          "t90 in its last fifth); replicas: the mean and the range")
+    print("| fines' contacts | flow | cell | gravity alone | i = 0.8 | i = 1.6 | i = 3.2 |")
+    print("|---|---|---|---|---|---|---|")
+    for scale, direction, confined in sorted({(r["scale"], r["direction"], r["confined"]) for r in rows.values()}):
+        cells = []
+        for gradient in (0.001, 0.8, 1.6, 3.2):
+            runs = [r for r in rows.values() if (r["scale"], r["direction"], r["confined"]) == (scale, direction, confined)
+                    and abs(r["hydraulic_gradient"] - gradient) < 1e-9]
+            cells.append(map_cell(runs))
+        print(f"| {scale:g} x the case's | {direction} | {'100 kPa all round' if confined else 'fixed walls'} | "
+              + " | ".join(cells) + " |")
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), sharey=True)
     for ax, direction in zip(axes, ("down", "up")):
         lines = sorted({(r["scale"], r["confined"]) for r in rows.values() if r["direction"] == direction})
-        for colour, (scale, confined) in zip(plt.rcParams["axes.prop_cycle"].by_key()["color"], lines):
+        palette = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+        scales = sorted({r["scale"] for r in rows.values()})
+        for scale, confined in lines:
+            colour = palette[scales.index(scale) % len(palette)]  # one colour per set of contacts in both panels
             # Replicas of a point: their mean, and their range as a bar.
             points = {}
             for r in rows.values():
@@ -330,7 +360,8 @@ def draw_map(args):
             g = sorted(points)
             x = [v if v > 0.01 else 0 for v in g]
             label = f"fines' contacts x {scale:g}" + (", 100 kPa all round" if confined else "")
-            for column, style, marker, part in ((0, ":" if confined else "-", "o", "whole"), (1, "--", "x", "interior")):
+            for column, style, marker, part in ((0, ":" if confined else "-", "s" if confined else "o", "whole"),
+                                                (1, "-." if confined else "--", "x", "interior")):
                 values = [[p[column] for p in points[v]] for v in g]
                 mean = [sum(v) / len(v) for v in values]
                 spread = [[m - min(v) for m, v in zip(mean, values)], [max(v) - m for m, v in zip(mean, values)]]
@@ -339,7 +370,8 @@ def draw_map(args):
         ax.set(title=f"flow {direction}", xlabel="hydraulic gradient (0: gravity alone)", ylabel="erosion ratio [-]")
         ax.set_ylim(0, 1.05)
         ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=6)
+    for ax in axes:
+        ax.legend(fontsize=6)
     fig.tight_layout()
     fig.savefig(args.figure, dpi=120)
 

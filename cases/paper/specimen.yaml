@@ -24,9 +24,9 @@
 #   specimens), then the top wall takes
 #   them to 10 kPa with the grains' friction on; frictionless, loose fines rattle through
 #   the skeleton to the looser packing against the walls. Gravity acts from seepage on.
-#   The box (160 mm) is a little taller than the grown specimen at FC 10 %; the fluid does
-#   not see the DEM walls, so the side walls stay on the fluid domain's sides (side walls
-#   that moved in would let water bypass the specimen).
+#   The box (160 mm) is a little taller than the grown specimen at FC 10 %; the side walls
+#   stay on the fluid domain's sides (the fluid sees the DEM walls, so a cell confined all
+#   round is a set-up too, docs/erosion.md).
 # - seepage downwards, through the bottom wall opened into a screen that holds the
 #   coarse grains; fines 6 mm past it are removed and counted.
 # - seepage: the paper's 30 s at most; it ends once less than 1 % of the initial fines

@@ -26,8 +26,9 @@
 #   rattle through the skeleton to where it leaves them room). The box is about the
 #   grown specimen's height at FC 10 and 20 %. Gravity acts from seepage on.
 # - seepage downwards (the paper does not say), with the bottom wall as the screen.
-# - the side walls stay on the fluid domain's sides: the fluid does not see the DEM
-#   walls, and water would bypass the specimen beside walls that moved in.
+# - the walls stay where the preparation left them in seepage (the side walls on the fluid
+#   domain's sides); the fluid sees the DEM walls, so a cell confined all round is a set-up
+#   too (docs/erosion.md).
 name: quick_specimen
 dem:
   timestep: 4.0e-6

@@ -9,6 +9,7 @@
 // diameter (fines.interior_moved_share: of the interior's).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "../fines.hpp"

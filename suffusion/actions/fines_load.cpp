@@ -5,6 +5,7 @@
 // over the volume is three times the mean stress); fines.without_contact_share, the
 // fines that touch no grain (loose in the pores). Each is 0 without fines or contacts
 // (a row must be finite); the segment has room for every contact (kContactsPerSlot).
+#include <algorithm>
 #include <cmath>
 
 #include "../fines.hpp"
