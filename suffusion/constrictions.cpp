@@ -26,12 +26,6 @@ using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, CGAL::Triangulation_data
 Vec3 minus(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
-bool inside(const Box& b, const Vec3& p) {
-  for (int a = 0; a < 3; ++a)
-    if (!(p[a] >= b.min[a] && p[a] <= b.max[a])) return false;
-  return true;
-}
-
 // Each grain, and its mirror across each wall it is within `depth` of.
 std::vector<std::pair<Delaunay::Point, VertexInfo>> mirrored(const std::vector<Sphere>& skeleton, const Box& walls,
                                                              Face outlet, double depth) {
@@ -120,7 +114,7 @@ SkeletonPores::SkeletonPores(const std::vector<Sphere>& skeleton, const Box& wal
     Vec3 centroid{};
     for (const auto& s : three)
       for (int a = 0; a < 3; ++a) centroid[a] += s.centre[a] / 3;
-    if (inside(walls, centroid)) throats_.push_back({d, centroid});
+    if (walls.contains(centroid)) throats_.push_back({d, centroid});
   }
 }
 

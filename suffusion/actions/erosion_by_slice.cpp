@@ -13,6 +13,7 @@
 #include <cmath>
 
 #include "../fines.hpp"
+#include "cfddem/case/geometry.hpp"
 #include "stage_action.hpp"
 
 namespace cfddem {
@@ -99,7 +100,7 @@ class ErosionBySlice final : public StageAction {
         slice = slices_ - 1;
       else if (z >= bottom + end && inner > 0)
         slice = std::clamp(1 + static_cast<int>((z - bottom - end) / inner), 1, slices_ - 2);
-      const double mass = dem_.particles[group].density * 4.0 / 3.0 * M_PI * std::pow(s.radius[k], 3);
+      const double mass = dem_.particles[group].density * sphere_volume(s.radius[k]);
       origins_.push_back({k, slice, {s.position[3 * k], s.position[3 * k + 1], z}, mass});
     }
     placed_ = true;

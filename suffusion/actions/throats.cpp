@@ -33,12 +33,6 @@ double quantile(const std::vector<double>& sorted, double q) {
   return sorted[below] + (at - static_cast<double>(below)) * (sorted[above] - sorted[below]);
 }
 
-bool inside(const Box& b, const Vec3& p) {
-  for (int a = 0; a < 3; ++a)
-    if (!(p[a] >= b.min[a] && p[a] <= b.max[a])) return false;
-  return true;
-}
-
 // A share, 0 where there is nothing to share (a row must be finite).
 double share(double part, double whole) { return whole > 0 ? part / whole : 0.0; }
 
@@ -57,7 +51,7 @@ class Throats final : public StageAction {
     for (std::uint64_t k = 0; k < in.segment->capacity(); ++k) {
       if (!s.alive[k]) continue;
       const Vec3 c{s.position[3 * k], s.position[3 * k + 1], s.position[3 * k + 2]};
-      if (!inside(in.box.bounds, c)) continue;
+      if (!in.box.bounds.contains(c)) continue;
       if (fine_.at(static_cast<std::size_t>(s.type[k] - 1)))
         fines[2 * s.radius[k]].push_back(c);
       else

@@ -26,6 +26,11 @@ struct Box {
   Vec3 min{}, max{};
   Vec3 size() const { return {max[0] - min[0], max[1] - min[1], max[2] - min[2]}; }
   double volume() const { return (max[0] - min[0]) * (max[1] - min[1]) * (max[2] - min[2]); }
+  bool contains(const Vec3& p) const {
+    for (int a = 0; a < 3; ++a)
+      if (!(p[a] >= min[a] && p[a] <= max[a])) return false;  // NaN is outside
+    return true;
+  }
 };
 
 // A bad case file: the message names the file, the key and what was expected.
