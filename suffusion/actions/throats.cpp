@@ -5,8 +5,8 @@
 // inside the walls whose pore is joined to the outlet through throats at least as wide
 // as themselves (throats.fines_joined_share), each also per layer along z
 // (throats.layer.<i>.*). A fine that is not joined can leave only if the skeleton moves.
-// The stage's summary keeps the constriction size distribution (every 5 %) as the stage
-// began and as it ended.
+// The stage's summary keeps the constriction size distribution (every 5 %) and the shares,
+// whole and per layer, as the stage began and as it ended.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -87,7 +87,7 @@ class Throats final : public StageAction {
       row[fmt::format("throats.layer.{}.wider_than_fine_share", i)] = share(wide[i], counted[i]);
       row[fmt::format("throats.layer.{}.fines_joined_share", i)] = share(joined[i], held[i]);
     }
-    latest_ = distribution(sizes, row);
+    latest_ = distribution(sizes, row, grid.count);
     if (first_.is_null()) first_ = latest_;
   }
 
@@ -103,14 +103,20 @@ class Throats final : public StageAction {
   }
 
  private:
-  // The constriction size distribution [m] at every 5 %, with the row's shares.
-  static nlohmann::json distribution(const std::vector<double>& sorted, const Observables& row) {
-    std::vector<double> at;
+  // The constriction size distribution [m] at every 5 %, with the row's shares, whole and
+  // per layer (bottom first).
+  static nlohmann::json distribution(const std::vector<double>& sorted, const Observables& row, int layers) {
+    std::vector<double> at, wide, joined;
     for (int q = 0; q <= 100; q += 5) at.push_back(quantile(sorted, q / 100.0));
+    for (int i = 0; i < layers; ++i) {
+      wide.push_back(row.at(fmt::format("throats.layer.{}.wider_than_fine_share", i)));
+      joined.push_back(row.at(fmt::format("throats.layer.{}.fines_joined_share", i)));
+    }
     return {{"time", row.at("time")},
             {"constriction_quantiles", at},
             {"wider_than_fine_share", row.at("throats.wider_than_fine_share")},
-            {"fines_joined_share", row.at("throats.fines_joined_share")}};
+            {"fines_joined_share", row.at("throats.fines_joined_share")},
+            {"layers", {{"wider_than_fine_share", wide}, {"fines_joined_share", joined}}}};
   }
 
   const DemSpec& dem_;
