@@ -370,8 +370,8 @@ def draw_map(args):
         ax.set(title=f"flow {direction}", xlabel="hydraulic gradient (0: gravity alone)", ylabel="erosion ratio [-]")
         ax.set_ylim(0, 1.05)
         ax.grid(alpha=0.3)
-    for ax in axes:
-        ax.legend(fontsize=6)
+    for ax, where in zip(axes, ("center right", "upper left")):
+        ax.legend(fontsize=6, loc=where)
     fig.tight_layout()
     fig.savefig(args.figure, dpi=120)
 
