@@ -5,6 +5,7 @@
 #include <CGAL/Triangulation_cell_base_with_info_3.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <utility>
@@ -109,6 +110,9 @@ SkeletonPores::SkeletonPores(const std::vector<Sphere>& skeleton, const Box& wal
     std::vector<Sphere> three;
     for (int i = 0; i < 4; ++i)
       if (i != opposite) three.push_back(cell->vertex(i)->info().sphere);
+    // In one order whatever the face's orientation and CGAL's (randomised) insertion
+    // order, so that a resumed run measures the same throats to the bit.
+    std::sort(three.begin(), three.end(), [](const Sphere& a, const Sphere& b) { return a.centre < b.centre; });
     const double d = constriction_diameter(three[0], three[1], three[2]);
     links_.push_back({cell->info(), other->info(), d});
     Vec3 centroid{};
