@@ -36,13 +36,6 @@ Clock::duration seconds(double s) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
 }
 
-// Where the DEM's walls are, for the fluid: {face: level [m]}.
-std::map<std::string, double> wall_planes(const WallBox& box) {
-  std::map<std::string, double> out;
-  for (Face f : kFaces) out[face_name(f)] = face_is_max(f) ? box.bounds.max[face_axis(f)] : box.bounds.min[face_axis(f)];
-  return out;
-}
-
 // The contact coefficients LIGGGHTS held per pair of groups as the stage began
 // ({friction: {"a-b": mu}, rolling_friction: {...}}), from dem_proc's contact.* values.
 json held_contacts(const std::map<std::string, double>& start) {
@@ -177,7 +170,8 @@ CoupledRun::Stage CoupledRun::begin_stage(const StageSpec& spec, int index, cons
   const WallBox start = wall_box(observables::read_dem_state(cursor.start, case_.dem.particles));
   StageActionList actions({case_, spec, start, *log_});
   if (spec.fluid) {
-    peers_.call(peers_.fluid, protocol::Request::begin_stage(index, actions.fluid_pressures(), {}, wall_planes(start)));
+    peers_.call(peers_.fluid, protocol::Request::begin_stage(index, actions.fluid_pressures(), {},
+                                                             protocol::wall_planes(start.bounds)));
     if (resume)
       peers_.call(peers_.fluid, protocol::Request::read_restart(resume->at("fluid_state").get<std::string>()));
   } else {
@@ -261,7 +255,7 @@ bool CoupledRun::run_interval(Stage& stage) {
   std::optional<observables::FluidState> fluid;
   if (stage.spec.fluid) {
     peers_.call(peers_.fluid, protocol::Request::advance(steps, steps * stage.spec.dem.timestep, nlohmann::json::object(),
-                                                         wall_planes(box)));
+                                                         protocol::wall_planes(box.bounds)));
     fluid = peers_.fluid_state();
   }
   watchdog_.check_interval(stage.spec, stage.actions.wall_speed(), dem, fluid ? &*fluid : nullptr, segment_);

@@ -51,8 +51,8 @@ class SkeletonPores {
   };
   std::unique_ptr<Triangulation> triangulation_;  // CGAL's, kept out of this header
   std::vector<Throat> throats_;
-  std::vector<Link> links_;        // every face between two pores, in or beyond the walls
-  std::vector<bool> at_outlet_;    // per pore
+  std::vector<Link> links_;      // every face between two pores, in or beyond the walls
+  std::vector<bool> at_outlet_;  // per pore
 };
 
 }  // namespace cfddem::suffusion

@@ -11,17 +11,6 @@ namespace cfddem::cfd {
 
 namespace {
 
-// The DEM's walls from a request's wall_planes, none without all six.
-std::optional<Box> dem_walls(const protocol::Request& r) {
-  Box b;
-  for (Face f : kFaces) {
-    const auto it = r.wall_planes.find(face_name(f));
-    if (it == r.wall_planes.end()) return std::nullopt;
-    (face_is_max(f) ? b.max : b.min)[face_axis(f)] = it->second;
-  }
-  return b;
-}
-
 void begin_stage(FluidSolver& solver, const Case& c, const protocol::Request& r) {
   if (r.stage < 0 || r.stage >= static_cast<int>(c.stages.size()))
     throw std::runtime_error(fmt::format("no stage {} in the case", r.stage));
@@ -33,7 +22,7 @@ void begin_stage(FluidSolver& solver, const Case& c, const protocol::Request& r)
     if (!face) throw std::runtime_error(fmt::format("stage {}: '{}' is not a face of the fluid", stage.name, name));
     stage.boundaries[static_cast<int>(*face)] = {BoundaryKind::Pressure, value};
   }
-  solver.begin_stage(stage, dem_walls(r));
+  solver.begin_stage(stage, protocol::walls_of(r.wall_planes));
 }
 
 // One table of what a fluid process does for each command; every command ends with
@@ -46,7 +35,7 @@ protocol::Reply handle(FluidSolver& solver, const Case& c, const protocol::Reque
       {Command::Advance,
        [](FluidSolver& solver, const Case&, const protocol::Request& r) {
          if (!(r.duration > 0)) throw std::runtime_error("advance needs a positive duration");
-         solver.advance(r.duration, dem_walls(r));
+         solver.advance(r.duration, protocol::walls_of(r.wall_planes));
        }},
       {Command::WriteRestart,
        [](FluidSolver& solver, const Case&, const protocol::Request& r) { solver.save(r.path); }},

@@ -71,8 +71,10 @@ class ErosionBySlice final : public StageAction {
     placed_ = state.at("placed");
     origins_.clear();
     for (const auto& o : state.at("origins"))
-      origins_.push_back({o.at(0).get<std::uint64_t>(), o.at(1).get<int>(),
-                          {o.at(2).get<double>(), o.at(3).get<double>(), o.at(4).get<double>()}, o.at(5).get<double>()});
+      origins_.push_back({o.at(0).get<std::uint64_t>(),
+                          o.at(1).get<int>(),
+                          {o.at(2).get<double>(), o.at(3).get<double>(), o.at(4).get<double>()},
+                          o.at(5).get<double>()});
   }
 
  private:

@@ -27,7 +27,8 @@ class FinesLoad final : public StageAction {
     auto is_fine = [&](std::uint64_t k) { return fine_.at(static_cast<std::size_t>(s.type[k] - 1)); };
     double coarse_force = 0, coarse_contacts = 0, stress = 0, fines_stress = 0;
     for (std::uint64_t c = 0; c < h.contact_count; ++c) {
-      const auto a = static_cast<std::uint64_t>(contacts.tags[2 * c] - 1), b = static_cast<std::uint64_t>(contacts.tags[2 * c + 1] - 1);
+      const auto a = static_cast<std::uint64_t>(contacts.tags[2 * c] - 1),
+                 b = static_cast<std::uint64_t>(contacts.tags[2 * c + 1] - 1);
       const double f = contacts.normal_force[c];
       double branch2 = 0;
       for (int x = 0; x < 3; ++x) branch2 += std::pow(s.position[3 * a + x] - s.position[3 * b + x], 2);

@@ -53,7 +53,8 @@ std::vector<Sphere> lattice(int cells, double a, const std::vector<Vec3>& basis,
   for (int i = 0; i < cells; ++i)
     for (int j = 0; j < cells; ++j)
       for (int k = 0; k < cells; ++k)
-        for (const auto& b : basis) out.push_back({{(i + b[0]) * a + kD / 2, (j + b[1]) * a + kD / 2, (k + b[2]) * a + kD / 2}, kD / 2});
+        for (const auto& b : basis)
+          out.push_back({{(i + b[0]) * a + kD / 2, (j + b[1]) * a + kD / 2, (k + b[2]) * a + kD / 2}, kD / 2});
   double high = 0;
   for (const auto& s : out) high = std::max(high, s.centre[0]);
   walls = {{0, 0, 0}, {high + kD / 2, high + kD / 2, high + kD / 2}};

@@ -162,39 +162,41 @@ DemSpec read_dem(CaseReader r) {
 
 PairCoefficients read_pair_coefficients(CaseReader& r, const std::string& key, const PairCoefficients& fallback,
                                         const std::vector<ParticleGroup>& groups) {
-  const std::size_t n = groups.size();
-  std::map<std::string, std::pair<std::size_t, std::size_t>> pairs;  // "a-b" and "b-a"
-  std::vector<std::string> names;                                     // "a-b", a listed first
-  for (std::size_t a = 0; a < n; ++a)
-    for (std::size_t b = a; b < n; ++b) {
+  // Each pair once, "a-b" with a listed first, and its two spellings.
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  std::vector<std::string> names;
+  std::map<std::string, std::size_t> spelt;
+  for (std::size_t a = 0; a < groups.size(); ++a)
+    for (std::size_t b = a; b < groups.size(); ++b) {
+      spelt[groups[a].name + "-" + groups[b].name] = spelt[groups[b].name + "-" + groups[a].name] = pairs.size();
+      pairs.push_back({a, b});
       names.push_back(groups[a].name + "-" + groups[b].name);
-      pairs[names.back()] = pairs[groups[b].name + "-" + groups[a].name] = {a, b};
     }
   const std::string expected =
       fmt::format("a non-negative number, or one for each pair of particle groups ({})", fmt::join(names, ", "));
   PairCoefficients out = fallback;
   if (r.has(key) && r.raw(key).IsMap()) {
     CaseReader table = r.child(key);
-    std::set<std::pair<std::size_t, std::size_t>> given;
+    std::set<std::size_t> given;
     for (const auto& name : table.unread()) {
-      const auto it = pairs.find(name);
-      if (it == pairs.end()) table.fail(name, fmt::format("a pair of particle groups ({})", fmt::join(names, ", ")), "an unknown pair");
+      const auto it = spelt.find(name);
+      if (it == spelt.end()) table.fail(name, fmt::format("a pair of particle groups ({})", fmt::join(names, ", ")), "an unknown pair");
       if (!given.insert(it->second).second) table.fail(name, "each pair once", "a pair named twice");
-      out.set(it->second.first, it->second.second, table.required<double>(name, "a non-negative number"));
+      const auto [a, b] = pairs[it->second];
+      out.set(a, b, table.required<double>(name, "a non-negative number"));
     }
-    for (std::size_t k = 0, a = 0; a < n; ++a)
-      for (std::size_t b = a; b < n; ++b, ++k)
-        if (!given.count({a, b})) table.fail(names[k], expected, "nothing");
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      if (!given.count(k)) table.fail(names[k], expected, "nothing");
   } else if (r.has(key)) {
-    out = PairCoefficients::uniform(n, r.required<double>(key, expected.c_str()));
+    out = PairCoefficients::uniform(groups.size(), r.required<double>(key, expected.c_str()));
   }
-  for (std::size_t k = 0, a = 0; a < n; ++a)
-    for (std::size_t b = a; b < n; ++b, ++k)
-      if (!(out.at(a, b) >= 0)) r.fail(key, expected, fmt::format("{} for {}", out.at(a, b), names[k]));
   // The resolved case names every pair.
   YAML::Node resolved(YAML::NodeType::Map);
-  for (std::size_t k = 0, a = 0; a < n; ++a)
-    for (std::size_t b = a; b < n; ++b, ++k) resolved[names[k]] = YAML::Load(fmt::format("{}", out.at(a, b)));
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const double value = out.at(pairs[k].first, pairs[k].second);
+    if (!(value >= 0)) r.fail(key, expected, fmt::format("{} for {}", value, names[k]));
+    resolved[names[k]] = YAML::Load(fmt::format("{}", value));
+  }
   r.resolve(key, resolved);
   return out;
 }

@@ -86,6 +86,22 @@ Request Request::set_wall_motion(nlohmann::json walls) {
   return r;
 }
 
+std::map<std::string, double> wall_planes(const Box& walls) {
+  std::map<std::string, double> out;
+  for (Face f : kFaces) out[face_name(f)] = (face_is_max(f) ? walls.max : walls.min)[face_axis(f)];
+  return out;
+}
+
+std::optional<Box> walls_of(const std::map<std::string, double>& planes) {
+  Box b;
+  for (Face f : kFaces) {
+    const auto it = planes.find(face_name(f));
+    if (it == planes.end()) return std::nullopt;
+    (face_is_max(f) ? b.max : b.min)[face_axis(f)] = it->second;
+  }
+  return b;
+}
+
 Request Request::write_restart(std::string path) { return of(Command::WriteRestart, std::move(path)); }
 
 Request Request::read_restart(std::string path) { return of(Command::ReadRestart, std::move(path)); }

@@ -5,9 +5,12 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include "cfddem/case/case.hpp"
 
 namespace cfddem::protocol {
 
@@ -196,6 +199,11 @@ struct Reply {
   // Short profiles (e.g. layer averages along the flow axis), keyed by name.
   std::map<std::string, std::vector<double>> profiles;
 };
+
+// The DEM's six walls as Request::wall_planes carries them ({face: level [m]}), and back
+// (none unless all six are there).
+std::map<std::string, double> wall_planes(const Box& walls);
+std::optional<Box> walls_of(const std::map<std::string, double>& planes);
 
 inline void to_json(nlohmann::json& j, const Request& r) {
   j = {{"command", command_name(r.command)},
