@@ -46,16 +46,9 @@ def run_processes(folder):
     return [p for p in out if int(p) != os.getpid()]
 
 
-def stale_segments():
-    """cfddem segments in /dev/shm whose coupler no longer runs."""
-    return {n for n in os.listdir("/dev/shm") if n.startswith("cfddem-") and n.rsplit("-", 1)[-1].isdigit()
-            and not os.path.exists(f"/proc/{n.rsplit('-', 1)[-1]}")}
-
-
 def segments_of(pid):
     """Shared-memory segments named after the coupler process `pid`."""
     return [name for name in os.listdir("/dev/shm") if name.startswith("cfddem-") and name.endswith(f"-{pid}")]
-
 
 
 def kill_and_resume(label, inside, checkpoint_of=None):
@@ -100,8 +93,11 @@ def kill_and_resume(label, inside, checkpoint_of=None):
     if checkpoint_of:
         for name in ("consolidate.restart", "consolidate.restart.json"):
             shutil.copyfile(os.path.join(checkpoint_of, "checkpoints", name), os.path.join(folder, "checkpoints", name))
-    stale_before = stale_segments()  # other runs' on this machine are not this test's business
-    p = subprocess.run([args.cfddem, "resume", folder], capture_output=True, text=True, timeout=300)
+    # The resume is a coupler of its own: its segment is named after its pid (other tests'
+    # couplers, killed on purpose while this one runs, are not this test's business).
+    resumer = subprocess.Popen([args.cfddem, "resume", folder], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    out, err = resumer.communicate(timeout=300)
+    p = subprocess.CompletedProcess(resumer.args, resumer.returncode, out, err)
     checks.true(f"{label}: resume completed", p.returncode == 0, p.stderr[-1500:] if p.returncode else "")
     expected = f"resuming inside stage shear at t = {seen['time']:.6g} s" if inside else "resuming after stage consolidate"
     checks.true(f"{label}: resume started from the newest checkpoint", expected in p.stderr,
@@ -115,9 +111,9 @@ def kill_and_resume(label, inside, checkpoint_of=None):
     checks.true(f"{label}: resumed run: every stage, completed", summary["status"] == "completed"
                 and list(summary["stages"]) == ["pour", "consolidate", "shear"],
                 f"({summary['status']}, {list(summary['stages'])})")
-    left = stale_segments() - stale_before - set(segments_of(coupler.pid))
-    checks.true(f"{label}: resume removed the killed coupler's segment, and left none of its own",
-                not segments_of(coupler.pid) and not left, f"({sorted(left)})")
+    left = segments_of(coupler.pid) + segments_of(resumer.pid)
+    checks.true(f"{label}: resume removed the killed coupler's segment, and left none of its own", not left,
+                f"({sorted(left)})")
     checks.true(f"{label}: no checkpoint inside a stage left once it completed",
                 not os.path.exists(os.path.join(folder, "checkpoints", "in_stage")))
     source = checkpoint_of or whole
