@@ -12,7 +12,7 @@ with its own overrides:
     case: specimen.yaml
     specimens:
       - name: FC10_i3.2
-        set: {"stages[2].seepage.hydraulic_gradient": 3.2}
+        set: {"stages[seepage].seepage.hydraulic_gradient": 3.2}
     from: {run: ../runs/FC10_prepared, stage: prepare}   # optional
 
 With `from`, every specimen starts from that run's checkpoint at the end of that stage

@@ -20,7 +20,7 @@ the headline difference, a point per variant, a line per combination of the othe
 along the first key). Variants already completed in DIR are not run again.
 
     cfddem sweep cases/quick/specimen.yaml --from runs/quick_specimen --stage prepare \
-        --vary stages[4].dem.youngs_modulus=3.2e9,1.28e10 --set stages[4].dem.rayleigh_fraction=0.2
+        --vary stages[shear].dem.youngs_modulus=3.2e9,1.28e10 --set stages[shear].dem.rayleigh_fraction=0.2
 
 starts every variant from one kept run's checkpoint at the end of a stage, so that the
 specimen is the same for all and only the settings of the stages after it differ (a

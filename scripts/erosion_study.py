@@ -149,7 +149,7 @@ def map_set_ups(case, duration):
     for scale in (0, 0.5, 1):
         for direction, screen in (("down", "z_min"), ("up", "z_max")):
             for confined in (False, True):
-                for gradient in (0.001, 0.8, 1.6, 3.2) if not confined else ((0.001, 0.8, 3.2) if scale else ()):
+                for gradient in (0.001, 0.8, 1.6, 3.2) if not confined or scale else ():
                     walls = confining(screen)
                     # Upward at low gradients the first fines leave the top at once and the rest
                     # much later: the end rule took the pause for the end (0.13 s confined at

@@ -20,8 +20,8 @@ vary=(--vary coupling.interval=$intervals "${treatments[@]}"
 "$cfddem" sweep "$root/cases/validation/settling.yaml" "${vary[@]}" --out "$out/settling"
 "$cfddem" sweep "$root/cases/validation/settling.yaml" "${vary[@]}" --out "$out/settling_viscous" \
   --set fluid.viscosity=0.1
-"$cfddem" sweep "$root/cases/quick/specimen.yaml" --vary "stages[2].coupling_interval=$intervals" "${treatments[@]}" \
-  --reference "stages[2].coupling_interval=1,fluid.force_treatment=implicit" --jobs 2 --out "$out/seepage" \
-  --set 'stages[2].duration=0.15' --set 'confining_pressures=[]' \
-  --set 'stages[3].skip=true' --set 'stages[3].servo.target_stress=100000' \
-  --set 'stages[4].skip=true' --set 'stages[4].servo.target_stress=100000'
+"$cfddem" sweep "$root/cases/quick/specimen.yaml" --vary "stages[seepage].coupling_interval=$intervals" "${treatments[@]}" \
+  --reference "stages[seepage].coupling_interval=1,fluid.force_treatment=implicit" --jobs 2 --out "$out/seepage" \
+  --set 'stages[seepage].duration=0.15' --set 'confining_pressures=[]' \
+  --set 'stages[consolidate].skip=true' --set 'stages[consolidate].servo.target_stress=100000' \
+  --set 'stages[shear].skip=true' --set 'stages[shear].servo.target_stress=100000'

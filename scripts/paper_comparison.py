@@ -5,7 +5,7 @@
 
 RUN is a run of cases/paper/specimen.yaml through seepage, and for the strength rows
 through a consolidation and shear; --intact is the same prepared specimen consolidated
-and sheared without seepage (`--from RUN --stage prepare --set stages[2].skip=true`).
+and sheared without seepage (`--from RUN --stage prepare --set stages[seepage].skip=true`).
 Prints, as Markdown, the paper's figures beside the run's, and the run's cost stage by
 stage beside what `cfddem check` estimates for the run's own case.yaml; --figure draws
 the erosion ratio, the permeability, the void ratios, the fines per layer and the

@@ -3,7 +3,7 @@
 # convergence and size studies of docs/convergence.md: the quick specimen's strength
 # scatters by 1-2 degrees between runs that should agree, a larger one by less.
 # About 5,000 grains at FC 10 %; intact (no seepage) by default, since the stiffness,
-# rate and step studies test consolidation and shear: `--set stages[2].skip=false` erodes.
+# rate and step studies test consolidation and shear: `--set stages[seepage].skip=false` erodes.
 # Shear to 8 % axial strain only: at a stiffness number (E/p)^(2/3) of 1,000 and more
 # the peak comes at 1-3 % (docs/convergence.md, section a).
 # Generated as the quick specimen, grown without gravity in a box of 104 mm.

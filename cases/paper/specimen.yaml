@@ -8,9 +8,9 @@
 # - contacts: Poisson 0.25; restitution 0.3 (in water); friction 0.5; rolling
 #   resistance 0.1 (epsd2, the paper's elasto-plastic model). Young's modulus per stage,
 #   each at 0.2 of the fine grains' Rayleigh step, as docs/convergence.md measured each
-#   stage needs: generation 2e8 Pa (4e-6 s), preparation and seepage 3.2e9 Pa (1e-6 s;
-#   one modulus for both, so that no stiffer contacts meet the prepared specimen between
-#   the fixed walls of seepage), consolidation and shear at the stiffness number
+#   stage needs: generation 2e8 Pa (4e-6 s), preparation, confinement and seepage 3.2e9 Pa
+#   (1e-6 s; one modulus for the three, so that no stiffer contacts meet the prepared
+#   specimen), consolidation and shear at the stiffness number
 #   (E/p)^(2/3) = 1,000 of each branch's pressure p: 3.16e9 Pa at 100 kPa (1e-6 s),
 #   6.3e9 at 200, 1.26e10 at 400 (5e-7 s, the paper's step). On a specimen of 5 x 5 x 7.5
 #   coarse diameters the mean peak friction angle at 1,000 was within 0.3 deg of 2,540
@@ -24,15 +24,20 @@
 #   specimens), then the top wall takes
 #   them to 10 kPa with the grains' friction on; frictionless, loose fines rattle through
 #   the skeleton to the looser packing against the walls. Gravity acts from seepage on.
-#   The box (160 mm) is a little taller than the grown specimen at FC 10 %; the side walls
-#   stay on the fluid domain's sides (the fluid sees the DEM walls, so a cell confined all
-#   round is a set-up too, docs/erosion.md).
-# - seepage downwards, through the bottom wall opened into a screen that holds the
-#   coarse grains; fines 6 mm past it are removed and counted.
+#   The box (160 mm) is a little taller than the grown specimen at FC 10 %; from `confine`
+#   on the side walls move in from the fluid domain's sides, and the fluid sees them.
+# - seepage upwards, through the top wall opened into a screen that holds the coarse
+#   grains (fines 6 mm past it are removed and counted), in a cell held at the paper's
+#   validation confinement of 100 kPa all round (section 2.2): every wall but the screen
+#   is taken there in `confine`, without water or gravity, and held through the seepage.
+#   docs/erosion.md's map is the evidence, as in cases/quick: downward this skeleton's
+#   erosion is gravity's, upward it is the gradient's and lasts at low gradients, as the
+#   paper's; confined, the skeleton cannot loosen near the critical gradient. (Until
+#   this case took that set-up it flowed down between fixed walls: docs/paper.md keeps
+#   that run's table, marked.)
 # - seepage: the paper's 30 s at most; it ends once less than 1 % of the initial fines
-#   leave per second over 0.05 s (`until_erosion_stops`): on this specimen at FC 10 % that
-#   ended the erosion after 0.53 s (docs/paper.md), and on the quick one the same rule
-#   stopped 0.5 % of the erosion short of a run in full (docs/convergence.md).
+#   leave per second over 0.5 s (`until_erosion_stops`; upward a shorter window takes the
+#   pause after the first fines under the screen for the end).
 # - DEM steps (docs/convergence.md, "The DEM step"): seepage and consolidation at 0.4 of
 #   the Rayleigh step (the erosion ratio within 3 % of 0.2's on two sizes; a specimen
 #   consolidated at 0.4 shears as one consolidated at 0.2); shear at 0.2, since at 0.3-0.4
@@ -58,7 +63,7 @@ dem:
       fines_content: {of: coarse, mass_fraction: 0.3}
       region: {min: [0, 0, 0], max: [0.09, 0.09, 0.16]}
       seed: 32452843
-  screen: {face: z_min, holds: [coarse], removal_distance: 0.006}
+  screen: {face: z_max, holds: [coarse], removal_distance: 0.006}
   measurement_inset: 0.012   # one coarse diameter
 fluid:
   solver: native
@@ -79,13 +84,21 @@ stages:
     servo: {controller: adaptive, walls: [z_max], target_stress: 10000, max_wall_speed: 0.4, gain: 0.5}
     until: {stress_tolerance: 0.01, kinetic_energy_ratio: 1.0e-4}
     dem: {youngs_modulus: 3.2e9, rayleigh_fraction: 0.2}
+  - name: confine
+    duration: 1.0
+    fluid: false
+    gravity: false            # as the preparation: dry under gravity, the fines would fall
+    servo: {controller: adaptive, walls: [x_min, x_max, y_min, y_max, z_min], target_stress: 100000, max_wall_speed: 0.1}
+    until: {stress_tolerance: 0.01, kinetic_energy_ratio: 1.0e-5}
+    dem: {youngs_modulus: 3.2e9, rayleigh_fraction: 0.2}
   - name: seepage
     duration: 30
-    output_interval: 0.01     # the end rule's window holds five rows
+    output_interval: 0.01
     snapshot_interval: 2.5    # ParaView snapshots (results.xmf)
     screen: true
-    seepage: {hydraulic_gradient: 3.2, flow_direction: down}
-    until_erosion_stops: {rate: 0.01, window: 0.05}
+    seepage: {hydraulic_gradient: 3.2, flow_direction: up}
+    servo: {controller: adaptive, walls: [x_min, x_max, y_min, y_max, z_min], target_stress: 100000, max_wall_speed: 0.1}
+    until_erosion_stops: {rate: 0.01, window: 0.5}
     dem: {youngs_modulus: 3.2e9, rayleigh_fraction: 0.4}
   - name: consolidate
     duration: 2.0

@@ -7,20 +7,21 @@ case: specimen.yaml
 specimens:
   - name: strong
     set: &short
-      "stages[1].dem": {youngs_modulus: 2.0e+8, timestep: 4.0e-6}
-      "stages[2].dem": {youngs_modulus: 2.0e+8, timestep: 4.0e-6}
-      "stages[3].dem": {youngs_modulus: 2.0e+8, timestep: 4.0e-6}
-      "stages[4].dem": {youngs_modulus: 2.0e+8, timestep: 4.0e-6}
-      "stages[2].duration": 0.15
-      "stages[4].duration": 0.1
+      "stages[prepare].dem": {youngs_modulus: 2.0e+8, timestep: 4.0e-6}
+      "stages[confine].dem": {youngs_modulus: 2.0e+8, timestep: 4.0e-6}
+      "stages[seepage].dem": {youngs_modulus: 2.0e+8, timestep: 4.0e-6}
+      "stages[consolidate].dem": {youngs_modulus: 2.0e+8, timestep: 4.0e-6}
+      "stages[shear].dem": {youngs_modulus: 2.0e+8, timestep: 4.0e-6}
+      "stages[seepage].duration": 0.15
+      "stages[shear].duration": 0.1
       "confining_pressures": [100000]
       "supervision.checkpoint_interval": 2
-      "stages[2].seepage.hydraulic_gradient": 3.2
+      "stages[seepage].seepage.hydraulic_gradient": 3.2
   - name: gentle
     set:
       <<: *short
-      "stages[2].seepage.hydraulic_gradient": 0.8
+      "stages[seepage].seepage.hydraulic_gradient": 0.8
   - name: intact
     set:
       <<: *short
-      "stages[2].skip": true
+      "stages[seepage].skip": true

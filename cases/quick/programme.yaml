@@ -7,12 +7,12 @@
 case: specimen.yaml
 specimens:
   - name: FC10_before
-    set: {"stages[2].skip": true}
+    set: {"stages[seepage].skip": true}
   - name: FC10_i0.8
-    set: {"stages[2].seepage.hydraulic_gradient": 0.8}
+    set: {"stages[seepage].seepage.hydraulic_gradient": 0.8}
   - name: FC10_i3.2
-    set: {"stages[2].seepage.hydraulic_gradient": 3.2}
+    set: {"stages[seepage].seepage.hydraulic_gradient": 3.2}
   - name: FC20_before
-    set: {"dem.particles[1].fines_content.mass_fraction": 0.2, "stages[2].skip": true}
+    set: {"dem.particles[1].fines_content.mass_fraction": 0.2, "stages[seepage].skip": true}
   - name: FC20_i3.2
-    set: {"dem.particles[1].fines_content.mass_fraction": 0.2, "stages[2].seepage.hydraulic_gradient": 3.2}
+    set: {"dem.particles[1].fines_content.mass_fraction": 0.2, "stages[seepage].seepage.hydraulic_gradient": 3.2}

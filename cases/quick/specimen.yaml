@@ -1,5 +1,5 @@
 # One gap-graded specimen through the paper's whole programme, reduced to run in
-# about ten minutes on one core: generate, prepare, seepage (erosion through the bottom screen),
+# about ten minutes on one core: generate, prepare, confine, seepage (erosion up through the top screen),
 # then at 100, 200 and 400 kPa isotropic consolidation and drained triaxial shear.
 # The grains are the paper's (coarse 12 mm, fine 2 mm, 2720 kg/m3); the specimen is
 # 3 x 3 x 4 coarse diameters instead of 7.5 x 7.5 x 11, and every stage is shorter.
@@ -7,9 +7,9 @@
 # - contacts: Poisson 0.3, restitution 0.3 (grains in water), friction 0.5, rolling
 #   resistance 0.05 (epsd2); Young's modulus per stage, each at 0.2 of the fine grains'
 #   Rayleigh step (docs/convergence.md measured what each stage needs on this specimen):
-#   generation 2e8 Pa (4e-6 s; grains growing apart), preparation and seepage 3.2e9 Pa
-#   (1e-6 s; one modulus for both, so that no stiffer contacts meet the prepared
-#   specimen between the fixed walls of seepage; the erosion ratio is 13 % lower at
+#   generation 2e8 Pa (4e-6 s; grains growing apart), preparation, confinement and
+#   seepage 3.2e9 Pa (1e-6 s; one modulus for the three, so that no stiffer contacts meet
+#   the prepared specimen; downward between fixed walls the erosion ratio was 13 % lower at
 #   2e8 Pa and not shown converged), consolidation and shear 1.28e10 Pa (5e-7 s, as the
 #   paper's step; below a stiffness number (E/p)^(2/3) of 1,000 every factor 4 moved the
 #   peak friction angle by 2.3-4 degrees). One modulus for every branch, as docs/programme.md's
@@ -25,10 +25,20 @@
 #   top wall takes them to 10 kPa with the grains' friction on (frictionless, loose fines
 #   rattle through the skeleton to where it leaves them room). The box is about the
 #   grown specimen's height at FC 10 and 20 %. Gravity acts from seepage on.
-# - seepage downwards (the paper does not say), with the bottom wall as the screen.
-# - the walls stay where the preparation left them in seepage (the side walls on the fluid
-#   domain's sides); the fluid sees the DEM walls, so a cell confined all round is a set-up
-#   too (docs/erosion.md).
+# - seepage upwards (the paper does not say), with the top wall as the screen, in a cell
+#   held at 100 kPa all round (the paper's validation confinement, section 2.2): every wall
+#   but the screen is taken there by its servo in `confine`, without water or gravity, and
+#   held there through the seepage; the fluid sees the walls. The map of docs/erosion.md
+#   is the evidence: flowing down, the erosion of this open skeleton is gravity's (it is
+#   the same with the water standing as at i = 3.2, at every contact level); flowing up,
+#   the fines must be lifted, and the erosion rises with the gradient and lasts at low
+#   gradients, as the paper's does; confined, a skeleton near the critical gradient
+#   (about 0.9) cannot loosen and let the fines go (up at i = 0.8: 0.025 confined, 0.115
+#   between fixed walls).
+# - the fines' contacts are the coarse grains' (the same mineral: nothing says they
+#   differ); the map shows they set the erosion's level (up at i = 3.2, 0.99 without
+#   friction and rolling resistance, 0.54 at half, 0.40 at these), so they are a result's
+#   parameter, shown, not tuned to the paper.
 name: quick_specimen
 dem:
   timestep: 4.0e-6
@@ -49,7 +59,7 @@ dem:
       fines_content: {of: coarse, mass_fraction: 0.1}
       region: {min: [0, 0, 0], max: [0.036, 0.036, 0.056]}
       seed: 32452843
-  screen: {face: z_min, holds: [coarse], removal_distance: 0.006}
+  screen: {face: z_max, holds: [coarse], removal_distance: 0.006}
   measurement_inset: 0.006   # half a coarse diameter: the specimen is only 3 wide
 fluid:
   solver: native
@@ -75,11 +85,21 @@ stages:
     servo: {controller: adaptive, walls: [z_max], target_stress: 10000, max_wall_speed: 0.4, gain: 0.5}
     until: {stress_tolerance: 0.01, kinetic_energy_ratio: 1.0e-4}
     dem: {youngs_modulus: 3.2e9, rayleigh_fraction: 0.2}
-  - name: seepage
+  - name: confine
     duration: 0.3
+    fluid: false
+    gravity: false            # as the preparation: dry under gravity, the fines would fall
+    servo: {controller: adaptive, walls: [x_min, x_max, y_min, y_max, z_min], target_stress: 100000, max_wall_speed: 0.1}
+    until: {stress_tolerance: 0.01, kinetic_energy_ratio: 1.0e-5}
+    dem: {youngs_modulus: 3.2e9, rayleigh_fraction: 0.2}
+  - name: seepage
+    # Upward the erosion is still rising after 1 s at i = 0.8 and ends within about 0.3 s
+    # at 3.2; no end rule (it takes the pause after the first fines under the screen).
+    duration: 0.6
     snapshot_interval: 0.05   # ParaView snapshots (results.xmf) every 0.05 s of seepage
     screen: true
-    seepage: {hydraulic_gradient: 3.2, flow_direction: down}
+    seepage: {hydraulic_gradient: 3.2, flow_direction: up}
+    servo: {controller: adaptive, walls: [x_min, x_max, y_min, y_max, z_min], target_stress: 100000, max_wall_speed: 0.1}
     dem: {youngs_modulus: 3.2e9, rayleigh_fraction: 0.2}
   - name: consolidate
     duration: 0.3

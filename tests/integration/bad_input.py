@@ -64,20 +64,20 @@ attempt("void_ratio_unreachable", quick, ["dem.particles[0].fills.void_ratio=0.3
         ["dem.particles[0].fills.void_ratio", "random close packing"])
 attempt("zero_confining_pressure", quick, ["confining_pressures=[100000, 0]"],
         ["confining_pressures", "positive"])
-attempt("shear_before_consolidation", quick, ["stages[3].skip=true", "stages[1].servo.walls=[z_max]"],
+attempt("shear_before_consolidation", quick, ["stages[consolidate].skip=true", "stages[1].servo.walls=[z_max]"],
         ["stage 'shear'", "consolidates the specimen"])
 attempt("seepage_after_shear", quick, ["stages=[{name: generate, duration: 0.1, fluid: false}, "
         "{name: consolidate, duration: 0.1, fluid: false, servo: {target_stress: 1000, max_wall_speed: 0.1}}, "
         "{name: shear, duration: 0.1, fluid: false, servo: {target_stress: 1000, max_wall_speed: 0.1, "
         "walls: [x_min, x_max]}, loading: {axis: z, strain_rate: 0.1}}, {name: erode, duration: 0.1, screen: true, "
-        "seepage: {hydraulic_gradient: 1}}]", "confining_pressures=[]"],
+        "seepage: {hydraulic_gradient: 1, flow_direction: up}}]", "confining_pressures=[]"],
         ["stage 'erode'", "seepage before shearing"])
-attempt("pressures_without_branch", quick, ["stages[3].servo.target_stress=1000", "stages[4].servo.target_stress=1000"],
+attempt("pressures_without_branch", quick, ["stages[consolidate].servo.target_stress=1000", "stages[shear].servo.target_stress=1000"],
         ["confining_pressures", "target_stress: confining"])
 attempt("confining_without_pressures", settling, ["stages[0].servo={target_stress: confining, max_wall_speed: 0.01}"],
         ["stages[0].servo.target_stress", "confining_pressures"])
-attempt("screen_not_at_outlet", quick, ["stages[2].seepage.flow_direction=up"],
-        ["stages[2].screen", "seepage outlet z_max"])
+attempt("screen_not_at_outlet", quick, ["stages[seepage].seepage.flow_direction=down"],
+        ["stages[3].screen", "seepage outlet z_min"])
 attempt("missing_file", os.path.join(args.work, "no_such_case.yaml"), [], ["no_such_case.yaml", "no such case file"])
 
 # A coupler whose children are not beside it: the missing executable is named.

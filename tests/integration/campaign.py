@@ -79,13 +79,15 @@ for name in ("strong", "gentle"):
     with open(os.path.join(out, name, "logs", "coupler.log")) as f:
         log = f.read()
     checks.true(f"{name}: started from the prepared specimen, resumed from a checkpoint, not started over",
-                "after its stage prepare" in log and "info resume " in log and "stage generate (" not in log
+                "after its stage confine" in log and "info resume " in log and "stage generate (" not in log
                 and "stage prepare (" not in log)
 rows = harness.check_quick_campaign(checks, out)
 checks.true("table: the specimen before erosion has no erosion ratio", rows["intact"]["final_erosion_ratio"] == "")
 phis = [float(rows[n]["peak_friction_angle_100kPa"]) for n in rows]
 checks.true("table: peak friction angles of a dense sand", all(25 < p < 70 for p in phis), f"({phis})")
-checks.reference("campaign", {**{f"{n}.final_erosion_ratio": float(rows[n]["final_erosion_ratio"]) for n in ("strong", "gentle")},
+# The gentle specimen's erosion (below the critical gradient: a few fines beside the
+# screen) is a handful of grains, not a figure to hold to a relative tolerance.
+checks.reference("campaign", {"strong.final_erosion_ratio": float(rows["strong"]["final_erosion_ratio"]),
                               **{f"{n}.peak_friction_angle_100kPa": float(rows[n]["peak_friction_angle_100kPa"]) for n in rows}})
 for figure in ("fig05_erosion.png", "fig06_final_erosion.png", "fig13_friction_void.png", "table3.md"):
     checks.true(f"campaign wrote {figure}", os.path.getsize(os.path.join(out, figure)) > 0)
@@ -127,13 +129,13 @@ checks.true("array task 1 runs the second specimen, which completed before", tas
 bad = {"no_specimens.yaml": {"case": "x.yaml"}, "twice.yaml": {
     "case": os.path.join(args.root, "cases/quick/specimen.yaml"), "specimens": [{"name": "a"}, {"name": "a"}]},
     "bad_key.yaml": {"case": os.path.join(args.root, "cases/quick/specimen.yaml"),
-                     "specimens": [{"name": "a", "set": {"stages[2].seepage.hydraulic_gradien": 1}}]},
+                     "specimens": [{"name": "a", "set": {"stages[seepage].seepage.hydraulic_gradien": 1}}]},
     "bad_from.yaml": {"case": os.path.join(args.root, "cases/quick/specimen.yaml"), "specimens": [{"name": "a"}],
                       "from": {"run": os.path.join(args.work, "no_such_run"), "stage": "prepare"}}}
 # What each message must name: the file, and where in it what is wrong.
 says = {"no_specimens.yaml": ["no_specimens.yaml: expected 'case' (a case file) and a non-empty list 'specimens'"],
         "twice.yaml": ["twice.yaml: specimens[1]: the name a is used twice"],
-        "bad_key.yaml": ["specimen a: ", "unknown key 'stages[2].seepage.hydraulic_gradien'"],
+        "bad_key.yaml": ["specimen a: ", "unknown key 'stages[3].seepage.hydraulic_gradien'"],
         "bad_from.yaml": [f"bad_from.yaml: from.run: {os.path.join(args.work, 'no_such_run')} is not a run folder"]}
 for name, content in bad.items():
     path = os.path.join(args.work, name)

@@ -25,13 +25,13 @@ os.makedirs(args.work)
 sys.path.insert(0, os.path.join(args.root, "scripts"))
 import chaos_campaign  # noqa: E402
 
-short = {"stages[2].duration": 0.15, "stages[3].duration": 0.05, "stages[4].duration": 0.02,
-         "confining_pressures": [100000], "stages[2].seepage.hydraulic_gradient": 3.2,
+short = {"stages[seepage].duration": 0.15, "stages[consolidate].duration": 0.05, "stages[shear].duration": 0.02,
+         "confining_pressures": [100000], "stages[seepage].seepage.hydraulic_gradient": 3.2,
          "supervision.checkpoint_interval": 1, **harness.QUICK_SOFT}
 programme = os.path.join(args.work, "programme.yaml")
 with open(programme, "w") as f:
     yaml.safe_dump({"case": os.path.join(args.root, harness.QUICK_CASE), "specimens": [{"name": "strong", "set": short}],
-                    "from": {"run": harness.prepared_specimen(args), "stage": "prepare"}}, f)
+                    "from": {"run": harness.prepared_specimen(args), "stage": "confine"}}, f)
 out = os.path.join(args.work, "chaos")
 # The shear is too short for the reference's peak friction angle: the erosion ratio alone.
 status = chaos_campaign.main([programme, "--out", out, "--faults", "3", "--seed", "20261220", "--gap", "2,4",

@@ -28,13 +28,13 @@ checks = harness.Checks()
 shutil.rmtree(args.work, ignore_errors=True)
 os.makedirs(args.work)
 prepared = harness.prepared_specimen(args)
-short = ["stages[2].duration=0.1", "stages[3].duration=0.05", "stages[4].duration=0.02", "confining_pressures=[100000]",
-         "stages[2].seepage.hydraulic_gradient=3.2", "supervision.checkpoint_interval=2"] + harness.QUICK_SOFT_ARGS
+short = ["stages[seepage].duration=0.1", "stages[consolidate].duration=0.05", "stages[shear].duration=0.02", "confining_pressures=[100000]",
+         "stages[seepage].seepage.hydraulic_gradient=3.2", "supervision.checkpoint_interval=2"] + harness.QUICK_SOFT_ARGS
 
 # Killed inside the seepage once its checkpoint there has a few rows behind it.
 killed = os.path.join(args.work, "killed")
 cmd = [args.cfddem, "run", os.path.join(args.root, harness.QUICK_CASE), "--out", killed,
-       "--from", prepared, "--stage", "prepare"]
+       "--from", prepared, "--stage", "confine"]
 for s in short:
     cmd += ["--set", s]
 coupler = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -139,7 +139,7 @@ for label, folder in damaged.items():
     checks.true(f"{label}: every row that was read, and every row after the checkpoint, is the undamaged resume's, "
                 "to the bit; the lost ones are NaN",
                 all(equal_or_lost(seepage[n], expected[n], rows_before) for n in seepage if n != "wall_time"))
-    for stage in ("generate", "prepare"):
+    for stage in ("generate", "prepare", "confine"):
         warned = [w for w in summary["stages"][stage].get("warnings", []) if "lost in" in w]
         whole_kept = all(equal_or_lost(c, reference_series[stage][n], 0)
                          for n, c in stored.get(stage, {}).items() if n != "wall_time") and stage in stored

@@ -91,9 +91,10 @@ QUICK_CASE = "cases/quick/specimen.yaml"
 # specimen with the soft contacts of its generation in every stage: the later stages' own
 # settings cost 4 and 8 times the steps, and what they change is measured in
 # docs/convergence.md, not here.
-QUICK_SOFT = {f"stages[{i}].dem": {"youngs_modulus": 2.0e8, "timestep": 4.0e-6} for i in (1, 2, 3, 4)}
+QUICK_SOFT = {f"stages[{name}].dem": {"youngs_modulus": 2.0e8, "timestep": 4.0e-6}
+              for name in ("prepare", "confine", "seepage", "consolidate", "shear")}
 QUICK_SOFT_ARGS = [f"{key}={json.dumps(value)}" for key, value in QUICK_SOFT.items()]
-QUICK_INTACT = ["stages[2].skip=true", "confining_pressures=[100000]", "stages[4].duration=0.3"] + QUICK_SOFT_ARGS
+QUICK_INTACT = ["stages[seepage].skip=true", "confining_pressures=[100000]", "stages[shear].duration=0.3"] + QUICK_SOFT_ARGS
 
 
 def prepared_specimen(args):
@@ -105,21 +106,22 @@ def quick_programme(args):
     """A campaign programme of three quick specimens from the fixture's preparation (short
     seepage at i = 3.2 and 0.8, one before erosion; shear at 100 kPa); returns its path."""
     import yaml
-    short = {"stages[2].duration": 0.15, "stages[4].duration": 0.1, "confining_pressures": [100000], **QUICK_SOFT}
+    short = {"stages[seepage].duration": 0.15, "stages[shear].duration": 0.1, "confining_pressures": [100000], **QUICK_SOFT}
     path = os.path.join(args.work, "programme.yaml")
     with open(path, "w") as f:
         yaml.safe_dump({"case": os.path.join(args.root, QUICK_CASE), "specimens": [
-            {"name": "strong", "set": {**short, "stages[2].seepage.hydraulic_gradient": 3.2}},
-            {"name": "gentle", "set": {**short, "stages[2].seepage.hydraulic_gradient": 0.8}},
-            {"name": "intact", "set": {**short, "stages[2].skip": True}},
-        ], "from": {"run": prepared_specimen(args), "stage": "prepare"}}, f)
+            {"name": "strong", "set": {**short, "stages[seepage].seepage.hydraulic_gradient": 3.2}},
+            {"name": "gentle", "set": {**short, "stages[seepage].seepage.hydraulic_gradient": 0.8}},
+            {"name": "intact", "set": {**short, "stages[seepage].skip": True}},
+        ], "from": {"run": prepared_specimen(args), "stage": "confine"}}, f)
     return path
 
 
 def check_quick_campaign(checks, out):
     """What a finished campaign of quick_programme's three specimens must show: a completed
-    row per specimen in campaign.csv, each erosion ratio its run's and between 0 and 1,
-    and four times the gradient driving more flow, about twice as much (the drag grows
+    row per specimen in campaign.csv, each erosion ratio its run's and between 0 and 1
+    (below the critical gradient upwards a few fines leave, or none), and four times the
+    gradient driving more flow, about twice as much (the drag grows
     faster than the velocity at these Reynolds numbers; k 10 against 5 cm/s in the
     programme test; the order of the erosion ratios at 0.15 s is not robust: each
     resumed specimen is its own packing). Returns the table's rows."""
@@ -132,7 +134,7 @@ def check_quick_campaign(checks, out):
     for name, final in seepage.items():
         ratio = float(rows[name]["final_erosion_ratio"]) if name in rows else None
         checks.true(f"table: {name}'s erosion ratio is its run's, between 0 and 1",
-                    ratio == final["erosion.ratio"] and 0 < ratio < 1, f"({ratio} vs {final['erosion.ratio']})")
+                    ratio == final["erosion.ratio"] and 0 <= ratio < 1, f"({ratio} vs {final['erosion.ratio']})")
     flows = {n: final["seepage.flow_rate"] for n, final in seepage.items()}
     checks.true("the stronger gradient drives at least 1.4 times the flow", flows["strong"] > 1.4 * flows["gentle"] > 0,
                 f"({flows['strong']:.3g} vs {flows['gentle']:.3g} m3/s)")

@@ -3,7 +3,7 @@ and the settling scene (every number made a word, a list, a map, NaN or infinite
 choice a wrong name; required keys removed; unknown keys added; huge counts; the file
 cut at many points; binary garbage). Each must be refused before anything starts: exit
 code 2, a message that starts with 'error:' and names the file and, where the variant
-changed one key, that key as the case writes it (stages[2].seepage.hydraulic_gradient), no
+changed one key, that key as the case writes it (stages[3].seepage.hydraulic_gradient), no
 crash, no process left, nothing written. `cfddem check` reads a case exactly as `run` does; a sample also
 goes through `run` to show that no run folder appears."""
 import copy
@@ -21,7 +21,7 @@ CHOICES = {"solver", "drag", "force_treatment", "walls", "controller", "axis", "
 # Keys the reader requires (removing them must be an error), by where they sit.
 REQUIRED = ["dem", "dem.timestep", "dem.domain", "dem.contact", "dem.particles", "dem.contact.youngs_modulus",
             "dem.particles.0.diameter", "dem.particles.0.density", "fluid.cells", "fluid.timestep", "stages",
-            "stages.0.name", "stages.0.duration", "stages.3.servo.target_stress", "stages.4.loading.strain_rate"]
+            "stages.0.name", "stages.0.duration", "stages.4.servo.target_stress", "stages.5.loading.strain_rate"]
 
 
 def leaves(node, path=()):
@@ -55,7 +55,7 @@ def removed(tree, dotted):
 
 
 def key_name(path):
-    """A key as the case reader names it: stages[2].seepage.hydraulic_gradient; a number in a
+    """A key as the case reader names it: stages[3].seepage.hydraulic_gradient; a number in a
     list of numbers (or of lists of numbers, as positions) is named by the outer list."""
     while path and isinstance(path[-1], int):
         path = path[:-1]
@@ -83,7 +83,7 @@ def variants(base, structural=True):
     for dotted in REQUIRED:
         path = tuple(int(k) if k.isdigit() else k for k in dotted.split("."))
         yield f"without {dotted}", removed(base, dotted), key_name(path)
-    for section in ("", "dem", "dem.contact", "fluid", "stages.2"):
+    for section in ("", "dem", "dem.contact", "fluid", "stages.3"):
         tree = copy.deepcopy(base)
         node = tree
         for k in filter(None, section.split(".")):

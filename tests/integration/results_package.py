@@ -2,8 +2,8 @@
 importable by Debian's Python from anywhere (setup.sh installs it); on the "strong" run
 (seepage, then two branches) its stages come in the order they ran with each branch's
 confining pressure as the number the case planned; every column has a unit; the rows it
-reads end in the values summary.json recorded; the fluid's profile flows down through
-every layer, on the mean as much as the seepage's own flow; a snapshot's
+reads end in the values summary.json recorded; the fluid's profile flows up through
+every layer, on the mean as much as the seepage's own flow over the fluid's section; a snapshot's
 contacts join grains it holds, its fluid cells average to the stage-end profile, and its
 grains are those the rows count; the folder of the programme's runs opens as a campaign
 with a row per run."""
@@ -71,9 +71,13 @@ checks.true("the seepage's profile is over the fluid's layers, z in metres",
             profile.sizes["z"] == cells[2] and profile.z.attrs["units"] == "m"
             and np.all(np.diff(profile.z.to_numpy()) > 0))
 flux = profile["superficial_velocity"].to_numpy()
-checks.true("the flow runs down through every layer, as the case's seepage says", np.all(flux < 0), f"({flux})")
-checks.near("the profile's mean flow is the seepage's own flow (superficial velocity, from the inflow)",
-            abs(flux.mean()), abs(seepage.summary["final"]["seepage.superficial_velocity"]), 0.02)
+checks.true("the flow runs up through every layer, as the case's seepage says", np.all(flux > 0), f"({flux})")
+# Over the fluid's whole section: the seepage's own superficial velocity is over the walls'
+# section, which the confining servo moved in from the fluid's sides.
+domain = run.case["fluid"]["domain"]
+section = (domain["max"][0] - domain["min"][0]) * (domain["max"][1] - domain["min"][1])
+checks.near("the profile's mean flow is the seepage's own flow (from the inflow, over the fluid's section)",
+            abs(flux.mean()), abs(seepage.summary["final"]["seepage.flow_rate"]) / section, 0.02)
 
 snapshot = seepage.snapshots[-1]
 particles, contacts = snapshot.particles, snapshot.contacts

@@ -24,10 +24,10 @@ tall = [0.036, 0.036, 0.14]
 case["dem"]["domain"]["max"] = tall
 for group in case["dem"]["particles"]:
     group["region"]["max"] = tall
-case["stages"][0] = {"name": "generate", "duration": 0.15, "fluid": False, "friction": 0}
-case["stages"][1]["skip"] = True
-case["stages"][2]["duration"] = 0.002
-case["stages"] = case["stages"][:3]
+stage = {s["name"]: s for s in case["stages"]}
+stage["prepare"]["skip"] = True
+stage["seepage"]["duration"] = 0.002
+case["stages"] = [{"name": "generate", "duration": 0.15, "fluid": False, "friction": 0}, stage["prepare"], stage["seepage"]]
 del case["confining_pressures"]
 dropped_case = os.path.join(args.work, "dropped.yaml")
 with open(dropped_case, "w") as f:

@@ -1,7 +1,7 @@
 """A real Slurm: the test starts a single-node Slurm on this machine (munged, slurmctld and
 slurmd of Debian's munge and slurm-wlm, configured in a temporary folder, on localhost),
 writes `cfddem campaign --slurm` for three specimens of the quick specimen (from the
-prepared_specimen fixture's preparation checkpoint, short seepage and shear), submits the
+prepared_specimen fixture's confinement checkpoint, short seepage and shear), submits the
 job array and the analysis job after it as the campaign says, and waits for both.
 Known answers, as the local campaign test: every specimen completed, once, each in its
 own array task; the table has a row per specimen with its run's erosion ratio; the
@@ -140,7 +140,7 @@ try:
         with open(os.path.join(out, name, "logs", "coupler.log")) as f:
             log = f.read()
         checks.true(f"{name}: run once, from the prepared specimen", log.count("info run ") == 1
-                    and "after its stage prepare" in log and "stage generate (" not in log)
+                    and "after its stage confine" in log and "stage generate (" not in log)
     harness.check_quick_campaign(checks, out)  # the analysis job's table
     table = os.path.join(out, "table3.md")
     checks.true("the analysis job wrote the figures and table3.md after the array",

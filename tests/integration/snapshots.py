@@ -85,7 +85,7 @@ checks.true("seepage: the cells' porosity, layer by layer, is the solver's profi
 flux = (porosity * snap["velocity"][..., 2]).mean(axis=(1, 2))
 checks.true("seepage: and so is the superficial velocity",
             np.allclose(flux, profiles["z.superficial_velocity"], rtol=1e-9, atol=1e-12))
-checks.true("seepage: water flows down through the specimen", flux.mean() < 0, f"({flux.mean():.3g} m/s)")
+checks.true("seepage: water flows up through the specimen, as the case's seepage", flux.mean() > 0, f"({flux.mean():.3g} m/s)")
 h5.close()
 
 # Pictures.

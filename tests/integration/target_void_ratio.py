@@ -30,8 +30,8 @@ prepare["target_void_ratio"] = {"void_ratio": TARGET}
 path = os.path.join(args.work, "to_void_ratio.yaml")
 with open(path, "w") as f:
     yaml.safe_dump(case, f)
-only_prepare = ["stages[2].skip=true", "stages[3].skip=true", "stages[4].skip=true", "confining_pressures=[]",
-                "stages[3].servo.target_stress=1000", "stages[4].servo.target_stress=1000"]
+only_prepare = ["stages[confine].skip=true", "stages[seepage].skip=true", "stages[consolidate].skip=true", "stages[shear].skip=true", "confining_pressures=[]",
+                "stages[consolidate].servo.target_stress=1000", "stages[shear].servo.target_stress=1000"]
 
 reached = {}
 for modulus, step in ((2.0e8, 4.0e-6), (3.2e9, 1.0e-6)):
@@ -72,7 +72,7 @@ checks.true("a target the domain already holds is refused, naming the key",
 
 # From the fixture's preparation (0.835), a later stage asked for 0.84: the walls only close.
 denser = os.path.join(args.work, "denser")
-rc, err, _ = harness.run(args, path, denser, *only_prepare, "stages[2]={name: seepage, duration: 0.1, fluid: false, "
+rc, err, _ = harness.run(args, path, denser, *only_prepare, "stages[seepage]={name: seepage, duration: 0.1, fluid: false, "
                          "gravity: false, target_void_ratio: {void_ratio: 0.84}}", start=(fixture, "prepare"))
 checks.true("a stage that begins denser than its target stops the run, saying so",
             rc != 0 and "stage seepage" in err and "below its target_void_ratio 0.84" in err, err[-400:])

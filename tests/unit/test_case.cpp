@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -61,6 +62,20 @@ TEST(Case, OverridesReachNestedKeysAndListItems) {
   EXPECT_DOUBLE_EQ(c.exchange_time(), 5 * c.dem.timestep);
 }
 
+TEST(Case, OverridesNameAListItemByItsName) {
+  const auto c = load_case(kQuick, {"stages[seepage].duration=0.2", "dem.particles[fine].seed=7"});
+  const auto seepage = std::find_if(c.stages.begin(), c.stages.end(), [](const auto& s) { return s.name == "seepage"; });
+  ASSERT_NE(seepage, c.stages.end());
+  EXPECT_DOUBLE_EQ(seepage->duration, 0.2);
+  EXPECT_EQ(c.dem.particles[1].seed, 7);
+  // An unknown name lists the names there are; an index past the end says how many.
+  const auto unknown = error_of(kQuick, {"stages[soak].duration=1"});
+  EXPECT_NE(unknown.find("'soak' is not an index or a name of that list (names: generate, prepare"), std::string::npos)
+      << unknown;
+  const auto past = error_of(kQuick, {"stages[9].duration=1"});
+  EXPECT_NE(past.find("9 is not an index of that list"), std::string::npos) << past;
+}
+
 TEST(Case, StageBoundariesOverrideTheFluidsOwn) {
   const auto c = load_case(fs::path(CFDDEM_SOURCE_DIR) / "cases/validation/packed_bed.yaml");
   const auto inlet = static_cast<int>(cfddem::Face::ZMin);
@@ -107,15 +122,15 @@ TEST(Case, SeveralFluidRanksOnlyForADecomposableSolverOverSharedMemory) {
 // A servo controller's parameters, like a drag law's: the resolved case holds every
 // parameter the controller used, defaults included, in the shortest form that reads back.
 TEST(Case, AServoControllerTakesItsOwnParameters) {
-  const auto c = cfddem::load_case(kQuick, {"stages[3].servo.controller={name: adaptive, smoothing: 0.5}"});
-  EXPECT_EQ(cfddem::servo_of(c.stages[3])->controller, "adaptive");
-  EXPECT_EQ(cfddem::servo_of(c.stages[3])->controller_parameters.size(), 3u);
-  EXPECT_DOUBLE_EQ(cfddem::servo_of(c.stages[3])->controller_parameters.at("smoothing"), 0.5);
+  const auto c = cfddem::load_case(kQuick, {"stages[consolidate].servo.controller={name: adaptive, smoothing: 0.5}"});
+  EXPECT_EQ(cfddem::servo_of(c.stages[4])->controller, "adaptive");
+  EXPECT_EQ(cfddem::servo_of(c.stages[4])->controller_parameters.size(), 3u);
+  EXPECT_DOUBLE_EQ(cfddem::servo_of(c.stages[4])->controller_parameters.at("smoothing"), 0.5);
   EXPECT_NE(c.resolved_yaml.find("controller: {name: adaptive, smoothing: 0.5, integral_share: 1, learning_error: 0.05}"),
             std::string::npos)
       << c.resolved_yaml;
-  EXPECT_EQ(cfddem::servo_of(cfddem::load_case(kQuick, {}).stages[3])->controller_parameters.at("smoothing"), 0.3);
-  const auto e = error_of(kQuick, {"stages[3].servo.controller={name: adaptive, gain: 0.5}"});
+  EXPECT_EQ(cfddem::servo_of(cfddem::load_case(kQuick, {}).stages[4])->controller_parameters.at("smoothing"), 0.3);
+  const auto e = error_of(kQuick, {"stages[consolidate].servo.controller={name: adaptive, gain: 0.5}"});
   EXPECT_NE(e.find("servo controller adaptive has no parameter 'gain'"), std::string::npos) << e;
 }
 
@@ -197,29 +212,30 @@ TEST(Case, CoarseSkeletonCountIsTheSameForEveryFinesContent) {
 }
 
 TEST(Case, SeepageMakesTheFlowFacesPressureFaces) {
-  const auto c = load_case(kQuick, {"stages[2].seepage.flow_direction=up", "dem.screen.face=z_max"});
+  const auto c = load_case(kQuick);  // flowing up, the screen on z_max
   for (auto f : {cfddem::Face::ZMin, cfddem::Face::ZMax})
-    EXPECT_EQ(c.stages[2].boundaries[static_cast<int>(f)].kind, cfddem::BoundaryKind::Pressure);
-  EXPECT_EQ(c.stages[2].boundaries[static_cast<int>(cfddem::Face::XMin)].kind, cfddem::BoundaryKind::Wall);
+    EXPECT_EQ(c.stages[3].boundaries[static_cast<int>(f)].kind, cfddem::BoundaryKind::Pressure);
+  EXPECT_EQ(c.stages[3].boundaries[static_cast<int>(cfddem::Face::XMin)].kind, cfddem::BoundaryKind::Wall);
   // The stages without seepage keep the fluid's own faces.
   EXPECT_EQ(c.stages[0].boundaries[static_cast<int>(cfddem::Face::ZMin)].kind,
             c.fluid->boundaries[static_cast<int>(cfddem::Face::ZMin)].kind);
-  // Upward flow leaves through z_max: a screen on z_min would hold back what it erodes.
-  expect_error([] { load_case(kQuick, {"stages[2].seepage.flow_direction=up"}); },
-               "stages[2].screen: expected a screen on the seepage outlet z_max (dem.screen.face: z_max), where "
-               "the fines leave, got dem.screen.face z_min");
+  // Downward flow leaves through z_min: a screen on z_max would hold back what it erodes.
+  expect_error([] { load_case(kQuick, {"stages[seepage].seepage.flow_direction=down"}); },
+               "stages[3].screen: expected a screen on the seepage outlet z_min (dem.screen.face: z_min), where "
+               "the fines leave, got dem.screen.face z_max");
 }
 
 TEST(Case, PerPressureStagesComeLastAndSkippedStagesAreLeftOut) {
   const auto c = load_case(kQuick, {"confining_pressures=[100000, 200000]"});
-  EXPECT_EQ(c.branch_point(), 3u);
-  EXPECT_TRUE(c.stages[4].per_branch);
-  EXPECT_TRUE(std::isnan(cfddem::servo_of(c.stages[3])->target_stress));
-  const auto intact = load_case(kQuick, {"stages[2].skip=true"});
-  ASSERT_EQ(intact.stages.size(), 4u);
-  EXPECT_EQ(intact.stages[2].name, "consolidate");
-  EXPECT_EQ(intact.branch_point(), 2u);
-  EXPECT_NE(error_of(kQuick, {"stages[0].skip=true", "stages[1].skip=true", "stages[2].skip=true"})
+  EXPECT_EQ(c.branch_point(), 4u);
+  EXPECT_TRUE(c.stages[5].per_branch);
+  EXPECT_TRUE(std::isnan(cfddem::servo_of(c.stages[4])->target_stress));
+  const auto intact = load_case(kQuick, {"stages[seepage].skip=true"});
+  ASSERT_EQ(intact.stages.size(), 5u);
+  EXPECT_EQ(intact.stages[3].name, "consolidate");
+  EXPECT_EQ(intact.branch_point(), 3u);
+  EXPECT_NE(error_of(kQuick, {"stages[0].skip=true", "stages[1].skip=true", "stages[confine].skip=true",
+                              "stages[seepage].skip=true"})
                 .find("a shared stage before the per-pressure stages"),
             std::string::npos);
 }
@@ -227,36 +243,36 @@ TEST(Case, PerPressureStagesComeLastAndSkippedStagesAreLeftOut) {
 // A skipped stage is checked for its keys, not for what only a running one needs: the
 // per-pressure stages left out, with or without confining pressures, is a case that loads.
 TEST(Case, ASkippedStageNeedsNoConfiningPressures) {
-  const std::vector<std::string> dry{"stages[3].skip=true", "stages[4].skip=true"};
+  const std::vector<std::string> dry{"stages[consolidate].skip=true", "stages[shear].skip=true"};
   auto without = dry;
   without.push_back("confining_pressures=[]");
-  EXPECT_EQ(load_case(kQuick, without).stages.size(), 3u);
-  EXPECT_EQ(load_case(kQuick, dry).stages.size(), 3u);
+  EXPECT_EQ(load_case(kQuick, without).stages.size(), 4u);
+  EXPECT_EQ(load_case(kQuick, dry).stages.size(), 4u);
   EXPECT_NE(error_of(kQuick, {"confining_pressures=[]"}).find("'confining' without confining_pressures"),
             std::string::npos);
   auto typo = dry;
-  typo.push_back("stages[3].servo.target_stres=1000");
-  EXPECT_NE(error_of(kQuick, typo).find("stages[3].servo.target_stres"), std::string::npos) << error_of(kQuick, typo);
+  typo.push_back("stages[consolidate].servo.target_stres=1000");
+  EXPECT_NE(error_of(kQuick, typo).find("stages[4].servo.target_stres"), std::string::npos) << error_of(kQuick, typo);
 }
 
 // `cfddem run --until NAME` skips the stages after NAME, in the resolved case too.
 TEST(Case, UntilAStageSkipsTheLaterOnes) {
   const auto skips = cfddem::skips_after(kQuick, {}, "seepage");
-  EXPECT_EQ(skips, (std::vector<std::string>{"stages[3].skip=true", "stages[4].skip=true"}));
+  EXPECT_EQ(skips, (std::vector<std::string>{"stages[4].skip=true", "stages[5].skip=true"}));
   const auto c = load_case(kQuick, skips);
-  ASSERT_EQ(c.stages.size(), 3u);
+  ASSERT_EQ(c.stages.size(), 4u);
   EXPECT_EQ(c.stages.back().name, "seepage");
   EXPECT_NE(c.resolved_yaml.find("skip: true"), std::string::npos);
   expect_error<cfddem::CaseError>([] { cfddem::skips_after(kQuick, {}, "shaer"); },
                                   "--until shaer: " + kQuick.string() +
-                                      " has no stage of that name (its stages: generate, prepare, seepage, "
+                                      " has no stage of that name (its stages: generate, prepare, confine, seepage, "
                                       "consolidate, shear)");
 }
 
 TEST(Case, AVoidRatioTargetNeedsRoomToCloseAndWallsOfItsOwnOnOneAxis) {
-  EXPECT_NE(error_of(kQuick, {"stages[2].target_void_ratio={void_ratio: 0.9}"}).find("below the domain's 0.851"),
+  EXPECT_NE(error_of(kQuick, {"stages[seepage].target_void_ratio={void_ratio: 0.9}"}).find("below the domain's 0.851"),
             std::string::npos);
-  EXPECT_NE(error_of(kQuick, {"stages[2].target_void_ratio={void_ratio: 0.8, walls: [z_max, x_min]}"})
+  EXPECT_NE(error_of(kQuick, {"stages[seepage].target_void_ratio={void_ratio: 0.8, walls: [z_max, x_min]}"})
                 .find("walls on one axis"),
             std::string::npos);
   EXPECT_NE(error_of(kQuick, {"stages[1].target_void_ratio={void_ratio: 0.8}"})
@@ -269,7 +285,7 @@ TEST(Case, GrainsGrowInTheFirstStageOnlyAndWithinItsDuration) {
   ASSERT_TRUE(c.stages[0].grain_growth.has_value());
   EXPECT_DOUBLE_EQ(c.stages[0].grain_growth->initial_scale, 0.75);
   EXPECT_FALSE(c.stages[0].gravity);
-  EXPECT_TRUE(c.stages[2].gravity);  // the default: seepage has weight
+  EXPECT_TRUE(c.stages[3].gravity);  // the default: seepage has weight
   EXPECT_NE(error_of(kQuick, {"stages[1].grain_growth={initial_scale: 0.8, duration: 0.01}"})
                 .find("grain_growth in the first stage only"),
             std::string::npos);
@@ -286,18 +302,18 @@ TEST(Case, GrainsGrowInTheFirstStageOnlyAndWithinItsDuration) {
 // the whole run.
 TEST(Case, ContactsTakeACoefficientPerPairOfGroups) {
   const auto c = load_case(kQuick, {"dem.contact.friction={coarse-coarse: 0.5, fine-coarse: 0.3, fine-fine: 0.1}",
-                                    "stages[2].rolling_friction={coarse-coarse: 0.05, coarse-fine: 0, fine-fine: 0}"});
+                                    "stages[seepage].rolling_friction={coarse-coarse: 0.05, coarse-fine: 0, fine-fine: 0}"});
   EXPECT_EQ(c.dem.contact.friction.at(0, 1), 0.3);
   EXPECT_EQ(c.dem.contact.friction.at(1, 0), 0.3);
   EXPECT_EQ(c.dem.contact.friction.at(1, 1), 0.1);
   EXPECT_EQ(c.stages[0].friction.at(1, 1), 0.0);  // the generate stage's own 0, for every pair
   EXPECT_EQ(c.stages[1].friction, c.dem.contact.friction);
-  EXPECT_EQ(c.stages[2].rolling_friction.at(0, 1), 0.0);
-  EXPECT_EQ(c.stages[3].rolling_friction.at(0, 1), 0.05);
+  EXPECT_EQ(c.stages[3].rolling_friction.at(0, 1), 0.0);
+  EXPECT_EQ(c.stages[4].rolling_friction.at(0, 1), 0.05);
   EXPECT_NE(c.resolved_yaml.find("coarse-fine: 0.3"), std::string::npos) << c.resolved_yaml;
   const auto again = load_case(write_temp("pairs.yaml", c.resolved_yaml));
   EXPECT_EQ(again.dem.contact.friction, c.dem.contact.friction);
-  EXPECT_EQ(again.stages[2].rolling_friction, c.stages[2].rolling_friction);
+  EXPECT_EQ(again.stages[3].rolling_friction, c.stages[3].rolling_friction);
 
   EXPECT_FALSE(load_case(kSettling).dem.contact.rolling_model);
   EXPECT_TRUE(load_case(kSettling, {"stages[0].rolling_friction=0.1"}).dem.contact.rolling_model);

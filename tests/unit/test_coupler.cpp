@@ -116,8 +116,8 @@ TEST(StagePlan, BranchesRunOncePerConfiningPressureFromTheLastSharedStage) {
 TEST(StagePlan, AResumedRunStartsAfterTheLastStageThatCompletedWithItsCheckpoint) {
   const Case c = load_case(kQuick);
   const auto stages = plan(c);
-  const nlohmann::json done = {{"generate", {}}, {"prepare", {}}, {"seepage", {}}};
-  EXPECT_EQ(first_to_run(stages, done, [](const std::string&) { return true; }), 3u);
+  const nlohmann::json done = {{"generate", {}}, {"prepare", {}}, {"confine", {}}, {"seepage", {}}};
+  EXPECT_EQ(first_to_run(stages, done, [](const std::string&) { return true; }), 4u);
   // A stage whose checkpoint is missing runs again.
   EXPECT_EQ(first_to_run(stages, done, [](const std::string& l) { return l != "prepare"; }), 1u);
   EXPECT_EQ(first_to_run(stages, nlohmann::json::object(), [](const std::string&) { return true; }), 0u);
@@ -231,7 +231,7 @@ TEST(TargetVoidRatio, ClosesToTheTargetsHeightAndEndsThereAtRest) {
 // viscous term; equal volumes of two sizes have the harmonic mean of their diameters.
 TEST(Seepage, ReportsErgunsPermeabilityAndWhetherTheFlowIsDarcy) {
   const Case c = load_case(kQuick);
-  const StageSpec& seepage = c.stages[2];
+  const StageSpec& seepage = c.stages[3];
   const observables::DemState walls = cube(0.05, 1e4);
   const WallBox box = wall_box(walls);
   const auto row_at = [&](double velocity, double coarse, double fines) {
@@ -239,7 +239,7 @@ TEST(Seepage, ReportsErgunsPermeabilityAndWhetherTheFlowIsDarcy) {
     dem.groups["coarse"] = {coarse, 0, 0, 0};
     dem.groups["fine"] = {fines, 0, 0, 0};
     observables::FluidState fluid;
-    fluid.inflow[static_cast<int>(Face::ZMax)] = velocity * 0.05 * 0.05;  // flow down: z_max is the inlet
+    fluid.inflow[static_cast<int>(Face::ZMin)] = velocity * 0.05 * 0.05;  // flow up: z_min is the inlet
     Observables row{{"specimen.void_ratio", 0.4 / 0.6}};
     action("seepage", c, seepage, box)->record({box, dem, &fluid}, row);
     return row;
@@ -263,8 +263,8 @@ TEST(Seepage, ReportsErgunsPermeabilityAndWhetherTheFlowIsDarcy) {
 // they do not either; once the last window's erosion is below the rate it ends, and a
 // checkpoint in between keeps what the rule has seen.
 TEST(ErosionEndRule, EndsOnceErosionThatStartedHasStopped) {
-  const Case c = load_case(kQuick, {"stages[2].until_erosion_stops={rate: 0.01, window: 0.02}"});
-  const StageSpec& seepage = c.stages[2];
+  const Case c = load_case(kQuick, {"stages[seepage].until_erosion_stops={rate: 0.01, window: 0.02}"});
+  const StageSpec& seepage = c.stages[3];
   const WallBox start = wall_box(cube(0.1, 1e4));
   const double fines = 1.0;  // kg at the start
   const auto at = [&](double time, double eroded) {
@@ -316,25 +316,25 @@ TEST(StageSections, EachActionReadsItsOwnSectionAndAnUnknownStageKeyListsThem) {
   EXPECT_FALSE(shear.has("until"));
   // The resolved case holds the default the action's reader wrote, and reads back with it.
   const std::string loading = "loading: {strain_rate: 0.4, axis: z}";
-  const Case bare = load_case(kQuick, {"stages[4].loading={strain_rate: 0.4}"});
+  const Case bare = load_case(kQuick, {"stages[shear].loading={strain_rate: 0.4}"});
   EXPECT_NE(bare.resolved_yaml.find(loading), std::string::npos) << bare.resolved_yaml;
   const fs::path resolved = write_case(bare.resolved_yaml);
   EXPECT_NE(load_case(resolved).resolved_yaml.find(loading), std::string::npos);
   fs::remove(resolved);
-  const auto unknown = error_of({"stages[4].shake={amplitude: 1}"});
-  EXPECT_NE(unknown.find("unknown key 'stages[4].shake'"), std::string::npos) << unknown;
+  const auto unknown = error_of({"stages[shear].shake={amplitude: 1}"});
+  EXPECT_NE(unknown.find("unknown key 'stages[5].shake'"), std::string::npos) << unknown;
   EXPECT_NE(unknown.find("loading"), std::string::npos) << unknown;
   EXPECT_NE(unknown.find("until"), std::string::npos) << unknown;
-  const auto inside = error_of({"stages[4].loading.rate=0.1"});
-  EXPECT_NE(inside.find("unknown key 'stages[4].loading.rate' (known keys here: axis, strain_rate)"),
+  const auto inside = error_of({"stages[shear].loading.rate=0.1"});
+  EXPECT_NE(inside.find("unknown key 'stages[5].loading.rate' (known keys here: axis, strain_rate)"),
             std::string::npos) << inside;
   const auto lone = error_of({"stages[0].until={stress_tolerance: 0.01}"});
   EXPECT_NE(lone.find("stages[0].until: expected a stage with a servo"), std::string::npos) << lone;
 }
 
 TEST(StageSections, ALoadingReportsItsInertialNumberToCheck) {
-  const Case slow = load_case(kQuick, {"stages[4].loading.strain_rate=0.4"}),
-             fast = load_case(kQuick, {"stages[4].loading.strain_rate=100"});
+  const Case slow = load_case(kQuick, {"stages[shear].loading.strain_rate=0.4"}),
+             fast = load_case(kQuick, {"stages[shear].loading.strain_rate=100"});
   auto inertial = [](const Case& c) {
     for (const auto& f : stability_report(c))
       if (f.name.find("inertial number") != std::string::npos) return f;
@@ -369,9 +369,9 @@ TEST(StabilityReport, SaysWhatToChangeOnlyWhereALimitIsCrossed) {
 // for it (the step a fraction of the Rayleigh step makes is written into the resolved
 // case), and the refusal of a scaled density with fluid unless asked for.
 TEST(StageDemSettings, AStageJudgedWithItsOwnModulusStepAndDensity) {
-  const Case c = load_case(kQuick, {"stages[4].dem={youngs_modulus: 1.0e10, rayleigh_fraction: 0.15}",
-                                    "stages[3].dem={youngs_modulus: 1.0e10, timestep: 1.0e-6, density_scale: 4}"});
-  const StageSpec& shear = c.stages[4];
+  const Case c = load_case(kQuick, {"stages[shear].dem={youngs_modulus: 1.0e10, rayleigh_fraction: 0.15}",
+                                    "stages[consolidate].dem={youngs_modulus: 1.0e10, timestep: 1.0e-6, density_scale: 4}"});
+  const StageSpec& shear = c.stages[5];
   const double rayleigh = smallest_rayleigh_step(c.dem, 1e10, 1);
   EXPECT_NEAR(rayleigh, 2.02e-5 * std::sqrt(2e8 / 1e10), 0.01e-5 * std::sqrt(2e8 / 1e10));
   EXPECT_DOUBLE_EQ(shear.dem.timestep, 0.15 * rayleigh);
@@ -380,7 +380,7 @@ TEST(StageDemSettings, AStageJudgedWithItsOwnModulusStepAndDensity) {
   const fs::path resolved = write_case(c.resolved_yaml);
   const Case again = load_case(resolved);
   fs::remove(resolved);
-  EXPECT_DOUBLE_EQ(again.stages[4].dem.timestep, shear.dem.timestep);
+  EXPECT_DOUBLE_EQ(again.stages[5].dem.timestep, shear.dem.timestep);
 
   std::map<std::string, Finding> by_name;
   for (const auto& f : stability_report(c)) by_name[f.name] = f;
@@ -396,24 +396,24 @@ TEST(StageDemSettings, AStageJudgedWithItsOwnModulusStepAndDensity) {
   EXPECT_FALSE(stiffness.stability);
   EXPECT_TRUE(by_name.at("stage shear: inertial number").ok);
 
-  const auto with_fluid = refused({"stages[2].dem={density_scale: 10}"});
-  EXPECT_NE(with_fluid.find("stages[2].dem.density_scale"), std::string::npos) << with_fluid;
+  const auto with_fluid = refused({"stages[seepage].dem={density_scale: 10}"});
+  EXPECT_NE(with_fluid.find("stages[3].dem.density_scale"), std::string::npos) << with_fluid;
   EXPECT_NE(with_fluid.find("density_scale_with_fluid"), std::string::npos) << with_fluid;
-  EXPECT_EQ(refused({"stages[2].dem={density_scale: 10, density_scale_with_fluid: true}"}), "");
-  EXPECT_NE(refused({"stages[4].dem={rayleigh_fraction: 0.1, timestep: 1.0e-5}"}).find("either timestep"),
+  EXPECT_EQ(refused({"stages[seepage].dem={density_scale: 10, density_scale_with_fluid: true}"}), "");
+  EXPECT_NE(refused({"stages[shear].dem={rayleigh_fraction: 0.1, timestep: 1.0e-5}"}).find("either timestep"),
             std::string::npos);
 }
 
 // steps x particles / rate per planned stage, the per-pressure stages once per branch,
 // the core-hours counting the fluid's process in the stages with fluid.
 TEST(CostEstimate, ParticleStepsOverTheRate) {
-  const Case c = load_case(kQuick, {"stages[4].dem={timestep: 1.0e-6}"});
+  const Case c = load_case(kQuick, {"stages[shear].dem={timestep: 1.0e-6}"});
   const DemRates rates{4e6, 2e6, "test"};
   const auto cost = estimate_cost(c, rates);
-  ASSERT_EQ(cost.size(), 3u + 2 * 3);
+  ASSERT_EQ(cost.size(), 4u + 2 * 3);
   const double particles = static_cast<double>(c.dem.capacity());
-  const auto& seepage = cost[2];
-  EXPECT_DOUBLE_EQ(seepage.steps, std::round(0.3 / c.stages[2].dem.timestep));
+  const auto& seepage = cost[3];
+  EXPECT_DOUBLE_EQ(seepage.steps, std::round(0.6 / c.stages[3].dem.timestep));
   EXPECT_DOUBLE_EQ(seepage.wall_seconds, seepage.steps * particles / 2e6);
   EXPECT_DOUBLE_EQ(seepage.core_hours, 2 * seepage.wall_seconds / 3600);
   for (const char* label : {"shear_100kPa", "shear_200kPa", "shear_400kPa"}) {
@@ -444,7 +444,7 @@ TEST(StabilityReport, TheStepEachStageCanTake) {
     for (const auto& f : stability_report(load_case(kQuick, sets))) out[f.name] = f;
     return out;
   };
-  const auto at_04 = by_name({"stages[3].dem.rayleigh_fraction=0.4", "stages[4].dem.rayleigh_fraction=0.4"});
+  const auto at_04 = by_name({"stages[consolidate].dem.rayleigh_fraction=0.4", "stages[shear].dem.rayleigh_fraction=0.4"});
   EXPECT_TRUE(at_04.at("stage consolidate: DEM step / Rayleigh step of the smallest particle").ok);
   EXPECT_TRUE(at_04.at("stage shear: DEM step / Rayleigh step of the smallest particle").ok);
   const Finding& loading = at_04.at("stage shear: DEM step / Rayleigh step in a loading");
@@ -453,7 +453,7 @@ TEST(StabilityReport, TheStepEachStageCanTake) {
   EXPECT_NE(loading.explanation.find("rayleigh_fraction to 0.2"), std::string::npos) << loading.explanation;
   EXPECT_EQ(at_04.count("stage consolidate: DEM step / Rayleigh step in a loading"), 0u);
   EXPECT_TRUE(by_name({}).at("stage shear: DEM step / Rayleigh step in a loading").ok);
-  const Finding& past = by_name({"stages[3].dem.rayleigh_fraction=0.6"})
+  const Finding& past = by_name({"stages[consolidate].dem.rayleigh_fraction=0.6"})
                             .at("stage consolidate: DEM step / Rayleigh step of the smallest particle");
   EXPECT_FALSE(past.ok);
   EXPECT_TRUE(past.stability);
@@ -467,32 +467,32 @@ TEST(StabilityReport, TheStepEachStageCanTake) {
 TEST(CostEstimate, ExpectsAStageToRunAsLongAsItRanBefore) {
   const Case c = load_case(kQuick);
   const auto planned = plan(c);
-  const std::string seepage = stage_settings(c, planned[2]);
-  EXPECT_EQ(stage_settings(load_case(kQuick, {"stages[2].duration=1", "stages[2].dem.rayleigh_fraction=0.4"}),
-                           planned[2]),
+  const std::string seepage = stage_settings(c, planned[3]);
+  EXPECT_EQ(stage_settings(load_case(kQuick, {"stages[seepage].duration=1", "stages[seepage].dem.rayleigh_fraction=0.4"}),
+                           planned[3]),
             seepage);
-  EXPECT_NE(stage_settings(load_case(kQuick, {"stages[2].seepage.hydraulic_gradient=0.8"}), planned[2]), seepage);
-  EXPECT_NE(stage_settings(c, planned[3]), stage_settings(c, planned[6]));  // two branches' consolidations
+  EXPECT_NE(stage_settings(load_case(kQuick, {"stages[seepage].seepage.hydraulic_gradient=0.8"}), planned[3]), seepage);
+  EXPECT_NE(stage_settings(c, planned[4]), stage_settings(c, planned[7]));  // two branches' consolidations
 
   const double n = static_cast<double>(c.dem.capacity());
   DemRates rates{4e6, 2e6, "test", {{2, {3e6, 1.5e6}}},
                  {{seepage, n, 0.1, true, "a", 1, 1e6}, {seepage, n, 0.2, true, "b", 1, 1e6}}};
   const auto cost = estimate_cost(c, rates);
-  EXPECT_NEAR(cost[2].expected_seconds, 0.15, 1e-12);
-  EXPECT_NEAR(cost[2].expected_wall_seconds, cost[2].particle_steps * 0.15 / 0.3 / 1e6, 1e-9);  // its own rate
-  EXPECT_NEAR(cost[2].expected_core_hours, 2 * cost[2].expected_wall_seconds / 3600, 1e-12);
-  EXPECT_NE(cost[2].length_basis.find("measured at this size (2 runs)"), std::string::npos) << cost[2].length_basis;
-  EXPECT_DOUBLE_EQ(cost[4].expected_seconds, c.stages[4].duration);  // a shear: no earlier run
-  EXPECT_NE(cost[4].length_basis.find("whole duration"), std::string::npos);
+  EXPECT_NEAR(cost[3].expected_seconds, 0.15, 1e-12);
+  EXPECT_NEAR(cost[3].expected_wall_seconds, cost[3].particle_steps * 0.15 / 0.6 / 1e6, 1e-9);  // its own rate
+  EXPECT_NEAR(cost[3].expected_core_hours, 2 * cost[3].expected_wall_seconds / 3600, 1e-12);
+  EXPECT_NE(cost[3].length_basis.find("measured at this size (2 runs)"), std::string::npos) << cost[3].length_basis;
+  EXPECT_DOUBLE_EQ(cost[5].expected_seconds, c.stages[5].duration);  // a shear: no earlier run
+  EXPECT_NE(cost[5].length_basis.find("whole duration"), std::string::npos);
 
   rates.lengths = {{seepage, 2 * n, 0.1, true, "c"}, {seepage, 8 * n, 0.05, true, "d"}, {seepage, 2 * n, 9, false, "e"}};
-  const auto far = estimate_cost(c, rates)[2];
-  EXPECT_NEAR(far.expected_seconds, (0.1 + 0.3) / 2, 1e-12);  // "e" never ended: the whole 0.3 s
+  const auto far = estimate_cost(c, rates)[3];
+  EXPECT_NEAR(far.expected_seconds, (0.1 + 0.6) / 2, 1e-12);  // "e" never ended: the whole 0.6 s
   EXPECT_NE(far.length_basis.find("extrapolated: measured at " + fmt::format("{:.0f}", 2 * n)), std::string::npos)
       << far.length_basis;
 
   const Case two = load_case(kQuick, {"processes.dem.ranks=2"});
-  const auto shared = estimate_cost(two, rates)[4];
+  const auto shared = estimate_cost(two, rates)[5];
   EXPECT_NEAR(shared.wall_seconds, shared.particle_steps / 3e6 / 2, 1e-9 * shared.wall_seconds);
   EXPECT_NE(shared.length_basis.find("measured on 2 ranks"), std::string::npos) << shared.length_basis;
 
@@ -510,8 +510,8 @@ TEST(CostEstimate, ExpectsAStageToRunAsLongAsItRanBefore) {
 // Rayleigh fraction, its own step: the stage holds the highest pressure's for whatever
 // does not know the branch (check's figures), the plan and the cost each branch's own.
 TEST(StageDemSettings, AStiffnessNumberGivesEachBranchItsOwnModulusAndStep) {
-  const Case c = load_case(kQuick, {"stages[4].dem={stiffness_number: 1000, rayleigh_fraction: 0.2}"});
-  const StageDemSpec& shear = c.stages[4].dem;
+  const Case c = load_case(kQuick, {"stages[shear].dem={stiffness_number: 1000, rayleigh_fraction: 0.2}"});
+  const StageDemSpec& shear = c.stages[5].dem;
   EXPECT_NEAR(shear.youngs_modulus, 4e5 * std::pow(1000, 1.5), 1e-6 * shear.youngs_modulus);
   const auto at_100 = stage_dem_at(shear, c.dem, 1e5);
   EXPECT_NEAR(at_100.youngs_modulus, 1e5 * std::pow(1000, 1.5), 1e-6 * at_100.youngs_modulus);
@@ -535,14 +535,14 @@ TEST(StageDemSettings, AStiffnessNumberGivesEachBranchItsOwnModulusAndStep) {
   const fs::path resolved = write_case(c.resolved_yaml);
   const Case again = load_case(resolved);
   fs::remove(resolved);
-  EXPECT_DOUBLE_EQ(again.stages[4].dem.timestep, shear.timestep);
+  EXPECT_DOUBLE_EQ(again.stages[5].dem.timestep, shear.timestep);
 
-  EXPECT_NE(refused({"stages[2].dem={stiffness_number: 1000, rayleigh_fraction: 0.2}"}).find("once per confining"),
+  EXPECT_NE(refused({"stages[seepage].dem={stiffness_number: 1000, rayleigh_fraction: 0.2}"}).find("once per confining"),
             std::string::npos);
-  EXPECT_NE(refused({"stages[4].dem={stiffness_number: 1000, youngs_modulus: 1.0e10, rayleigh_fraction: 0.2}"})
-                .find("stages[4].dem.youngs_modulus"),
+  EXPECT_NE(refused({"stages[shear].dem={stiffness_number: 1000, youngs_modulus: 1.0e10, rayleigh_fraction: 0.2}"})
+                .find("stages[5].dem.youngs_modulus"),
             std::string::npos);
-  EXPECT_NE(refused({"stages[4].dem={stiffness_number: 1000}"}).find("rayleigh_fraction"), std::string::npos);
+  EXPECT_NE(refused({"stages[shear].dem={stiffness_number: 1000}"}).find("rayleigh_fraction"), std::string::npos);
 }
 
 TEST(NeighbourBins, AFewPerParticleInASparseBoxAndLiggghtsOwnInADenseOne) {

@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <set>
 
@@ -72,7 +73,29 @@ double DemSpec::largest_diameter() const {
 
 namespace {
 
-// `a.b[2].c=value` or `a.b.2.c=value`: walks or creates the path, the value parsed as YAML.
+// The element of a list that `key` names: its index, or the `name` of one of its elements
+// (`stages[seepage]`, which still holds when a stage is added before it).
+std::size_t list_element(const YAML::Node& list, const std::string& key, const std::string& text,
+                         const std::string& file) {
+  if (!key.empty() && std::all_of(key.begin(), key.end(), [](unsigned char c) { return std::isdigit(c); })) {
+    const std::size_t idx = std::stoul(key);
+    if (idx < list.size()) return idx;
+    throw CaseError(fmt::format("{}: --set {}: {} is not an index of that list ({} elements)", file, text, key,
+                                list.size()));
+  }
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node name = list[i].IsMap() ? list[i]["name"] : YAML::Node();
+    if (!name || !name.IsScalar()) continue;
+    if (name.Scalar() == key) return i;
+    names.push_back(name.Scalar());
+  }
+  throw CaseError(fmt::format("{}: --set {}: '{}' is not an index or a name of that list (names: {})", file, text,
+                              key, names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", "))));
+}
+
+// `a.b[2].c=value`, `a.b.2.c=value` or `stages[seepage].c=value`: walks or creates the
+// path, the value parsed as YAML.
 void apply_override(YAML::Node root, const std::string& text, const std::string& file) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
@@ -91,11 +114,7 @@ void apply_override(YAML::Node root, const std::string& text, const std::string&
   for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
     YAML::Node cur = chain.back();
     if (cur.IsSequence()) {
-      std::size_t idx = 0;
-      try { idx = std::stoul(keys[i]); } catch (...) { idx = cur.size(); }
-      if (idx >= cur.size())
-        throw CaseError(fmt::format("{}: --set {}: '{}' is not an index of that list", file, text, keys[i]));
-      chain.push_back(cur[idx]);
+      chain.push_back(cur[list_element(cur, keys[i], text, file)]);
     } else {
       chain.push_back(cur[keys[i]]);
     }
@@ -108,11 +127,7 @@ void apply_override(YAML::Node root, const std::string& text, const std::string&
   }
   YAML::Node parent = chain.back();
   if (parent.IsSequence()) {
-    std::size_t idx = 0;
-    try { idx = std::stoul(keys.back()); } catch (...) { idx = parent.size(); }
-    if (idx >= parent.size())
-      throw CaseError(fmt::format("{}: --set {}: '{}' is not an index of that list", file, text, keys.back()));
-    parent[idx] = value;
+    parent[list_element(parent, keys.back(), text, file)] = value;
   } else {
     parent[keys.back()] = value;
   }
