@@ -74,6 +74,9 @@ TEST(Case, OverridesNameAListItemByItsName) {
       << unknown;
   const auto past = error_of(kQuick, {"stages[9].duration=1"});
   EXPECT_NE(past.find("9 is not an index of that list"), std::string::npos) << past;
+  // `~` removes a key: the seepage without its servo holds no wall.
+  EXPECT_NE(cfddem::servo_of(load_case(kQuick).stages[3]), nullptr);
+  EXPECT_EQ(cfddem::servo_of(load_case(kQuick, {"stages[seepage].servo=~"}).stages[3]), nullptr);
 }
 
 TEST(Case, StageBoundariesOverrideTheFluidsOwn) {

@@ -95,7 +95,7 @@ std::size_t list_element(const YAML::Node& list, const std::string& key, const s
 }
 
 // `a.b[2].c=value`, `a.b.2.c=value` or `stages[seepage].c=value`: walks or creates the
-// path, the value parsed as YAML.
+// path, the value parsed as YAML; `a.b=~` removes the key.
 void apply_override(YAML::Node root, const std::string& text, const std::string& file) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
@@ -128,6 +128,8 @@ void apply_override(YAML::Node root, const std::string& text, const std::string&
   YAML::Node parent = chain.back();
   if (parent.IsSequence()) {
     parent[list_element(parent, keys.back(), text, file)] = value;
+  } else if (value.IsNull()) {
+    parent.remove(keys.back());  // `key=~`: as if the case did not name it
   } else {
     parent[keys.back()] = value;
   }
