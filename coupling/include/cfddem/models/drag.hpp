@@ -36,7 +36,7 @@ struct DragSpec {
   std::map<std::string, double> parameters;  // as given; the resolved case holds every one used
 };
 
-// The drag laws by name; each registers itself in its own file under src/drag/ and
+// The drag laws by name; each registers itself in its own file under coupling/src/models/drag/ and
 // reads its own parameters.
 using DragLaws = Registry<DragLaw, ModelParameters&>;
 DragLaws& drag_laws();

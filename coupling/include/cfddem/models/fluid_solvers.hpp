@@ -1,5 +1,5 @@
 // The fluid solvers by name (`fluid.solver`). Each is an executable cfd_<name> (cfd_proc/)
-// and describes itself from its own file under coupling/src/fluid/: what it can do and
+// and describes itself from its own file under coupling/src/models/fluid/: what it can do and
 // the options of its own case section `fluid.<name>`, so that the case reader and the
 // coupler judge a case by what the solver says, not by its name.
 #pragma once

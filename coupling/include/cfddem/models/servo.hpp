@@ -36,7 +36,7 @@ class ServoController {
   virtual void restore(const nlohmann::json& state) = 0;
 };
 
-// The controllers by name; each registers itself in its own file under src/servo/ and
+// The controllers by name; each registers itself in its own file under coupling/src/models/servo/ and
 // reads its own parameters (`controller: {name: NAME, PARAMETER: number}`).
 using ServoControllers = Registry<ServoController, const ServoSettings&, ModelParameters&>;
 ServoControllers& servo_controllers();
