@@ -349,10 +349,8 @@ void DemSession::remove_passed_particles() {
 
 // When the screen has closed into a wall again (or a stage starts from a checkpoint
 // written while it was open), the grains it let through that are still in or past its
-// plane have left the specimen: they are removed and counted like the others, before the
-// wall could close on them. "In" is more than a tenth of the radius across the plane:
-// a grain resting on the wall overlaps it by far less, one halfway through would be
-// thrown out by the closing wall.
+// plane (ScreenSpec::passed) have left the specimen: they are removed and counted like
+// the others, before the wall could close on them.
 void DemSession::remove_grains_in_transit() {
   const ScreenSpec& screen = *case_.dem.screen;
   const auto level = wall_position(screen.face);
@@ -363,7 +361,7 @@ void DemSession::remove_grains_in_transit() {
   std::vector<double> tags;
   for (int i = 0; i < atom->nlocal; ++i)
     if (!screen.holds_group(case_.dem.particles[atom->type[i] - 1].name) &&
-        inward * (atom->x[i][axis] - *level) < 0.9 * atom->radius[i])
+        ScreenSpec::passed(inward * (atom->x[i][axis] - *level), atom->radius[i]))
       tags.push_back(atom->tag[i]);
   std::string ids;
   for (double t : ranks::gather(tags)) ids += fmt::format(" {:.0f}", t);

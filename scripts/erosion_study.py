@@ -345,7 +345,7 @@ def draw_map(args):
             cells.append(map_cell(runs))
         print(f"| {scale:g} x the case's | {direction} | {'100 kPa all round' if confined else 'fixed walls'} | "
               + " | ".join(cells) + " |")
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), sharey=True)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 5.5), sharey=True)
     for ax, direction in zip(axes, ("down", "up")):
         lines = sorted({(r["scale"], r["confined"]) for r in rows.values() if r["direction"] == direction})
         palette = plt.rcParams["axes.prop_cycle"].by_key()["color"]
@@ -370,9 +370,10 @@ def draw_map(args):
         ax.set(title=f"flow {direction}", xlabel="hydraulic gradient (0: gravity alone)", ylabel="erosion ratio [-]")
         ax.set_ylim(0, 1.05)
         ax.grid(alpha=0.3)
-    for ax, where in zip(axes, ("center right", "upper left")):
-        ax.legend(fontsize=6, loc=where)
-    fig.tight_layout()
+    # One legend under both panels: inside either it hides points.
+    handles, labels = axes[1].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=7, frameon=False)
+    fig.tight_layout(rect=(0, 0.2, 1, 1))
     fig.savefig(args.figure, dpi=120)
 
 

@@ -27,7 +27,7 @@
 #   The box (160 mm) is a little taller than the grown specimen at FC 10 %; from `confine`
 #   on the side walls move in from the fluid domain's sides, and the fluid sees them.
 # - seepage upwards, through the top wall opened into a screen that holds the coarse
-#   grains (fines 6 mm past it are removed and counted), in a cell held at the paper's
+#   grains (fines 2 mm past it are removed and counted), in a cell held at the paper's
 #   validation confinement of 100 kPa all round (section 2.2): every wall but the screen
 #   is taken there in `confine`, without water or gravity, and held through the seepage.
 #   docs/erosion.md's map is the evidence, as in cases/quick: downward this skeleton's
@@ -63,7 +63,10 @@ dem:
       fines_content: {of: coarse, mass_fraction: 0.3}
       region: {min: [0, 0, 0], max: [0.09, 0.09, 0.16]}
       seed: 32452843
-  screen: {face: z_max, holds: [coarse], removal_distance: 0.006}
+  # Removed one fine diameter past the screen: upward, a fine that passed it can hover
+  # in the fluid cell that straddles the screen (that cell's porosity is the specimen
+  # top's), and would only be counted when the next stage closes the screen.
+  screen: {face: z_max, holds: [coarse], removal_distance: 0.002}
   measurement_inset: 0.012   # one coarse diameter
 fluid:
   solver: native

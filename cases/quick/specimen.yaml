@@ -59,7 +59,10 @@ dem:
       fines_content: {of: coarse, mass_fraction: 0.1}
       region: {min: [0, 0, 0], max: [0.036, 0.036, 0.056]}
       seed: 32452843
-  screen: {face: z_max, holds: [coarse], removal_distance: 0.006}
+  # Removed one fine diameter past the screen: upward, a fine that passed it can hover
+  # in the fluid cell that straddles the screen (that cell's porosity is the specimen
+  # top's), and would only be counted when the next stage closes the screen.
+  screen: {face: z_max, holds: [coarse], removal_distance: 0.002}
   measurement_inset: 0.006   # half a coarse diameter: the specimen is only 3 wide
 fluid:
   solver: native

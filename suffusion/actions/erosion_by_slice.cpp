@@ -4,7 +4,9 @@
 // them, and a slice's erosion ratio is the mass of its fines that left the specimen over
 // their mass (erosion.slice.<i>.ratio, bottom first). erosion.interior_ratio is that of
 // the slices between the ends, the soil's own; erosion.ends_ratio that of the two end
-// slices, and erosion.ends_share their part of what left. fines.moved_share: of the
+// slices, and erosion.ends_share their part of what left. erosion.at_screen_ratio: the
+// fines not yet removed that have passed the screen or sit in its plane, which the
+// screen's closing removes (ScreenSpec::passed). fines.moved_share: of the
 // fines there as the stage began, those that left or moved farther than their own
 // diameter (fines.interior_moved_share: of the interior's).
 #include <fmt/format.h>
@@ -56,6 +58,7 @@ class ErosionBySlice final : public StageAction {
     const double ends_eroded = eroded[0] + eroded[last];
     row["erosion.ends_ratio"] = ratio(ends_eroded, initial[0] + initial[last]);
     row["erosion.ends_share"] = ratio(ends_eroded, sum(eroded, 0, last));
+    row["erosion.at_screen_ratio"] = ratio(at_screen(in), sum(initial, 0, last));
     row["fines.moved_share"] = ratio(sum(moved, 0, last), sum(count, 0, last));
     row["fines.interior_moved_share"] = ratio(sum(moved, 1, last - 1), sum(count, 1, last - 1));
   }
@@ -85,6 +88,22 @@ class ErosionBySlice final : public StageAction {
     double d2 = 0;
     for (int a = 0; a < 3; ++a) d2 += std::pow(s.position[3 * k + a] - from[a], 2);
     return std::sqrt(d2);
+  }
+
+  // The mass of the fines not yet removed that have passed the screen or sit in its plane:
+  // the closing screen will remove them (upward, below the critical gradient, fines
+  // gather there, held up in the fluid cell that straddles the screen).
+  double at_screen(const RowInputs& in) const {
+    const ScreenSpec& screen = *dem_.screen;
+    const int axis = face_axis(screen.face);
+    const double level = face_is_max(screen.face) ? in.box.bounds.max[axis] : in.box.bounds.min[axis];
+    const double inward = face_is_max(screen.face) ? -1.0 : 1.0;
+    const auto& s = in.segment->slots();
+    double mass = 0;
+    for (const auto& o : origins_)
+      if (s.alive[o.slot] && ScreenSpec::passed(inward * (s.position[3 * o.slot + axis] - level), s.radius[o.slot]))
+        mass += o.mass;
+    return mass;
   }
 
   // The fines inside the walls as the stage begins, each in its slice.

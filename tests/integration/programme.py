@@ -75,6 +75,13 @@ for name in ("gentle", "strong"):
     worst = max(np.abs(s[f"servo.{w}.stress"][half] / 1e5 - 1).max() for w in ("x_min", "x_max", "y_min", "y_max", "z_min"))
     checks.true(f"{name}: the servo holds every wall but the screen within 2 % of 100 kPa (second half)", worst < 0.02,
                 f"(worst {worst:.2%})")
+    # What the seepage left at its screen, the closing screen removes as the next stage
+    # begins: the eroded mass then is the seepage's own plus that, to one fine.
+    consolidated = harness.series(folders[name], "consolidate_100kPa")
+    closed = consolidated["dem.removed.fine.mass"][0] / (initial * grain_mass)
+    left_at_screen = s["erosion.ratio"][-1] + s["erosion.at_screen_ratio"][-1]
+    checks.near(f"{name}: the fines at the screen as the seepage ends are the ones its closing removes",
+                closed, left_at_screen, 1.01 / initial / max(left_at_screen, 1e-9))
     erosion[name] = s["erosion.ratio"][-1]
     void_ratios[name] = (prepared["specimen.void_ratio"][-1], s["specimen.void_ratio"][-1])
     # The specimen sees the case's gradient: the drop between the clear fluid beyond its
