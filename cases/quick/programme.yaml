@@ -1,8 +1,7 @@
 # The quick programme: five specimens of cases/quick/specimen.yaml, each consolidated
 # and sheared at 100, 200 and 400 kPa. Two fines contents, two hydraulic gradients, and
-# for each fines content the specimen before erosion (seepage skipped). About 48 minutes on
-# 2 cores at the settings of the segregated specimens (before the generation grew the
-# grains without gravity), about 28 with a core per specimen (the longest one):
+# for each fines content the specimen before erosion (seepage skipped, its confinement
+# kept). 2,875 s for the five on 2 cores, upward in the confined cell (docs/programme.md):
 #   cfddem campaign cases/quick/programme.yaml --jobs 2
 case: specimen.yaml
 specimens:
