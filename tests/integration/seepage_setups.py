@@ -52,6 +52,10 @@ def seepage(gradient, direction, **extra):
 def write_case(name, stages, screen_face="z_min"):
     case = copy.deepcopy(quick)
     case["dem"]["screen"]["face"] = screen_face
+    # The removal plane these set-ups' balances were measured with (the cases now take
+    # 2 mm): while a tenth of the fines rain through the screen, the walls' balance
+    # moves by a few percent of the weight with where the falling fines are taken out.
+    case["dem"]["screen"]["removal_distance"] = 0.006
     case["stages"] = [generate, prepare] + stages
     path = os.path.join(args.work, f"{name}.yaml")
     with open(path, "w") as f:
