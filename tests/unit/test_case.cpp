@@ -1,9 +1,9 @@
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-
-#include <gtest/gtest.h>
 
 #include "actions/servo.hpp"
 #include "cfddem/case/case.hpp"
@@ -64,7 +64,8 @@ TEST(Case, OverridesReachNestedKeysAndListItems) {
 
 TEST(Case, OverridesNameAListItemByItsName) {
   const auto c = load_case(kQuick, {"stages[seepage].duration=0.2", "dem.particles[fine].seed=7"});
-  const auto seepage = std::find_if(c.stages.begin(), c.stages.end(), [](const auto& s) { return s.name == "seepage"; });
+  const auto seepage =
+      std::find_if(c.stages.begin(), c.stages.end(), [](const auto& s) { return s.name == "seepage"; });
   ASSERT_NE(seepage, c.stages.end());
   EXPECT_DOUBLE_EQ(seepage->duration, 0.2);
   EXPECT_EQ(c.dem.particles[1].seed, 7);
@@ -129,8 +130,9 @@ TEST(Case, AServoControllerTakesItsOwnParameters) {
   EXPECT_EQ(cfddem::servo_of(c.stages[4])->controller, "adaptive");
   EXPECT_EQ(cfddem::servo_of(c.stages[4])->controller_parameters.size(), 3u);
   EXPECT_DOUBLE_EQ(cfddem::servo_of(c.stages[4])->controller_parameters.at("smoothing"), 0.5);
-  EXPECT_NE(c.resolved_yaml.find("controller: {name: adaptive, smoothing: 0.5, integral_share: 1, learning_error: 0.05}"),
-            std::string::npos)
+  EXPECT_NE(
+      c.resolved_yaml.find("controller: {name: adaptive, smoothing: 0.5, integral_share: 1, learning_error: 0.05}"),
+      std::string::npos)
       << c.resolved_yaml;
   EXPECT_EQ(cfddem::servo_of(cfddem::load_case(kQuick, {}).stages[4])->controller_parameters.at("smoothing"), 0.3);
   const auto e = error_of(kQuick, {"stages[consolidate].servo.controller={name: adaptive, gain: 0.5}"});
@@ -198,11 +200,11 @@ stages: [{name: pour, duration: 0.1}]
   const double coarse = 100 * std::pow(0.012, 3), fines = c.dem.particles[1].count * std::pow(0.002, 3);
   EXPECT_NEAR(fines / (fines + coarse), 0.3, 1e-4);
   EXPECT_NE(error_of(base, {"dem.particles[1].fines_content.of=gravel"}).find("fines_content.of"), std::string::npos);
-  EXPECT_NE(error_of(base, {"dem.particles[1].count=5"}).find("one of count, fills or fines_content"), std::string::npos);
+  EXPECT_NE(error_of(base, {"dem.particles[1].count=5"}).find("one of count, fills or fines_content"),
+            std::string::npos);
 }
 
-namespace {
-}
+namespace {}
 
 TEST(Case, CoarseSkeletonCountIsTheSameForEveryFinesContent) {
   const auto fc10 = load_case(kQuick, {"dem.particles[1].fines_content.mass_fraction=0.1"});
@@ -278,9 +280,9 @@ TEST(Case, AVoidRatioTargetNeedsRoomToCloseAndWallsOfItsOwnOnOneAxis) {
   EXPECT_NE(error_of(kQuick, {"stages[seepage].target_void_ratio={void_ratio: 0.8, walls: [z_max, x_min]}"})
                 .find("walls on one axis"),
             std::string::npos);
-  EXPECT_NE(error_of(kQuick, {"stages[1].target_void_ratio={void_ratio: 0.8}"})
-                .find("walls the stage's servo does not move"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(kQuick, {"stages[1].target_void_ratio={void_ratio: 0.8}"}).find("walls the stage's servo does not move"),
+      std::string::npos);
 }
 
 TEST(Case, GrainsGrowInTheFirstStageOnlyAndWithinItsDuration) {
@@ -304,8 +306,9 @@ TEST(Case, GrainsGrowInTheFirstStageOnlyAndWithinItsDuration) {
 // and reads back the same; a stage's rolling resistance turns the rolling model on for
 // the whole run.
 TEST(Case, ContactsTakeACoefficientPerPairOfGroups) {
-  const auto c = load_case(kQuick, {"dem.contact.friction={coarse-coarse: 0.5, fine-coarse: 0.3, fine-fine: 0.1}",
-                                    "stages[seepage].rolling_friction={coarse-coarse: 0.05, coarse-fine: 0, fine-fine: 0}"});
+  const auto c =
+      load_case(kQuick, {"dem.contact.friction={coarse-coarse: 0.5, fine-coarse: 0.3, fine-fine: 0.1}",
+                         "stages[seepage].rolling_friction={coarse-coarse: 0.05, coarse-fine: 0, fine-fine: 0}"});
   EXPECT_EQ(c.dem.contact.friction.at(0, 1), 0.3);
   EXPECT_EQ(c.dem.contact.friction.at(1, 0), 0.3);
   EXPECT_EQ(c.dem.contact.friction.at(1, 1), 0.1);
@@ -330,7 +333,8 @@ TEST(Case, APairTableNamesEveryPairOfItsGroupsOnce) {
       << e;
   e = error_of(kQuick, {"stages[1].friction={coarse-coarse: 0.5, coarse-sand: 0.3, fine-fine: 0.1}"});
   EXPECT_NE(e.find("stages[1].friction.coarse-sand: expected a pair of particle groups"), std::string::npos) << e;
-  e = error_of(kQuick, {"dem.contact.rolling_friction={coarse-coarse: 0.5, coarse-fine: 0.3, fine-coarse: 0.2, fine-fine: 0}"});
+  e = error_of(kQuick,
+               {"dem.contact.rolling_friction={coarse-coarse: 0.5, coarse-fine: 0.3, fine-coarse: 0.2, fine-fine: 0}"});
   EXPECT_NE(e.find("dem.contact.rolling_friction.fine-coarse: expected each pair once"), std::string::npos) << e;
   e = error_of(kQuick, {"dem.contact.friction={coarse-coarse: 0.5, coarse-fine: -0.3, fine-fine: 0.1}"});
   EXPECT_NE(e.find("dem.contact.friction: expected a non-negative number"), std::string::npos) << e;

@@ -17,6 +17,7 @@
 #include "cfddem/case/stability.hpp"
 #include "cfddem/case/stage_sections.hpp"
 #include "cost_estimate.hpp"
+#include "expect_error.hpp"
 #include "results.hpp"
 #include "run_folder.hpp"
 #include "specimen.hpp"
@@ -24,7 +25,6 @@
 #include "stage_checkpoint.hpp"
 #include "stage_plan.hpp"
 #include "watchdog.hpp"
-#include "expect_error.hpp"
 
 namespace fs = std::filesystem;
 using namespace cfddem;
@@ -209,9 +209,9 @@ TEST(TargetVoidRatio, ClosesToTheTargetsHeightAndEndsThereAtRest) {
     rule->move_walls(wall_box(now), 1e-3, walls);
     return walls.at("z_max").get<std::vector<double>>()[2];
   };
-  EXPECT_DOUBLE_EQ(speed_at(0.1), -0.5);       // 4 mm to go: at its speed
-  EXPECT_NEAR(speed_at(0.0962), -0.2, 1e-9);   // 0.2 mm to go in one interval of 1 ms
-  EXPECT_NEAR(speed_at(0.096), 0.0, 1e-9);     // there: it stands
+  EXPECT_DOUBLE_EQ(speed_at(0.1), -0.5);      // 4 mm to go: at its speed
+  EXPECT_NEAR(speed_at(0.0962), -0.2, 1e-9);  // 0.2 mm to go in one interval of 1 ms
+  EXPECT_NEAR(speed_at(0.096), 0.0, 1e-9);    // there: it stands
   std::string why;
   const observables::DemState there = box_of_height(0.096), restless = box_of_height(0.096, 1e-4 * 1e5 * 6e-4);
   EXPECT_FALSE(rule->ends_stage({wall_box(restless), restless, nullptr}, why));
@@ -221,8 +221,11 @@ TEST(TargetVoidRatio, ClosesToTheTargetsHeightAndEndsThereAtRest) {
 
   const auto late = action("target_void_ratio", c, stage, start);
   const observables::DemState denser = box_of_height(0.09);
-  expect_error<std::runtime_error>([&] { late->ends_stage({wall_box(denser), denser, nullptr}, why); },
-                                   "below its target_void_ratio 0.6; the walls only close");
+  expect_error<std::runtime_error>(
+      [&] {
+        late->ends_stage({wall_box(denser), denser, nullptr}, why);
+      },
+      "below its target_void_ratio 0.6; the walls only close");
 }
 
 // Beside the measured permeability, Ergun's for the wall box's void ratio and the grains'
@@ -278,7 +281,8 @@ TEST(ErosionEndRule, EndsOnceErosionThatStartedHasStopped) {
   const auto eroded = [](double t) { return 0.05 * std::clamp(t - 0.03, 0.0, 0.03); };
   const auto rule = action("until_erosion_stops", c, seepage, start);
   std::string why;
-  for (double t = 0; t < 0.0735; t += 0.002) EXPECT_FALSE(rule->ends_stage({start, at(t, eroded(t)), nullptr}, why)) << t;
+  for (double t = 0; t < 0.0735; t += 0.002)
+    EXPECT_FALSE(rule->ends_stage({start, at(t, eroded(t)), nullptr}, why)) << t;
   const auto taken_up = action("until_erosion_stops", c, seepage, start);
   taken_up->restore(nlohmann::json::parse(rule->state().dump()));
   // Over the window back from t the rate is (0.004 - 0.05 t) / 0.02 once erosion ended at
@@ -305,8 +309,11 @@ TEST(StageActions, EachStageGetsTheActionsItsKeysAskFor) {
   const auto state = with_servo.state();
   EXPECT_TRUE(state.contains("erosion") && state.contains("servo") && state.contains("until")) << state.dump();
   EXPECT_FALSE(state.contains("loading") || state.contains("seepage")) << state.dump();
-  expect_error<std::invalid_argument>([&] { stage_actions().make("shake", {c, plain, start, g_log}); },
-                                       "'shake' (valid: ");
+  expect_error<std::invalid_argument>(
+      [&] {
+        stage_actions().make("shake", {c, plain, start, g_log});
+      },
+      "'shake' (valid: ");
 }
 
 TEST(StageSections, EachActionReadsItsOwnSectionAndAnUnknownStageKeyListsThem) {
@@ -326,8 +333,8 @@ TEST(StageSections, EachActionReadsItsOwnSectionAndAnUnknownStageKeyListsThem) {
   EXPECT_NE(unknown.find("loading"), std::string::npos) << unknown;
   EXPECT_NE(unknown.find("until"), std::string::npos) << unknown;
   const auto inside = error_of({"stages[shear].loading.rate=0.1"});
-  EXPECT_NE(inside.find("unknown key 'stages[5].loading.rate' (known keys here: axis, strain_rate)"),
-            std::string::npos) << inside;
+  EXPECT_NE(inside.find("unknown key 'stages[5].loading.rate' (known keys here: axis, strain_rate)"), std::string::npos)
+      << inside;
   const auto lone = error_of({"stages[0].until={stress_tolerance: 0.01}"});
   EXPECT_NE(lone.find("stages[0].until: expected a stage with a servo"), std::string::npos) << lone;
 }
@@ -369,8 +376,9 @@ TEST(StabilityReport, SaysWhatToChangeOnlyWhereALimitIsCrossed) {
 // for it (the step a fraction of the Rayleigh step makes is written into the resolved
 // case), and the refusal of a scaled density with fluid unless asked for.
 TEST(StageDemSettings, AStageJudgedWithItsOwnModulusStepAndDensity) {
-  const Case c = load_case(kQuick, {"stages[shear].dem={youngs_modulus: 1.0e10, rayleigh_fraction: 0.15}",
-                                    "stages[consolidate].dem={youngs_modulus: 1.0e10, timestep: 1.0e-6, density_scale: 4}"});
+  const Case c =
+      load_case(kQuick, {"stages[shear].dem={youngs_modulus: 1.0e10, rayleigh_fraction: 0.15}",
+                         "stages[consolidate].dem={youngs_modulus: 1.0e10, timestep: 1.0e-6, density_scale: 4}"});
   const StageSpec& shear = c.stages[5];
   const double rayleigh = smallest_rayleigh_step(c.dem, 1e10, 1);
   EXPECT_NEAR(rayleigh, 2.02e-5 * std::sqrt(2e8 / 1e10), 0.01e-5 * std::sqrt(2e8 / 1e10));
@@ -444,7 +452,8 @@ TEST(StabilityReport, TheStepEachStageCanTake) {
     for (const auto& f : stability_report(load_case(kQuick, sets))) out[f.name] = f;
     return out;
   };
-  const auto at_04 = by_name({"stages[consolidate].dem.rayleigh_fraction=0.4", "stages[shear].dem.rayleigh_fraction=0.4"});
+  const auto at_04 =
+      by_name({"stages[consolidate].dem.rayleigh_fraction=0.4", "stages[shear].dem.rayleigh_fraction=0.4"});
   EXPECT_TRUE(at_04.at("stage consolidate: DEM step / Rayleigh step of the smallest particle").ok);
   EXPECT_TRUE(at_04.at("stage shear: DEM step / Rayleigh step of the smallest particle").ok);
   const Finding& loading = at_04.at("stage shear: DEM step / Rayleigh step in a loading");
@@ -468,14 +477,18 @@ TEST(CostEstimate, ExpectsAStageToRunAsLongAsItRanBefore) {
   const Case c = load_case(kQuick);
   const auto planned = plan(c);
   const std::string seepage = stage_settings(c, planned[3]);
-  EXPECT_EQ(stage_settings(load_case(kQuick, {"stages[seepage].duration=1", "stages[seepage].dem.rayleigh_fraction=0.4"}),
-                           planned[3]),
-            seepage);
+  EXPECT_EQ(
+      stage_settings(load_case(kQuick, {"stages[seepage].duration=1", "stages[seepage].dem.rayleigh_fraction=0.4"}),
+                     planned[3]),
+      seepage);
   EXPECT_NE(stage_settings(load_case(kQuick, {"stages[seepage].seepage.hydraulic_gradient=0.8"}), planned[3]), seepage);
   EXPECT_NE(stage_settings(c, planned[4]), stage_settings(c, planned[7]));  // two branches' consolidations
 
   const double n = static_cast<double>(c.dem.capacity());
-  DemRates rates{4e6, 2e6, "test", {{2, {3e6, 1.5e6}}},
+  DemRates rates{4e6,
+                 2e6,
+                 "test",
+                 {{2, {3e6, 1.5e6}}},
                  {{seepage, n, 0.1, true, "a", 1, 1e6}, {seepage, n, 0.2, true, "b", 1, 1e6}}};
   const auto cost = estimate_cost(c, rates);
   EXPECT_NEAR(cost[3].expected_seconds, 0.15, 1e-12);
@@ -485,7 +498,8 @@ TEST(CostEstimate, ExpectsAStageToRunAsLongAsItRanBefore) {
   EXPECT_DOUBLE_EQ(cost[5].expected_seconds, c.stages[5].duration);  // a shear: no earlier run
   EXPECT_NE(cost[5].length_basis.find("whole duration"), std::string::npos);
 
-  rates.lengths = {{seepage, 2 * n, 0.1, true, "c"}, {seepage, 8 * n, 0.05, true, "d"}, {seepage, 2 * n, 9, false, "e"}};
+  rates.lengths = {
+      {seepage, 2 * n, 0.1, true, "c"}, {seepage, 8 * n, 0.05, true, "d"}, {seepage, 2 * n, 9, false, "e"}};
   const auto far = estimate_cost(c, rates)[3];
   EXPECT_NEAR(far.expected_seconds, (0.1 + 0.6) / 2, 1e-12);  // "e" never ended: the whole 0.6 s
   EXPECT_NE(far.length_basis.find("extrapolated: measured at " + fmt::format("{:.0f}", 2 * n)), std::string::npos)
@@ -537,8 +551,9 @@ TEST(StageDemSettings, AStiffnessNumberGivesEachBranchItsOwnModulusAndStep) {
   fs::remove(resolved);
   EXPECT_DOUBLE_EQ(again.stages[5].dem.timestep, shear.timestep);
 
-  EXPECT_NE(refused({"stages[seepage].dem={stiffness_number: 1000, rayleigh_fraction: 0.2}"}).find("once per confining"),
-            std::string::npos);
+  EXPECT_NE(
+      refused({"stages[seepage].dem={stiffness_number: 1000, rayleigh_fraction: 0.2}"}).find("once per confining"),
+      std::string::npos);
   EXPECT_NE(refused({"stages[shear].dem={stiffness_number: 1000, youngs_modulus: 1.0e10, rayleigh_fraction: 0.2}"})
                 .find("stages[5].dem.youngs_modulus"),
             std::string::npos);
@@ -555,12 +570,13 @@ TEST(NeighbourBins, AFewPerParticleInASparseBoxAndLiggghtsOwnInADenseOne) {
   EXPECT_TRUE(dense.is_default);
   EXPECT_DOUBLE_EQ(dense.count, dense.default_count);
   // A bin size the case sets is taken, and check flags one that makes too many.
-  const Case fine_bins = load_case(fs::path(CFDDEM_SOURCE_DIR) / "cases/validation/fine_settling.yaml",
-                                   {"dem.bin_size=1e-4"});
+  const Case fine_bins =
+      load_case(fs::path(CFDDEM_SOURCE_DIR) / "cases/validation/fine_settling.yaml", {"dem.bin_size=1e-4"});
   EXPECT_DOUBLE_EQ(neighbour_bins(fine_bins.dem).size, 1e-4);
   bool flagged = false;
   for (const auto& f : stability_report(fine_bins))
-    if (f.name == "LIGGGHTS neighbour bins per particle") flagged = !f.ok && f.explanation.find("dem.bin_size") != std::string::npos;
+    if (f.name == "LIGGGHTS neighbour bins per particle")
+      flagged = !f.ok && f.explanation.find("dem.bin_size") != std::string::npos;
   EXPECT_TRUE(flagged);
 }
 
@@ -666,8 +682,11 @@ TEST(Watchdog, StopsAPorosityFieldThatLostTheSolidAndAValueNoLongerFinite) {
   expect_error<std::runtime_error>([&] { watchdog.check_interval(c.stages[0], 0.0, {}, &fluid, segment); },
                                    "less solid than the particles");
   EXPECT_NO_THROW(watchdog.check_row({{"time", 1.0}}, c.stages[0], 1.0));
-  expect_error<std::runtime_error>([&] { watchdog.check_row({{"specimen.void_ratio", NAN}}, c.stages[0], 1.0); },
-                                   "specimen.void_ratio is no longer finite");
+  expect_error<std::runtime_error>(
+      [&] {
+        watchdog.check_row({{"specimen.void_ratio", NAN}}, c.stages[0], 1.0);
+      },
+      "specimen.void_ratio is no longer finite");
 }
 
 TEST(RunLock, ASecondOneOnABusyFolderIsRefusedNamingTheHolderAndTheFolderIsFreeAfterIt) {
