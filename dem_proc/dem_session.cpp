@@ -356,12 +356,11 @@ void DemSession::remove_grains_in_transit() {
   const auto level = wall_position(screen.face);
   if (!level) return;
   const int axis = face_axis(screen.face);
-  const double inward = face_is_max(screen.face) ? -1.0 : 1.0;
   const auto* atom = lmp_->atom;
   std::vector<double> tags;
   for (int i = 0; i < atom->nlocal; ++i)
     if (!screen.holds_group(case_.dem.particles[atom->type[i] - 1].name) &&
-        ScreenSpec::passed(inward * (atom->x[i][axis] - *level), atom->radius[i]))
+        screen.passed(atom->x[i][axis], *level, atom->radius[i]))
       tags.push_back(atom->tag[i]);
   std::string ids;
   for (double t : ranks::gather(tags)) ids += fmt::format(" {:.0f}", t);

@@ -97,12 +97,10 @@ class ErosionBySlice final : public StageAction {
     const ScreenSpec& screen = *dem_.screen;
     const int axis = face_axis(screen.face);
     const double level = face_is_max(screen.face) ? in.box.bounds.max[axis] : in.box.bounds.min[axis];
-    const double inward = face_is_max(screen.face) ? -1.0 : 1.0;
     const auto& s = in.segment->slots();
     double mass = 0;
     for (const auto& o : origins_)
-      if (s.alive[o.slot] && ScreenSpec::passed(inward * (s.position[3 * o.slot + axis] - level), s.radius[o.slot]))
-        mass += o.mass;
+      if (s.alive[o.slot] && screen.passed(s.position[3 * o.slot + axis], level, s.radius[o.slot])) mass += o.mass;
     return mass;
   }
 

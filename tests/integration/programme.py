@@ -64,7 +64,7 @@ for name in ("gentle", "strong"):
                 s["dem.count.fine"][-1] + eroded_count == initial,
                 f"({s['dem.count.fine'][-1]:.0f} + {eroded_count:.0f} of {initial:.0f})")
     eroded, left = s["erosion.eroded_mass"][-1], s["erosion.fines_in_specimen_mass"][-1]
-    # The fines between the screen and the removal plane 6 mm above it are in transit:
+    # The fines between the screen and the removal plane 2 mm above it are in transit:
     # lifted against their weight, they take a while to clear it.
     lost = initial * grain_mass - left
     checks.true(f"{name}: the fines counted eroded left the specimen", eroded <= lost + 1e-12,

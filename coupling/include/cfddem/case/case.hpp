@@ -104,11 +104,13 @@ struct ScreenSpec {
   bool holds_group(const std::string& group) const {
     return std::find(holds.begin(), holds.end(), group) != holds.end();
   }
-  // A grain through the screen, or in its plane, has left the specimen when the screen
-  // closes into a wall: its centre less than 0.9 of its radius inside the plane (one at
-  // rest on the wall overlaps it by far less). `inside` [m] is its centre's distance
-  // from the plane into the specimen.
-  static bool passed(double inside, double radius) { return inside < 0.9 * radius; }
+  // A grain through the screen, or in its plane at `level`, has left the specimen when the
+  // screen closes into a wall: its centre (`coordinate` along the screen's axis) less than
+  // 0.9 of its radius inside the plane (one at rest on the wall overlaps it by far less).
+  bool passed(double coordinate, double level, double radius) const {
+    const double inside = (face_is_max(face) ? level - coordinate : coordinate - level);
+    return inside < 0.9 * radius;
+  }
 };
 
 struct DemSpec {
